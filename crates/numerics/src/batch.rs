@@ -13,6 +13,7 @@
 
 #![allow(clippy::needless_range_loop)] // lane loops index several arrays by lane
 
+use crate::crossing::{brent, crosses, earliest_crossing, may_cross_inside};
 use crate::tableau::{DP5_A, DP5_D, DP5_E};
 use crate::Direction;
 
@@ -69,6 +70,10 @@ pub trait LaneProblem<const N: usize, const W: usize, const E: usize> {
     fn events(&self, y: &[[f64; W]; N], g: &mut [[f64; W]; E]);
     /// The event function values of one lane at a single state (used to locate crossings).
     fn events_lane(&self, lane: usize, y: &[f64; N], g: &mut [f64; E]);
+    /// Time derivatives of the event functions along the flow, dg_k/dt = ∇g_k(y) · f(y), for all
+    /// lanes, given `dy` = f(y). They feed the filter that flags steps which may hide a pair of
+    /// crossings between their ends ([`crate::crossing::may_cross_inside`]).
+    fn event_rates(&self, y: &[[f64; W]; N], dy: &[[f64; W]; N], gd: &mut [[f64; W]; E]);
     /// Direction of each event; every event is terminal.
     fn directions(&self) -> [Direction; E];
 }
@@ -180,15 +185,6 @@ struct LaneInfo {
     rejected: u32,
 }
 
-#[inline(always)]
-fn crossed(dir: Direction, g0: f64, g1: f64) -> bool {
-    match dir {
-        Direction::Rising => g0 < 0.0 && g1 >= 0.0,
-        Direction::Falling => g0 > 0.0 && g1 <= 0.0,
-        Direction::Either => (g0 < 0.0 && g1 >= 0.0) || (g0 > 0.0 && g1 <= 0.0),
-    }
-}
-
 /// Dense-output coefficients of one lane's accepted step (Hairer's rcont1..5).
 struct Dense<const N: usize> {
     r: [[f64; N]; 5],
@@ -203,46 +199,6 @@ impl<const N: usize> Dense<N> {
             out[i] = r[0][i] + s * (r[1][i] + s1 * (r[2][i] + s * (r[3][i] + s1 * r[4][i])));
         }
     }
-}
-
-/// Locates the zero of g(s) on (0, 1] with g(0) = g0, g(1) = g1 of opposite signs (or g1 = 0),
-/// by the Illinois variant of regula falsi, to `tol` in s.
-fn locate(mut g: impl FnMut(f64) -> f64, g0: f64, g1: f64, tol: f64) -> f64 {
-    if g1 == 0.0 {
-        // Refine towards the first zero only if the start had the other sign; the end is a root.
-        return 1.0;
-    }
-    let (mut a, mut fa, mut b, mut fb) = (0.0, g0, 1.0, g1);
-    let mut side = 0i8;
-    for _ in 0..200 {
-        if (b - a) <= tol {
-            break;
-        }
-        let mut c = (a * fb - b * fa) / (fb - fa);
-        if !(c > a && c < b) {
-            c = 0.5 * (a + b);
-        }
-        let fc = g(c);
-        if fc == 0.0 {
-            return c;
-        }
-        if (fc > 0.0) == (fb > 0.0) {
-            b = c;
-            fb = fc;
-            if side == 1 {
-                fa *= 0.5;
-            }
-            side = 1;
-        } else {
-            a = c;
-            fa = fc;
-            if side == -1 {
-                fb *= 0.5;
-            }
-            side = -1;
-        }
-    }
-    b
 }
 
 #[inline(always)]
@@ -265,6 +221,9 @@ fn run_impl<P, const N: usize, const W: usize, const E: usize>(
     let mut prev32 = [1.0f64; W];
     let mut g_old = [[0.0f64; W]; E];
     let mut g_new = [[0.0f64; W]; E];
+    // Event rates dg/dt at the start (old) and end (new) of the current step.
+    let mut gd_old = [[0.0f64; W]; E];
+    let mut gd_new = [[0.0f64; W]; E];
     let mut info = [LaneInfo {
         job: 0,
         active: false,
@@ -312,6 +271,7 @@ fn run_impl<P, const N: usize, const W: usize, const E: usize>(
         refill!(l);
     }
     problem.rhs(&y, &mut k1);
+    problem.event_rates(&y, &k1, &mut gd_old);
     need_k1 = [false; W];
 
     while info.iter().any(|i| i.active) {
@@ -321,6 +281,14 @@ fn run_impl<P, const N: usize, const W: usize, const E: usize>(
                 for l in 0..W {
                     if need_k1[l] {
                         k1[i][l] = k7[i][l];
+                    }
+                }
+            }
+            problem.event_rates(&y, &k1, &mut gd_new);
+            for e in 0..E {
+                for l in 0..W {
+                    if need_k1[l] {
+                        gd_old[e][l] = gd_new[e][l];
                     }
                 }
             }
@@ -416,6 +384,7 @@ fn run_impl<P, const N: usize, const W: usize, const E: usize>(
         }
 
         problem.events(&ynew, &mut g_new);
+        problem.event_rates(&ynew, &k7, &mut gd_new);
 
         // Lanes that end in this step: an event, the end time, or a failure.
         let mut special = [false; W];
@@ -426,7 +395,8 @@ fn run_impl<P, const N: usize, const W: usize, const E: usize>(
             if accept[l] {
                 s |= t[l] + h[l] >= opts.t_end;
                 for e in 0..E {
-                    s |= crossed(dirs[e], g_old[e][l], g_new[e][l]);
+                    s |= crosses(dirs[e], g_old[e][l], g_new[e][l])
+                        || may_cross_inside(g_old[e][l], g_new[e][l], gd_old[e][l], gd_new[e][l], h[l]);
                 }
             } else {
                 s |= h[l] <= f64::EPSILON * t[l].abs().max(1.0) * 4.0;
@@ -435,6 +405,8 @@ fn run_impl<P, const N: usize, const W: usize, const E: usize>(
             any_special |= special[l];
         }
 
+        // Lanes flagged `special` are examined one by one; those that really end are in `ended`.
+        let mut ended = [false; W];
         if any_special {
             for l in 0..W {
                 if !special[l] {
@@ -452,9 +424,10 @@ fn run_impl<P, const N: usize, const W: usize, const E: usize>(
                     oc.y[i] = y[i][l];
                 }
                 let finite_new = (0..N).all(|i| ynew[i][l].is_finite());
+                let steps = i0.accepted + i0.rejected + 1;
                 if accept[l] && finite_new {
                     oc.accepted += 1;
-                    // Earliest crossing among the events, located on the dense output.
+                    // Earliest crossing among the events, searched on the dense output.
                     let hl = h[l];
                     let mut dense = Dense { r: [[0.0; N]; 5] };
                     for i in 0..N {
@@ -473,24 +446,57 @@ fn run_impl<P, const N: usize, const W: usize, const E: usize>(
                                 + D7 * k7[i][l]);
                     }
                     let tol = 1e-13 * t[l].abs().max(1.0) / hl;
-                    let mut best: Option<(usize, f64)> = None;
+                    let pb = &*problem;
+                    let mut ys = [0.0; N];
+                    let mut gs = [0.0; E];
+                    let mut roots: [Option<f64>; E] = [None; E];
                     for e in 0..E {
-                        if crossed(dirs[e], g_old[e][l], g_new[e][l]) {
-                            let pb = &*problem;
-                            let mut ys = [0.0; N];
-                            let mut gs = [0.0; E];
-                            let s = locate(
-                                |s| {
+                        let (g0, g1) = (g_old[e][l], g_new[e][l]);
+                        let (r0, r1) = (gd_old[e][l] * hl, gd_new[e][l] * hl);
+                        if crosses(dirs[e], g0, g1) || may_cross_inside(g0, g1, r0, r1, 1.0) {
+                            let mut gf = |s: f64| {
+                                dense.eval(s, &mut ys);
+                                pb.events_lane(l, &ys, &mut gs);
+                                gs[e]
+                            };
+                            roots[e] = earliest_crossing(&mut gf, g0, g1, r0, r1, dirs[e], tol);
+                        }
+                    }
+                    // No event may cross unseen before the earliest crossing: check each other
+                    // event's sign there, and locate a crossing on [0, s] where it has changed.
+                    loop {
+                        let se = roots.iter().flatten().fold(f64::INFINITY, |a, &b| a.min(b));
+                        if !se.is_finite() {
+                            break;
+                        }
+                        dense.eval(se, &mut ys);
+                        let mut ge = [0.0; E];
+                        pb.events_lane(l, &ys, &mut ge);
+                        let mut changed = false;
+                        for e in 0..E {
+                            if roots[e].is_some_and(|r| r <= se) {
+                                continue;
+                            }
+                            if crosses(dirs[e], g_old[e][l], ge[e]) {
+                                let mut gf = |s: f64| {
                                     dense.eval(s, &mut ys);
                                     pb.events_lane(l, &ys, &mut gs);
                                     gs[e]
-                                },
-                                g_old[e][l],
-                                g_new[e][l],
-                                tol,
-                            );
-                            if best.is_none_or(|(_, sb)| s < sb) {
-                                best = Some((e, s));
+                                };
+                                let r = brent(&mut gf, 0.0, se, g_old[e][l], ge[e], tol);
+                                roots[e] = Some(r.min(se));
+                                changed = true;
+                            }
+                        }
+                        if !changed {
+                            break;
+                        }
+                    }
+                    let mut best: Option<(usize, f64)> = None;
+                    for (e, r) in roots.iter().enumerate() {
+                        if let Some(sr) = *r {
+                            if best.is_none_or(|(_, sb)| sr < sb) {
+                                best = Some((e, sr));
                             }
                         }
                     }
@@ -504,27 +510,33 @@ fn run_impl<P, const N: usize, const W: usize, const E: usize>(
                         }
                         oc.t = opts.t_end;
                         oc.end = BatchEnd::EndTime;
-                    } else {
+                    } else if !hnew[l].is_finite() || hnew[l] <= 0.0 {
                         for i in 0..N {
                             oc.y[i] = ynew[i][l];
                         }
                         oc.t = t[l] + hl;
-                        oc.end = if !hnew[l].is_finite() {
-                            BatchEnd::NonFinite
-                        } else {
-                            BatchEnd::MaxSteps
-                        };
+                        oc.end = BatchEnd::NonFinite;
+                    } else if steps >= opts.max_steps {
+                        for i in 0..N {
+                            oc.y[i] = ynew[i][l];
+                        }
+                        oc.t = t[l] + hl;
+                        oc.end = BatchEnd::MaxSteps;
+                    } else {
+                        // Flagged by the filter only, and no crossing: the lane goes on.
+                        continue;
                     }
                 } else {
                     oc.rejected += u32::from(!accept[l]);
                     oc.end = if !finite_new || !hnew[l].is_finite() {
                         BatchEnd::NonFinite
-                    } else if i0.accepted + i0.rejected + 1 >= opts.max_steps {
+                    } else if steps >= opts.max_steps {
                         BatchEnd::MaxSteps
                     } else {
                         BatchEnd::StepSizeUnderflow
                     };
                 }
+                ended[l] = true;
                 out[i0.job] = oc;
             }
         }
@@ -540,6 +552,7 @@ fn run_impl<P, const N: usize, const W: usize, const E: usize>(
         for e in 0..E {
             for l in 0..W {
                 g_old[e][l] = if accept[l] { g_new[e][l] } else { g_old[e][l] };
+                gd_old[e][l] = if accept[l] { gd_new[e][l] } else { gd_old[e][l] };
             }
         }
         for l in 0..W {
@@ -555,7 +568,7 @@ fn run_impl<P, const N: usize, const W: usize, const E: usize>(
         }
         if any_special {
             for l in 0..W {
-                if special[l] {
+                if ended[l] {
                     refill!(l);
                 }
             }
@@ -598,6 +611,9 @@ mod tests {
         }
         fn events_lane(&self, _lane: usize, y: &[f64; 2], g: &mut [f64; 1]) {
             g[0] = y[0];
+        }
+        fn event_rates(&self, _y: &[[f64; W]; 2], dy: &[[f64; W]; 2], gd: &mut [[f64; W]; 1]) {
+            gd[0] = dy[0];
         }
         fn directions(&self) -> [Direction; 1] {
             [Direction::Falling]

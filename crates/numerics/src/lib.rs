@@ -7,6 +7,7 @@
 //! access with each method's own dense output. [`problems`] holds test problems with known
 //! solutions.
 
+pub mod crossing;
 pub mod problems;
 mod solve;
 mod stepper;

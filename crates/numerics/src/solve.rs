@@ -1,6 +1,7 @@
 //! The driver: integrates with a [`Stepper`], locates event crossings on the dense output and
 //! reports them.
 
+use crate::crossing::{brent, crosses, earliest_crossing, may_cross_inside};
 use crate::stepper::{Method, Options, Stats, Stepper, Termination};
 use crate::{Direction, OdeSystem};
 
@@ -30,91 +31,14 @@ pub struct Solution<const N: usize> {
     pub events: Vec<(usize, f64, [f64; N])>,
 }
 
-/// Whether g going from `g0` to `g1` over a step is a crossing in `dir`.
-fn crosses(dir: Direction, g0: f64, g1: f64) -> bool {
-    let rising = g0 < 0.0 && g1 >= 0.0;
-    let falling = g0 > 0.0 && g1 <= 0.0;
-    match dir {
-        Direction::Rising => rising,
-        Direction::Falling => falling,
-        Direction::Either => rising || falling,
-    }
-}
-
-/// Brent's method (zeroin) on [a, b] with g(a)·g(b) < 0 or g(b) = 0. Returns the end of the final
-/// bracket (width ≤ ~tol) on the side of `b`'s sign, so that the reported point has already crossed.
-fn brent(g: &mut dyn FnMut(f64) -> f64, a: f64, b: f64, ga: f64, gb: f64, tol: f64) -> f64 {
-    let post_sign = gb.signum();
-    let (mut a, mut b, mut fa, mut fb) = (a, b, ga, gb);
-    let (mut c, mut fc) = (a, fa);
-    let mut d = b - a;
-    let mut e = d;
-    for _ in 0..200 {
-        if (fb > 0.0 && fc > 0.0) || (fb < 0.0 && fc < 0.0) {
-            c = a;
-            fc = fa;
-            d = b - a;
-            e = d;
-        }
-        if fc.abs() < fb.abs() {
-            a = b;
-            b = c;
-            c = a;
-            fa = fb;
-            fb = fc;
-            fc = fa;
-        }
-        let tol1 = 2.0 * f64::EPSILON * b.abs() + 0.5 * tol;
-        let xm = 0.5 * (c - b);
-        if fb == 0.0 || xm.abs() <= tol1 {
-            break;
-        }
-        if e.abs() >= tol1 && fa.abs() > fb.abs() {
-            // Inverse quadratic interpolation or secant.
-            let s = fb / fa;
-            let (mut p, mut q);
-            if a == c {
-                p = 2.0 * xm * s;
-                q = 1.0 - s;
-            } else {
-                let qq = fa / fc;
-                let r = fb / fc;
-                p = s * (2.0 * xm * qq * (qq - r) - (b - a) * (r - 1.0));
-                q = (qq - 1.0) * (r - 1.0) * (s - 1.0);
-            }
-            if p > 0.0 {
-                q = -q;
-            } else {
-                p = -p;
-            }
-            if 2.0 * p < (3.0 * xm * q - (tol1 * q).abs()).min((e * q).abs()) {
-                e = d;
-                d = p / q;
-            } else {
-                d = xm;
-                e = d;
-            }
-        } else {
-            d = xm;
-            e = d;
-        }
-        a = b;
-        fa = fb;
-        b += if d.abs() > tol1 { d } else { tol1.copysign(xm) };
-        fb = g(b);
-    }
-    if fb == 0.0 || fb.signum() == post_sign || !fc.is_finite() {
-        b
-    } else {
-        c
-    }
-}
-
 /// Integrates `sys` from `(t0, y0)` to `t_end` (> t0) or until a terminal event. `observer` is
 /// called with (t0, y0), after every accepted step with the step-end state, and finally with the
-/// terminal event's (t, y) instead of that step's end. Crossings are detected by sign change over
-/// each accepted step (g exactly 0 at the step end counts), located by Brent's method on the dense
-/// output to |Δt| ≲ 1e-13·max(1, |t|); the earliest terminal crossing in a step wins. With
+/// terminal event's (t, y) instead of that step's end. In each accepted step, every event whose sign
+/// changes between the step ends, or whose values and rates at the ends allow a pair of crossings
+/// inside the step (the mean-value filter of [`crate::crossing`]), is searched on the dense output
+/// for its earliest crossing, which Brent's method locates to |Δt| ≲ 1e-13·max(1, |t|). The
+/// earliest terminal crossing wins, and every other event is checked at that time, so that no
+/// crossing before it goes unseen (g exactly 0 at a crossing time counts). With
 /// `opts.sample_interval = Some(dt)` the observer sees (t0, y0), the dense output at every
 /// t0 + k·dt, and the final state, instead of the step ends.
 #[allow(clippy::too_many_arguments)]
@@ -130,13 +54,16 @@ pub fn solve<S: OdeSystem<N> + ?Sized, const N: usize>(
 ) -> Solution<N> {
     let mut st = Stepper::new(method, sys, t0, y0, t_end, opts);
     observer(t0, &y0);
-    // Per-event scratch, allocated once before the loop.
+    // Per-event scratch, allocated once before the loop: values and time rates at the last step end.
     let mut g_prev: Vec<f64> = events.iter().map(|e| (e.g)(t0, &y0)).collect();
+    let mut gd_prev: Vec<f64> = vec![0.0; events.len()];
     let mut g_new = vec![0.0; events.len()];
+    let mut gd_new = vec![0.0; events.len()];
     let mut roots: Vec<Option<f64>> = vec![None; events.len()];
     let mut found = Vec::with_capacity(events.len());
     let sample = opts.sample_interval.filter(|d| d.is_finite() && *d > 0.0);
     let mut k_sample = 1u64;
+    let mut first = true;
     // Observer calls at the sample times in (t_prev, upto), from the step's dense output.
     macro_rules! emit_samples {
         ($upto:expr) => {
@@ -158,23 +85,88 @@ pub fn solve<S: OdeSystem<N> + ?Sized, const N: usize>(
         match st.step() {
             Ok(more) => {
                 let (tp, tn) = (st.t_prev(), st.t());
+                let h = tn - tp;
+                // Rates dg/dt along the flow at a state (t, y) with y' = f, by a forward difference
+                // of relative size 1e-6 of the step (only the filter uses them).
+                let delta = 1e-6 * h;
+                let rate = |ev: &Event<'_, N>, t: f64, y: &[f64; N], f: &[f64; N], g: f64| {
+                    let mut yd = [0.0; N];
+                    for n in 0..N {
+                        yd[n] = y[n] + delta * f[n];
+                    }
+                    ((ev.g)(t + delta, &yd) - g) / delta
+                };
+                if first {
+                    let f0 = st.f_prev();
+                    for (i, ev) in events.iter().enumerate() {
+                        gd_prev[i] = rate(ev, tp, st.y_prev(), &f0, g_prev[i]);
+                    }
+                    first = false;
+                }
+                let fnew = st.f();
                 let mut any = false;
+                let tol = 1e-13 * tn.abs().max(1.0) / h;
                 for (i, ev) in events.iter().enumerate() {
                     g_new[i] = (ev.g)(tn, st.y());
+                    gd_new[i] = rate(ev, tn, st.y(), &fnew, g_new[i]);
                     roots[i] = None;
-                    if crosses(ev.direction, g_prev[i], g_new[i]) {
-                        let tol = 1e-13 * tn.abs().max(1.0);
+                    let flagged = crosses(ev.direction, g_prev[i], g_new[i])
+                        || may_cross_inside(g_prev[i], g_new[i], gd_prev[i], gd_new[i], h);
+                    if flagged {
                         let mut yd = [0.0; N];
-                        let mut gf = |t: f64| {
+                        let mut gf = |s: f64| {
+                            let t = tp + s * h;
                             st.dense(t, &mut yd);
                             (ev.g)(t, &yd)
                         };
-                        roots[i] = Some(brent(&mut gf, tp, tn, g_prev[i], g_new[i], tol));
-                        any = true;
+                        let r = earliest_crossing(
+                            &mut gf,
+                            g_prev[i],
+                            g_new[i],
+                            gd_prev[i] * h,
+                            gd_new[i] * h,
+                            ev.direction,
+                            tol,
+                        );
+                        roots[i] = r.map(|s| if s >= 1.0 { tn } else { tp + s * h });
+                        any |= r.is_some();
                     }
                 }
-                g_prev.copy_from_slice(&g_new);
                 if any {
+                    // No event may have crossed before the earliest terminal crossing unseen: check
+                    // every other event's sign there and locate a crossing on [tp, te] if it has.
+                    loop {
+                        let te = roots
+                            .iter()
+                            .enumerate()
+                            .filter(|(i, r)| r.is_some() && events[*i].terminal)
+                            .map(|(_, r)| r.unwrap())
+                            .fold(f64::INFINITY, f64::min);
+                        if !te.is_finite() {
+                            break;
+                        }
+                        let mut changed = false;
+                        let mut yd = [0.0; N];
+                        for (j, ev) in events.iter().enumerate() {
+                            if roots[j].is_some_and(|r| r <= te) {
+                                continue;
+                            }
+                            st.dense(te, &mut yd);
+                            let ge = (ev.g)(te, &yd);
+                            if crosses(ev.direction, g_prev[j], ge) {
+                                let mut gf = |t: f64| {
+                                    st.dense(t, &mut yd);
+                                    (ev.g)(t, &yd)
+                                };
+                                let r = brent(&mut gf, tp, te, g_prev[j], ge, tol * h);
+                                roots[j] = Some(r.min(te));
+                                changed = true;
+                            }
+                        }
+                        if !changed {
+                            break;
+                        }
+                    }
                     // Report crossings in time order (ties by index) up to the first terminal one.
                     loop {
                         let mut best: Option<(usize, f64)> = None;
@@ -203,6 +195,8 @@ pub fn solve<S: OdeSystem<N> + ?Sized, const N: usize>(
                         }
                     }
                 }
+                g_prev.copy_from_slice(&g_new);
+                gd_prev.copy_from_slice(&gd_new);
                 if sample.is_some() {
                     emit_samples!(tn);
                     if !more {
@@ -227,27 +221,3 @@ pub fn solve<S: OdeSystem<N> + ?Sized, const N: usize>(
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn brent_returns_post_crossing_side() {
-        let mut g = |t: f64| t - 0.3;
-        let r = brent(&mut g, 0.0, 1.0, -0.3, 0.7, 1e-13);
-        assert!((r - 0.3).abs() < 1e-13 && r - 0.3 >= 0.0);
-        let mut g = |t: f64| 0.3 - t * t;
-        let r = brent(&mut g, 0.0, 1.0, 0.3, -0.7, 1e-13);
-        assert!((r - 0.3f64.sqrt()).abs() < 1e-13 && 0.3 - r * r <= 0.0);
-    }
-
-    #[test]
-    fn crossing_rules() {
-        assert!(crosses(Direction::Rising, -1.0, 0.0));
-        assert!(!crosses(Direction::Rising, 1.0, -1.0));
-        assert!(crosses(Direction::Falling, 1.0, -1.0));
-        assert!(!crosses(Direction::Falling, 0.0, -1.0));
-        assert!(crosses(Direction::Either, 1.0, 0.0));
-        assert!(!crosses(Direction::Either, f64::NAN, 1.0));
-    }
-}

@@ -418,6 +418,26 @@ impl<'s, S: OdeSystem<N> + ?Sized, const N: usize> Stepper<'s, S, N> {
         self.t_prev
     }
 
+    /// State at [`Stepper::t_prev`].
+    pub fn y_prev(&self) -> &[f64; N] {
+        &self.y_prev
+    }
+
+    /// f(t_prev, y_prev): the derivative at the start of the last accepted step (no evaluation).
+    pub fn f_prev(&self) -> [f64; N] {
+        self.work.borrow().k[0]
+    }
+
+    /// f(t, y): the derivative at the current state (no evaluation; both methods have it).
+    pub fn f(&self) -> [f64; N] {
+        let w = self.work.borrow();
+        if self.h_last == 0.0 {
+            w.k[0]
+        } else {
+            w.k[self.method.last_stage()]
+        }
+    }
+
     /// Method's own continuous extension over the last accepted step, valid for t in
     /// [t_prev, t] after a successful [`Stepper::step`] (4th order for DOPRI5, 7th for DOP853).
     /// The first call per step for DOP853 costs three evaluations of f.

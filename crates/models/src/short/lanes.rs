@@ -112,6 +112,16 @@ impl<const W: usize> LaneProblem<6, W, 2> for CartesianLanes<W> {
         g[EVENT_FULL] = y[0] * y[0] + y[1] * y[1] + y[2] * y[2] - 1.0;
     }
 
+    #[inline(always)]
+    fn event_rates(&self, y: &[[f64; W]; 6], dy: &[[f64; W]; 6], gd: &mut [[f64; W]; 2]) {
+        for l in 0..W {
+            let (x, yy, z, vx, vy, vz) = (y[0][l], y[1][l], y[2][l], y[3][l], y[4][l], y[5][l]);
+            // d(r·v)/dt = |v|^2 + r·a;  d(|r|^2 - 1)/dt = 2 r·v.
+            gd[EVENT_STOPPED][l] = vx * vx + vy * vy + vz * vz + x * dy[3][l] + yy * dy[4][l] + z * dy[5][l];
+            gd[EVENT_FULL][l] = 2.0 * (x * vx + yy * vy + z * vz);
+        }
+    }
+
     fn directions(&self) -> [Direction; 2] {
         [Direction::Falling, Direction::Rising]
     }

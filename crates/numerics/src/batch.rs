@@ -699,4 +699,65 @@ mod tests {
         assert_eq!(out[0].end, BatchEnd::MaxSteps);
         assert_eq!(out[0].accepted + out[0].rejected, 5);
     }
+
+    /// x'' = -w^2 x from (1, 0) with the event x = -1 + delta (falling): a dip far narrower than a
+    /// step around t = pi / w, invisible to a sign test at the step ends.
+    struct Dip<const W: usize> {
+        w2: [f64; W],
+        level: f64,
+    }
+
+    impl<const W: usize> LaneProblem<2, W, 1> for Dip<W> {
+        type Job = f64;
+        fn load(&mut self, lane: usize, job: &f64) -> [f64; 2] {
+            self.w2[lane] = job * job;
+            [1.0, 0.0]
+        }
+        fn rhs(&self, y: &[[f64; W]; 2], dy: &mut [[f64; W]; 2]) {
+            for l in 0..W {
+                dy[0][l] = y[1][l];
+                dy[1][l] = -self.w2[l] * y[0][l];
+            }
+        }
+        fn events(&self, y: &[[f64; W]; 2], g: &mut [[f64; W]; 1]) {
+            for l in 0..W {
+                g[0][l] = y[0][l] - self.level;
+            }
+        }
+        fn events_lane(&self, _lane: usize, y: &[f64; 2], g: &mut [f64; 1]) {
+            g[0] = y[0] - self.level;
+        }
+        fn event_rates(&self, _y: &[[f64; W]; 2], dy: &[[f64; W]; 2], gd: &mut [[f64; W]; 1]) {
+            gd[0] = dy[0];
+        }
+        fn directions(&self) -> [Direction; 1] {
+            [Direction::Falling]
+        }
+    }
+
+    #[test]
+    fn pair_of_crossings_inside_one_step_is_found_in_every_lane() {
+        for delta in [1e-3, 1e-5, 1e-6] {
+            let level = -1.0 + delta;
+            let mut p = Dip::<4> { w2: [0.0; 4], level };
+            let jobs: Vec<f64> = (0..11).map(|k| 0.5 + 0.1 * k as f64).collect();
+            let mut out = vec![LaneOutcome::default(); jobs.len()];
+            let o = BatchOptions {
+                rtol: 1e-9,
+                atol: 1e-12,
+                ..opts()
+            };
+            run_batch::<_, 2, 4, 1>(&mut p, &jobs, &o, &mut out);
+            for (oc, w) in out.iter().zip(&jobs) {
+                let exact = level.acos() / w;
+                assert_eq!(oc.end, BatchEnd::Event { index: 0 }, "w={w} delta={delta}");
+                assert!(
+                    (oc.t - exact).abs() < 1e-5 / w,
+                    "w={w} delta={delta}: {} vs {exact}",
+                    oc.t
+                );
+                assert!(oc.y[0] - level <= 1e-12);
+            }
+        }
+    }
 }

@@ -276,7 +276,10 @@ mod tests {
                     continue;
                 }
                 let (gd0, gd1) = (-2.0 * a * c, 2.0 * a * (1.0 - c));
-                assert!(may_cross_inside(g0, g1, gd0, gd1, 1.0), "filter, c={c} depth={depth}");
+                assert!(
+                    may_cross_inside(g0, g1, gd0, gd1, 1.0),
+                    "filter, c={c} depth={depth}"
+                );
                 let mut gm = g;
                 let r = earliest_crossing(&mut gm, g0, g1, gd0, gd1, Direction::Falling, 1e-14)
                     .unwrap_or_else(|| panic!("missed c={c} depth={depth}"));

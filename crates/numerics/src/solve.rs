@@ -220,4 +220,3 @@ pub fn solve<S: OdeSystem<N> + ?Sized, const N: usize>(
         events: found,
     }
 }
-

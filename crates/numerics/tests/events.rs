@@ -264,3 +264,93 @@ fn time_event_is_located_mid_step() {
         assert!(max_abs_diff(&s.y, &ho.exact(1.2345)) < 1e-8);
     }
 }
+
+/// A pair of crossings inside one step: x = cos t dips to -1 at t = pi and crosses -1 + delta
+/// falling at acos(-1 + delta), then rises back through it. The dip is far narrower than a step,
+/// so both step ends lie above the level; a sign test at step ends never sees it.
+#[test]
+fn pair_of_crossings_inside_one_step_is_found() {
+    let ho = HarmonicOscillator { omega: 1.0 };
+    for delta in [1e-3, 1e-5, 1e-6] {
+        let level = -1.0 + delta;
+        let g = move |_t: f64, y: &[f64; 2]| y[0] - level;
+        for m in METHODS {
+            let events = [Event {
+                g: &g,
+                direction: Direction::Falling,
+                terminal: true,
+            }];
+            let mut ends = Vec::new();
+            let s = solve(
+                m,
+                &ho,
+                0.0,
+                ho.initial_state(),
+                5.0,
+                &Options {
+                    rtol: 1e-9,
+                    atol: 1e-12,
+                    ..Default::default()
+                },
+                &events,
+                &mut |t, _| ends.push(t),
+            );
+            let exact = level.acos();
+            assert_eq!(
+                s.termination,
+                Termination::Event { index: 0 },
+                "{m:?} delta {delta}"
+            );
+            // Time accuracy ~ interpolation error / slope sqrt(2 delta).
+            assert!(
+                (s.t - exact).abs() < 1e-5,
+                "{m:?} delta {delta}: {} vs {exact}",
+                s.t
+            );
+            assert!(g(s.t, &s.y) <= 1e-12);
+            // The dip was really hidden between two step ends for the smallest level.
+            if delta == 1e-6 {
+                let before = ends.iter().rev().nth(1).copied().unwrap();
+                assert!(
+                    exact - before > 2.0 * (2.0 * delta).sqrt(),
+                    "{m:?}: step not wider than the dip"
+                );
+            }
+        }
+    }
+}
+
+/// Two events, the later one a sign change at the step ends, the earlier one hidden in the same
+/// step: the earlier wins (a thrown ball passes above a ceiling and falls to the floor).
+#[test]
+fn hidden_earlier_crossing_beats_a_sign_change_at_the_step_end() {
+    // y'' = -g; the apex h = v0^2 / (2 g) = 10 just above the ceiling.
+    let ball = FallingBall { g: 9.81, h0: 0.0 };
+    let v0 = (2.0 * 9.81 * 10.0f64).sqrt();
+    let ceiling = |_t: f64, y: &[f64; 2]| y[0] - (10.0 - 1e-7);
+    let floor = |_t: f64, y: &[f64; 2]| y[0] + 1.0;
+    for m in METHODS {
+        let events = [
+            Event {
+                g: &floor,
+                direction: Direction::Falling,
+                terminal: true,
+            },
+            Event {
+                g: &ceiling,
+                direction: Direction::Rising,
+                terminal: true,
+            },
+        ];
+        let s = solve(m, &ball, 0.0, [0.0, v0], 10.0, &opts(), &events, &mut |_, _| {});
+        let h = 10.0 - 1e-7;
+        let exact = (v0 - (v0 * v0 - 2.0 * 9.81 * h).sqrt()) / 9.81;
+        assert_eq!(s.termination, Termination::Event { index: 1 }, "{m:?}");
+        assert!((s.t - exact).abs() < 1e-7, "{m:?}: {} vs {exact}", s.t);
+        assert!(
+            s.stats.accepted < 10,
+            "the arc takes few steps: {}",
+            s.stats.accepted
+        );
+    }
+}

@@ -29,5 +29,6 @@ pub mod design;
 pub mod elevator;
 pub mod grid;
 pub mod long;
+pub mod reference;
 pub mod study;
 pub mod sweep;

@@ -13,7 +13,7 @@
 
 #![allow(clippy::needless_range_loop)] // lane loops index several arrays by lane
 
-use crate::crossing::{brent, crosses, earliest_crossing, may_cross_inside};
+use crate::crossing::{brent, crosses, may_cross_inside, step_crossing};
 use crate::tableau::{DP5_A, DP5_D, DP5_E};
 use crate::Direction;
 
@@ -453,14 +453,12 @@ fn run_impl<P, const N: usize, const W: usize, const E: usize>(
                     for e in 0..E {
                         let (g0, g1) = (g_old[e][l], g_new[e][l]);
                         let (r0, r1) = (gd_old[e][l] * hl, gd_new[e][l] * hl);
-                        if crosses(dirs[e], g0, g1) || may_cross_inside(g0, g1, r0, r1, 1.0) {
-                            let mut gf = |s: f64| {
-                                dense.eval(s, &mut ys);
-                                pb.events_lane(l, &ys, &mut gs);
-                                gs[e]
-                            };
-                            roots[e] = earliest_crossing(&mut gf, g0, g1, r0, r1, dirs[e], tol);
-                        }
+                        let mut gf = |s: f64| {
+                            dense.eval(s, &mut ys);
+                            pb.events_lane(l, &ys, &mut gs);
+                            gs[e]
+                        };
+                        roots[e] = step_crossing(&mut gf, g0, g1, r0, r1, dirs[e], tol);
                     }
                     // No event may cross unseen before the earliest crossing: check each other
                     // event's sign there, and locate a crossing on [0, s] where it has changed.

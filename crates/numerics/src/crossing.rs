@@ -38,12 +38,41 @@ pub fn crosses(dir: Direction, g0: f64, g1: f64) -> bool {
 }
 
 /// Whether a step of length `h` whose event function has values `g0`, `g1` and time derivatives
-/// `gd0`, `gd1` at its ends may hold a crossing between the ends (a sign test at the ends aside).
+/// `gd0`, `gd1` at its ends may hold a pair of crossings between the ends (a sign test at the ends
+/// aside): g must have an extremum inside, so the end rates differ in sign (or one is zero), and
+/// the extremum must reach zero, which the mean-value bound allows only when
+/// |g0| + |g1| <= `FILTER_SAFETY` h max(|ġ0|, |ġ1|). (A step whose g has two extrema, g' changing
+/// sign twice, is not flagged; the step-size control resolves g far better than that.)
 /// Non-finite data always flags the step.
 #[inline(always)]
 pub fn may_cross_inside(g0: f64, g1: f64, gd0: f64, gd1: f64, h: f64) -> bool {
-    // Written so that NaN anywhere gives `true`.
-    !(g0.abs() + g1.abs() > FILTER_SAFETY * h * gd0.abs().max(gd1.abs()))
+    let finite = (g0 + g1 + gd0 + gd1).is_finite();
+    let monotone = gd0 * gd1 > 0.0;
+    let far = g0.abs() + g1.abs() > FILTER_SAFETY * h * gd0.abs().max(gd1.abs());
+    !finite || !(monotone || far)
+}
+
+/// The earliest crossing in `dir` inside one step, in s in (0, 1], from the end values `g0`, `g1`
+/// and the end slopes `sd0`, `sd1` = dg/ds: a sign change with g monotone at both ends (slopes of
+/// the sign of g1 − g0) is solved directly; a sign change otherwise, or a step that
+/// [`may_cross_inside`] flags, is searched by [`earliest_crossing`].
+pub fn step_crossing(
+    g: &mut dyn FnMut(f64) -> f64,
+    g0: f64,
+    g1: f64,
+    sd0: f64,
+    sd1: f64,
+    dir: Direction,
+    tol: f64,
+) -> Option<f64> {
+    let cross = crosses(dir, g0, g1);
+    if cross && sd0 * sd1 > 0.0 && (g1 - g0) * sd0 > 0.0 {
+        return Some(brent(g, 0.0, 1.0, g0, g1, tol));
+    }
+    if cross || may_cross_inside(g0, g1, sd0, sd1, 1.0) {
+        return earliest_crossing(g, g0, g1, sd0, sd1, dir, tol);
+    }
+    None
 }
 
 /// Brent's method (zeroin) on [a, b] with g(a)·g(b) < 0 or g(b) = 0. Returns the end of the final
@@ -321,7 +350,11 @@ mod tests {
     fn filter_is_quiet_far_from_roots() {
         // g = s - 5 over a unit step: |g0| + |g1| = 9 > 1.5.
         assert!(!may_cross_inside(-5.0, -4.0, 1.0, 1.0, 1.0));
-        assert!(may_cross_inside(-0.5, 0.5, 1.0, 1.0, 1.0));
+        // Monotone (rates of one sign): no pair can hide inside, however close to zero.
+        assert!(!may_cross_inside(-0.5, -0.1, 1.0, 1.0, 1.0));
+        // An extremum inside (rates of opposite signs) near zero is flagged, far from zero not.
+        assert!(may_cross_inside(0.1, 0.1, -1.0, 1.0, 1.0));
+        assert!(!may_cross_inside(2.0, 2.0, -1.0, 1.0, 1.0));
         assert!(may_cross_inside(f64::NAN, 1.0, 1.0, 1.0, 1.0));
     }
 

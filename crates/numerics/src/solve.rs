@@ -1,7 +1,7 @@
 //! The driver: integrates with a [`Stepper`], locates event crossings on the dense output and
 //! reports them.
 
-use crate::crossing::{brent, crosses, earliest_crossing, may_cross_inside};
+use crate::crossing::{brent, crosses, may_cross_inside, step_crossing};
 use crate::stepper::{Method, Options, Stats, Stepper, Termination};
 use crate::{Direction, OdeSystem};
 
@@ -119,7 +119,7 @@ pub fn solve<S: OdeSystem<N> + ?Sized, const N: usize>(
                             st.dense(t, &mut yd);
                             (ev.g)(t, &yd)
                         };
-                        let r = earliest_crossing(
+                        let r = step_crossing(
                             &mut gf,
                             g_prev[i],
                             g_new[i],

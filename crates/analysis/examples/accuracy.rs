@@ -99,13 +99,22 @@ fn main() {
                 }
             }
             println!("points with |dPFD| > 1 IP: {bad_pfd}; with |dAD| > 0.02 pp: {bad_ad}");
-            println!("worst |dPFD| {:.0} IPs at T~0={:.4} L~'0={:.4}", worst_pfd.0, worst_pfd.1, worst_pfd.2);
-            println!("worst |dAD| {:.4} pp at T~0={:.4} L~'0={:.4}", worst_ad.0, worst_ad.1, worst_ad.2);
+            println!(
+                "worst |dPFD| {:.0} IPs at T~0={:.4} L~'0={:.4}",
+                worst_pfd.0, worst_pfd.1, worst_pfd.2
+            );
+            println!(
+                "worst |dAD| {:.4} pp at T~0={:.4} L~'0={:.4}",
+                worst_ad.0, worst_ad.1, worst_ad.2
+            );
             println!(
                 "worst per-IP |dL~| {:.3e} at T~0={:.4} L~'0={:.4} theta0={} phi0={}",
                 worst_l.0, worst_l.1, worst_l.2, worst_l.3, worst_l.4
             );
-            println!("test sweeps {t_test:.2} s; total {:.1} s", t0.elapsed().as_secs_f64());
+            println!(
+                "test sweeps {t_test:.2} s; total {:.1} s",
+                t0.elapsed().as_secs_f64()
+            );
         }
         "ips" => {
             let ro = ReferenceOptions::default();

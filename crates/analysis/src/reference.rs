@@ -70,7 +70,12 @@ fn length_accel(sys: &Cartesian, y: &[f64; 6]) -> f64 {
 }
 
 /// Integrates one friction-law deployment (constant or quadratic) to the reference tolerances.
-pub fn deploy_reference(law: &TensionLaw, nd_speed: f64, ip: InitialPosition, o: &ReferenceOptions) -> ReferenceEnd {
+pub fn deploy_reference(
+    law: &TensionLaw,
+    nd_speed: f64,
+    ip: InitialPosition,
+    o: &ReferenceOptions,
+) -> ReferenceEnd {
     let sys = Cartesian { law: *law };
     let opts = Options {
         rtol: o.rtol,
@@ -101,7 +106,16 @@ pub fn deploy_reference(law: &TensionLaw, nd_speed: f64, ip: InitialPosition, o:
         },
     ];
     let y0 = Cartesian::initial_state(ip, o.eps, nd_speed);
-    let sol = solve(Method::Dop853, &sys, 0.0, y0, o.t_max, &opts, &events, &mut |_, _| {});
+    let sol = solve(
+        Method::Dop853,
+        &sys,
+        0.0,
+        y0,
+        o.t_max,
+        &opts,
+        &events,
+        &mut |_, _| {},
+    );
     let mut closest = f64::INFINITY;
     for (i, _t, y) in &sol.events {
         if *i == 2 {
@@ -122,7 +136,16 @@ pub fn deploy_reference(law: &TensionLaw, nd_speed: f64, ip: InitialPosition, o:
             terminal: true,
         }];
         let horizon = (sol.t + 2.0).min(o.t_max.max(sol.t + 1e-9));
-        let s2 = solve(Method::Dop853, &sys, sol.t, sol.y, horizon, &opts, &after, &mut |_, _| {});
+        let s2 = solve(
+            Method::Dop853,
+            &sys,
+            sol.t,
+            sol.y,
+            horizon,
+            &opts,
+            &after,
+            &mut |_, _| {},
+        );
         if matches!(s2.termination, Termination::Event { .. }) && Cartesian::length(&s2.y) > 0.0 {
             closest = closest.min(Cartesian::length_rate(&s2.y).abs());
         }

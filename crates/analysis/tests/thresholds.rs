@@ -35,7 +35,11 @@ fn orbit_normal_reproducer_deploys_fully_at_the_closed_form_time() {
         };
         let (end, _) = deploy_scalar(&law(t0), v0, ip, &o, &mut |_, _| {});
         assert_eq!(end.outcome, Outcome::Full, "{form:?}");
-        assert!((end.stop_time - t_full).abs() < 1e-8, "{form:?}: {} vs {t_full}", end.stop_time);
+        assert!(
+            (end.stop_time - t_full).abs() < 1e-8,
+            "{form:?}: {} vs {t_full}",
+            end.stop_time
+        );
     }
     // The lanes, through a map whose grid holds the IP.
     let grid = IpGrid {
@@ -59,7 +63,12 @@ fn against_reference(t0: f64, v0: f64, grid: &IpGrid) -> (f64, usize, usize) {
     let ro = ReferenceOptions::default();
     let (mut worst, mut wrong, mut grazing) = (0.0f64, 0, 0);
     for r in &map.ips {
-        let reference = deploy_reference(&law(t0), v0, InitialPosition::from_deg(r.theta0_deg, r.phi0_deg), &ro);
+        let reference = deploy_reference(
+            &law(t0),
+            v0,
+            InitialPosition::from_deg(r.theta0_deg, r.phi0_deg),
+            &ro,
+        );
         if reference.is_grazing() {
             grazing += 1;
             continue;
@@ -83,7 +92,11 @@ fn map_reproducers_match_the_reference_at_every_ip() {
         assert!(worst < 1e-6, "T~0={t0} L~'0={v0}: |dL~| {worst:e}");
         eprintln!("T~0={t0} L~'0={v0}: worst |dL~| {worst:.2e}, {grazing} grazing IPs excluded");
         let map = sweep(&law(t0), v0, &IpGrid::default(), &SweepOptions::default());
-        assert!((map.summary.pfd - pfd_ref).abs() < 0.01, "PFD {}", map.summary.pfd);
+        assert!(
+            (map.summary.pfd - pfd_ref).abs() < 0.01,
+            "PFD {}",
+            map.summary.pfd
+        );
     }
     let map = sweep(&law(0.1), 0.2, &IpGrid::default(), &SweepOptions::default());
     assert!((map.summary.ad - 61.86).abs() < 0.01, "AD {}", map.summary.ad);

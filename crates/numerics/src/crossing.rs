@@ -202,15 +202,12 @@ pub fn earliest_crossing(
     tol: f64,
 ) -> Option<f64> {
     const M: usize = SAMPLES;
-    let mut s = [0.0; M + 1];
+    let s: [f64; M + 1] = std::array::from_fn(|j| j as f64 / M as f64);
     let mut v = [0.0; M + 1];
-    for j in 0..=M {
-        s[j] = j as f64 / M as f64;
-    }
     v[0] = g0;
     v[M] = g1;
-    for j in 1..M {
-        v[j] = g(s[j]);
+    for (vj, &sj) in v[1..M].iter_mut().zip(&s[1..M]) {
+        *vj = g(sj);
     }
     // Extremum candidates toward zero: sign +1 looks for a minimum of positive values (a falling
     // crossing), -1 for a maximum of negative values (a rising crossing).

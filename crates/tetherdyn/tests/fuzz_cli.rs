@@ -11,61 +11,19 @@ use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 fn values() -> impl Strategy<Value = String> {
-    prop::sample::select(vec![
-        "0",
-        "-1",
-        "1",
-        "2",
-        "1e308",
-        "-1e308",
-        "1e-308",
-        "1e-300",
-        "NaN",
-        "inf",
-        "-inf",
-        "abc",
-        "",
-        "0.5",
-        "75mN",
-        "0.1N",
-        "1e308N",
-        "17.5kg",
-        "1e-300kg",
-        "4m/s",
-        "1e308m/s",
-        "1200km",
-        "2.85km",
-        "1e308km",
-        "-5mN",
-        "3km",
-        "30d",
-        "1d",
-        "5deg",
-        "90",
-        "-90",
-        "91",
-        "30",
-        "0.7N,1e308N",
-        "1,2",
-        "2,1",
-        "0.1,220",
-        "1/2",
-        "3/2",
-        "constant",
-        "quadratic",
-        "feedback",
-        "prescribed",
-        "spherical",
-        "dop853",
-        "mantri2007",
-        "earth",
-        "mars",
-        "kevlar",
-        "1e4",
-        "1e6",
-        "1e-13",
-    ])
-    .prop_map(|s| s.to_string())
+    // Extremes and malformed values are drawn more often than ordinary ones: they are the ones
+    // that break contracts.
+    let extreme = prop::sample::select(vec![
+        "0", "-1", "1e308", "-1e308", "1e-308", "1e-300", "NaN", "inf", "-inf", "abc", "", "1e308N", "1e308", "1e308", "1e-300",
+        "1e-300kg", "1e308m/s", "1e308km", "1e-308km", "-5mN", "0.7N,1e308N", "1e-308,1km", "2,1", "1e6",
+        "1e-13", "1e-300,1e-300", "1e308,1e308",
+    ]);
+    let ordinary = prop::sample::select(vec![
+        "1", "2", "0.5", "75mN", "0.1N", "17.5kg", "4m/s", "1200km", "2.85km", "3km", "30d", "1d", "5deg",
+        "90", "-90", "91", "30", "1,2", "0.1,220", "1/2", "3/2", "constant", "quadratic", "feedback",
+        "prescribed", "spherical", "dop853", "mantri2007", "earth", "mars", "kevlar", "1e4",
+    ]);
+    prop_oneof![3 => extreme, 2 => ordinary].prop_map(|s| s.to_string())
 }
 
 const COMMON: &[&str] = &[
@@ -170,7 +128,7 @@ fn command_line() -> impl Strategy<Value = (String, Vec<(String, String)>)> {
             Just(cmd.to_string()),
             prop::collection::vec(
                 (prop::sample::select(flags).prop_map(|s| s.to_string()), values()),
-                0..4,
+                1..4,
             ),
         )
     })
@@ -318,9 +276,14 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: cases(), max_shrink_iters: 64, ..ProptestConfig::default() })]
 
     #[test]
-    fn random_command_lines_keep_the_contract((cmd, flags) in command_line()) {
+    fn random_command_lines_keep_the_contract((cmd, flags) in command_line(), base in any::<bool>()) {
         let mut args = vec![cmd.clone()];
         args.extend(bounded(&cmd).into_iter().map(String::from));
+        if base && !["grid", "long", "elevator", "identify"].contains(&cmd.as_str()) {
+            // Perturb one field of the Table 2.1 base mission file.
+            let m = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/table-2-1-base.toml");
+            args.push(format!("--mission={m}"));
+        }
         for (f, v) in flags {
             args.push(format!("{f}={v}"));
         }

@@ -16,7 +16,7 @@
 //! theta = 10                # theta(0), deg
 //! duration = "30d"          # time limit (default: stop at full length)
 //! model = "both"            # massless | bead | both
-//! linear-density = "50kg/km"
+//! linear-density = "0.05kg/km" # = 5e-5 kg/m, the default
 //! bead-spacing = "1000km"
 //! body = "earth"            # earth | mantri2007 | mars | moon, or a table:
 //! # [body]
@@ -117,7 +117,8 @@ pub struct CaseArgs {
     )]
     #[serde(default, deserialize_with = "de_quantity")]
     pub duration: Option<String>,
-    /// Tether linear density for the bead model, e.g. 50kg/km [default: 50kg/km = 5e-5 kg/m].
+    /// Tether linear density lambda for the bead model, e.g. 0.05kg/km
+    /// [default: 0.05kg/km = 5e-5 kg/m].
     #[arg(
         long,
         allow_hyphen_values = true,

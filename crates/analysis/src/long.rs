@@ -11,12 +11,24 @@
 //! an end body reaching the body's surface, and C escaping (positive Keplerian energy of C and R
 //! beyond a bound). The run ends at the time limit — the given duration or, without one, the
 //! moment the full length is reached.
+//!
+//! Every run also reports the tension the prescribed deployment demands (eq. 4.17d for the
+//! massless model, the segment tensions of the bead model; [`Tensions`]): per sample, its maximum
+//! over the run, and the slack intervals where it is negative (two non-terminal events on the
+//! smallest tension along the tether locate their ends, a third on the tension's rate its local
+//! maxima). Neither model can represent slack — L(t)
+//! is prescribed and the tether stays straight — so a run never stops for it: slack is flagged,
+//! not simulated. [`Section`] and [`stress_of`] turn the maximum into a stress and a safety factor
+//! (docs/long.md, "Tension and feasibility").
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use tetherdyn_models::body::Body;
-use tetherdyn_models::long::{idx, Bead, ConstantRate, LongError, LongTether, Massless, Segment, N};
-use tetherdyn_numerics::{solve, Direction, Event, Method, Options, Termination};
+use tetherdyn_models::long::{
+    idx, Bead, ConstantRate, LongError, LongTether, Massless, Segment, Tensions, N,
+};
+use tetherdyn_models::material::Material;
+use tetherdyn_numerics::{solve, Direction, Event, Method, OdeSystem, Options, Termination};
 
 /// Which long-tether model to run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -497,6 +509,249 @@ pub struct Sample {
     pub specific_energy_c_j_kg: f64,
     /// Beads deployed (0 for the massless model).
     pub beads: usize,
+    /// Tension demanded where the tether leaves A (the upper body), N.
+    pub tension_a_n: f64,
+    /// Tension demanded where the tether leaves B (the lower body), N.
+    pub tension_b_n: f64,
+    /// Largest tension along the tether, N (massless: the uniform tension).
+    pub tension_max_n: f64,
+    /// Smallest tension along the tether, N (< 0: slack demanded).
+    pub tension_min_n: f64,
+}
+
+/// The demanded tension over a run (the accepted steps' ends, the samples and the slack
+/// events), SI.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TensionSummary {
+    /// Largest tension anywhere along the tether over the run, N.
+    pub max_n: f64,
+    /// When, s.
+    pub max_time_s: f64,
+    /// Largest tension at A over the run, N.
+    pub max_a_n: f64,
+    /// Largest tension at B over the run, N.
+    pub max_b_n: f64,
+    /// Smallest tension anywhere along the tether over the run, N.
+    pub min_n: f64,
+    /// When, s.
+    pub min_time_s: f64,
+    /// First time the smallest tension goes negative (slack demanded), s; `None` if never.
+    pub slack_first_time_s: Option<f64>,
+    /// Number of slack intervals (one still open at the end counts).
+    pub slack_intervals: usize,
+    /// Their total duration, s.
+    pub slack_duration_s: f64,
+    /// The slack intervals [start, end], s (the last may end at the end of the run).
+    #[serde(skip)]
+    pub slack_s: Vec<[f64; 2]>,
+}
+
+/// Accumulates a [`TensionSummary`] in model units.
+#[derive(Debug, Clone)]
+struct TensionTrack {
+    max: (f64, f64),
+    max_a: f64,
+    max_b: f64,
+    min: (f64, f64),
+    slack_since: Option<f64>,
+    intervals: Vec<[f64; 2]>,
+}
+
+impl TensionTrack {
+    fn new() -> Self {
+        TensionTrack {
+            max: (f64::NEG_INFINITY, 0.0),
+            max_a: f64::NEG_INFINITY,
+            max_b: f64::NEG_INFINITY,
+            min: (f64::INFINITY, 0.0),
+            slack_since: None,
+            intervals: Vec::new(),
+        }
+    }
+
+    fn observe(&mut self, t: f64, tn: &Tensions) {
+        if tn.max > self.max.0 {
+            self.max = (tn.max, t);
+        }
+        if tn.min < self.min.0 {
+            self.min = (tn.min, t);
+        }
+        self.max_a = self.max_a.max(tn.at_a);
+        self.max_b = self.max_b.max(tn.at_b);
+    }
+
+    /// The tension goes negative at `t` (ignored if already slack).
+    fn slack_starts(&mut self, t: f64) {
+        if self.slack_since.is_none() {
+            self.slack_since = Some(t);
+        }
+    }
+
+    /// The tension is back to >= 0 at `t` (ignored if not slack).
+    fn slack_ends(&mut self, t: f64) {
+        if let Some(t0) = self.slack_since.take() {
+            // A touch of zero (no time under compression) is not slack.
+            if t > t0 {
+                self.intervals.push([t0, t]);
+            }
+        }
+    }
+
+    /// Sets the slack state from the sign of the smallest tension at `t` (segment starts).
+    fn sync(&mut self, t: f64, min: f64) {
+        if min < 0.0 {
+            self.slack_starts(t);
+        } else {
+            self.slack_ends(t);
+        }
+    }
+
+    fn finish(mut self, t_stop: f64, sc: &Scales) -> TensionSummary {
+        self.slack_ends(t_stop);
+        let f = sc.force_n();
+        TensionSummary {
+            max_n: self.max.0 * f,
+            max_time_s: self.max.1 * sc.time_s,
+            max_a_n: self.max_a * f,
+            max_b_n: self.max_b * f,
+            min_n: self.min.0 * f,
+            min_time_s: self.min.1 * sc.time_s,
+            slack_first_time_s: self.intervals.first().map(|iv| iv[0] * sc.time_s),
+            slack_intervals: self.intervals.len(),
+            slack_duration_s: self.intervals.iter().map(|iv| iv[1] - iv[0]).sum::<f64>() * sc.time_s,
+            slack_s: self
+                .intervals
+                .iter()
+                .map(|iv| [iv[0] * sc.time_s, iv[1] * sc.time_s])
+                .collect(),
+        }
+    }
+}
+
+/// The tether's cross-section and, with a material, its strength: what turns the demanded
+/// tension into a stress and a safety factor.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Section {
+    /// Cross-section, m^2.
+    pub area_m2: f64,
+    /// Where the area comes from: `"area"` (given) or `"linear-density/density"` (a material
+    /// and the linear density).
+    pub area_from: &'static str,
+    /// The material, if one was given.
+    pub material: Option<String>,
+    /// Its ultimate tensile strength, Pa.
+    pub strength_pa: Option<f64>,
+    /// Its density, kg/m^3.
+    pub density_kg_m3: Option<f64>,
+}
+
+/// Relative tolerance of the check linear density = density x area when all three are given.
+pub const SECTION_RTOL: f64 = 1e-6;
+
+/// Resolves the cross-section from a material, an area and the linear density lambda
+/// (`lambda_given`: whether lambda was given rather than defaulted). Returns the section (`None`
+/// when neither a material nor an area is given) and the linear density to use:
+///
+/// * area only: that area (no strength, so no safety factor); lambda unchanged;
+/// * material only: area = lambda / density (lambda must be > 0);
+/// * material and area, lambda not given: the area wins and lambda = density x area;
+/// * material, area and lambda: they must agree (density x area = lambda to [`SECTION_RTOL`]),
+///   else an error naming `area`.
+pub fn resolve_section(
+    material: Option<&Material>,
+    area_m2: Option<f64>,
+    linear_density_kg_m: f64,
+    lambda_given: bool,
+) -> Result<(Option<Section>, f64), CaseError> {
+    if let Some(a) = area_m2 {
+        need(a.is_finite() && a > 0.0, || {
+            format!("area: must be a finite cross-section > 0 m^2 (e.g. 0.5mm2), got {a:e} m^2")
+        })?;
+    }
+    if let Some(m) = material {
+        need(
+            m.density_kg_m3.is_finite()
+                && m.density_kg_m3 > 0.0
+                && m.strength_pa.is_finite()
+                && m.strength_pa > 0.0,
+            || format!("material: {} needs a density and a strength > 0", m.name),
+        )?;
+    }
+    let lam = linear_density_kg_m;
+    Ok(match (material, area_m2) {
+        (None, None) => (None, lam),
+        (None, Some(a)) => (
+            Some(Section {
+                area_m2: a,
+                area_from: "area",
+                material: None,
+                strength_pa: None,
+                density_kg_m3: None,
+            }),
+            lam,
+        ),
+        (Some(m), area) => {
+            let rho = m.density_kg_m3;
+            let (a, from, lam) = match area {
+                None => {
+                    need(lam.is_finite() && lam > 0.0, || {
+                        format!(
+                            "linear-density: must be > 0 kg/m with --material (the cross-section is \
+                             linear-density / density), got {} kg/m",
+                            fmt_g(lam)
+                        )
+                    })?;
+                    (lam / rho, "linear-density/density", lam)
+                }
+                Some(a) if !lambda_given => (a, "area", rho * a),
+                Some(a) => {
+                    let implied = lam / rho;
+                    need((a - implied).abs() <= SECTION_RTOL * implied.abs().max(a), || {
+                        format!(
+                            "area: {a:e} m^2 disagrees with linear-density / density = {} kg/m / {} kg/m^3 \
+                             = {implied:e} m^2 ({}); give two of --area, --linear-density, --material",
+                            fmt_g(lam),
+                            fmt_g(rho),
+                            m.name
+                        )
+                    })?;
+                    (a, "area", lam)
+                }
+            };
+            (
+                Some(Section {
+                    area_m2: a,
+                    area_from: from,
+                    material: Some(m.name.clone()),
+                    strength_pa: Some(m.strength_pa),
+                    density_kg_m3: Some(rho),
+                }),
+                lam,
+            )
+        }
+    })
+}
+
+/// Stress and safety factor of a run over a section.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Stress {
+    /// Largest stress, max tension / area, Pa (negative if the tether is slack throughout).
+    pub max_stress_pa: f64,
+    /// Strength / max stress; `None` without a material or when the max tension is not positive.
+    pub safety_factor: Option<f64>,
+}
+
+/// The stress of `t`'s maximum tension over `s`.
+pub fn stress_of(t: &TensionSummary, s: &Section) -> Stress {
+    let max_stress_pa = t.max_n / s.area_m2;
+    Stress {
+        max_stress_pa,
+        safety_factor: s
+            .strength_pa
+            .filter(|_| max_stress_pa > 0.0)
+            .map(|st| st / max_stress_pa)
+            .filter(|f| f.is_finite()),
+    }
 }
 
 /// Where and how an end body reached the surface.
@@ -545,6 +800,8 @@ pub struct RunResult {
     pub angular_momentum_rel_drift: f64,
     /// Beads at the end (bead model).
     pub beads_final: usize,
+    /// The demanded tension over the run.
+    pub tension: TensionSummary,
     /// Accepted integrator steps.
     pub steps: usize,
     /// Right-hand-side evaluations.
@@ -600,10 +857,28 @@ fn run_model<M: LongTether>(case: &Case, sc: &Scales, model: &M) -> RunResult {
     let mut contact = None;
     let mut last_seg = None;
     let mut last_sample_t: Option<f64> = None;
+    let mut track = TensionTrack::new();
 
     for seg in model.segments(t_end) {
         last_seg = Some(seg);
         let sys = model.system(&seg);
+        {
+            let tn = model.tensions(&seg, seg.t0, &y);
+            track.sync(seg.t0, tn.min);
+        }
+        let slack = |t: f64, y: &[f64; N]| model.tensions(&seg, t, y).min;
+        // d/dt of the largest tension along the flow (forward difference): its falling zeros are
+        // the tension's local maxima, so the maximum is located between steps too.
+        let peak = |t: f64, y: &[f64; N]| {
+            let mut f = [0.0; N];
+            sys.rhs(t, y, &mut f);
+            let dt = 1e-7;
+            let mut yd = *y;
+            for (a, b) in yd.iter_mut().zip(&f) {
+                *a += dt * b;
+            }
+            (model.tensions(&seg, t + dt, &yd).max - model.tensions(&seg, t, y).max) / dt
+        };
         let surface = |t: f64, y: &[f64; N]| {
             let [sa, sb, _, _] = model.end_offsets(&seg, t);
             let c = y[idx::THETA].cos();
@@ -626,12 +901,30 @@ fn run_model<M: LongTether>(case: &Case, sc: &Scales, model: &M) -> RunResult {
                 direction: Direction::Rising,
                 terminal: true,
             },
+            // Slack starts (2) and ends (3): not terminal.
+            Event {
+                g: &slack,
+                direction: Direction::Falling,
+                terminal: false,
+            },
+            Event {
+                g: &slack,
+                direction: Direction::Rising,
+                terminal: false,
+            },
+            // Local maxima of the tension (4): not terminal.
+            Event {
+                g: &peak,
+                direction: Direction::Falling,
+                terminal: false,
+            },
         ];
         let mut observe = |t: f64, yy: &[f64; N]| {
             r_min = r_min.min(yy[0]);
             r_max = r_max.max(yy[0]);
             th_max = th_max.max(yy[idx::THETA].abs());
             alt_min = alt_min.min(surface(t, yy));
+            track.observe(t, &model.tensions(&seg, t, yy));
             if last_sample_t.is_none_or(|ts| t - ts >= dt_sample * (1.0 - 1e-9)) {
                 samples.push(sample(model, &seg, sc, rb, t, yy));
                 last_sample_t = Some(t);
@@ -649,6 +942,14 @@ fn run_model<M: LongTether>(case: &Case, sc: &Scales, model: &M) -> RunResult {
         );
         steps += sol.stats.accepted;
         evals += sol.stats.rhs_evals;
+        for (i, te, ye) in &sol.events {
+            match i {
+                2 => track.slack_starts(*te),
+                3 => track.slack_ends(*te),
+                _ => {}
+            }
+            track.observe(*te, &model.tensions(&seg, *te, ye));
+        }
         y = sol.y;
         if last_sample_t.is_none_or(|ts| ts < sol.t) {
             samples.push(sample(model, &seg, sc, rb, sol.t, &y));
@@ -694,6 +995,7 @@ fn run_model<M: LongTether>(case: &Case, sc: &Scales, model: &M) -> RunResult {
         contact,
         angular_momentum_rel_drift: (snap.angular_momentum - h0) / h0,
         beads_final: snap.beads,
+        tension: track.finish(t_stop, sc),
         steps,
         rhs_evals: evals,
         samples,
@@ -702,6 +1004,8 @@ fn run_model<M: LongTether>(case: &Case, sc: &Scales, model: &M) -> RunResult {
 
 fn sample<M: LongTether>(model: &M, seg: &Segment, sc: &Scales, rb: f64, t: f64, y: &[f64; N]) -> Sample {
     let s = model.snapshot(seg, t, y);
+    let tn = model.tensions(seg, t, y);
+    let f = sc.force_n();
     Sample {
         t_s: t * sc.time_s,
         length_m: s.length * sc.length_m,
@@ -720,6 +1024,10 @@ fn sample<M: LongTether>(model: &M, seg: &Segment, sc: &Scales, rb: f64, t: f64,
             * sc.speed_m_s()
             * sc.speed_m_s(),
         beads: s.beads,
+        tension_a_n: tn.at_a * f,
+        tension_b_n: tn.at_b * f,
+        tension_max_n: tn.max * f,
+        tension_min_n: tn.min * f,
     }
 }
 

@@ -36,12 +36,28 @@
 //! the energy is conserved at fixed length. A run integrates exactly to each stage change (its time
 //! is known from the prescribed L(t)) and restarts.
 //!
+//! Segment tensions ([`LongTether::tensions`]). The length is prescribed, so every body's motion
+//! along the tether is known: body j at r_j = R x^ + s_j e has the along-tether acceleration
+//! a_j · e = a_C · e + s_j'' - s_j (theta' + nu')^2, with a_C = F/m and s_j'' = u_j'' - u_C''
+//! (u'' = 0, L''/2, L'' for B, the beads, A). Its gravity along e is k_j (R cos theta + s_j).
+//! With q_j = (a_j - g_j) · e the balance of each body along the tether gives the segment
+//! tensions from B upwards,
+//!
+//! ```text
+//! T_{B,1} = fb + m_B q_B,   T_{k,k+1} = T_{k-1,k} + m_k q_k,   (last segment) = fa - m_A q_A
+//! ```
+//!
+//! the last equality holding because the sum of all m_j q_j is the along-tether part of the
+//! total force balance. With zero bead mass this is eq. 4.17d. Negative values are slack, which
+//! the straight-tether model cannot represent; runs only report it (docs/long.md, "Tension and
+//! feasibility").
+//!
 //! The right-hand side computes the bead positions on the fly from the stage parameters and
 //! allocates nothing, whatever the number of beads.
 
 use super::law::{ConstantRate, DeploymentLaw};
 use super::{check_range, gravity_factor, idx, radius_of, split_segments, LongError, LongTether, Segment};
-use super::{Snapshot, N};
+use super::{Snapshot, Tensions, N};
 use tetherdyn_numerics::OdeSystem;
 
 /// Most beads a model may use (memory and run time guard).
@@ -271,6 +287,46 @@ impl<D: DeploymentLaw> Bead<D> {
         let ddth = tau / inertia - dinertia / inertia * (dth + dnu) - ddnu;
         [ddr, ddnu, ddth]
     }
+
+    /// Tensions of every tether segment of stage `st` at length `l`, rate `dl`, acceleration
+    /// `ddl` in state `y`, calling `f(k, T)` for segment k = 0 (B to the first bead) up to the
+    /// last (the last bead to A; one segment B to A when the beads are massless). Returns
+    /// A's own balance fa - m_A q_A, which equals the last segment's tension (module docs).
+    pub fn segment_tensions(
+        &self,
+        st: &Stage,
+        l: f64,
+        dl: f64,
+        ddl: f64,
+        y: &[f64; N],
+        mut f: impl FnMut(usize, f64),
+    ) -> f64 {
+        let (r, th, dr, dnu, dth) = (y[idx::R], y[idx::THETA], y[idx::DR], y[idx::DNU], y[idx::DTHETA]);
+        let [ddr, ddnu, _] = self.accelerations(st, l, dl, y);
+        let (sn, c) = th.sin_cos();
+        // a_C · e, from the translational equations (a_C = F/m).
+        let ac = (ddr - r * dnu * dnu) * c + (r * ddnu + 2.0 * dr * dnu) * sn;
+        let w2 = (dth + dnu) * (dth + dnu);
+        let mbd = self.bead_mass();
+        let n = st.beads;
+        let nf = n as f64;
+        let dduc = (st.mass_a * ddl + mbd * nf * 0.5 * ddl) / self.mass;
+        let uc = self.centre_offset(st, l);
+        let mu = self.mu;
+        let q = |s: f64, dds: f64| ac + dds - s * w2 - gravity_factor(mu, r, s, c) * (r * c + s);
+        let mut t = self.thrust_b + st.mass_b * q(-uc, -dduc);
+        f(0, t);
+        if mbd > 0.0 {
+            let d = self.spacing;
+            let s0 = 0.5 * (l - (nf - 1.0) * d) - uc;
+            let dds = 0.5 * ddl - dduc;
+            for k in 0..n {
+                t += mbd * q(s0 + k as f64 * d, dds);
+                f(k + 1, t);
+            }
+        }
+        self.thrust_a - st.mass_a * q(l - uc, ddl - dduc)
+    }
 }
 
 /// The smooth system of one segment (one law piece within one stage) of a [`Bead`] run.
@@ -330,6 +386,27 @@ impl<D: DeploymentLaw> LongTether for Bead<D> {
         let uc = self.centre_offset(&st, l);
         let duc = (st.mass_a * dl + self.bead_mass() * st.beads as f64 * 0.5 * dl) / self.mass;
         [l - uc, -uc, dl - duc, -duc]
+    }
+
+    fn tensions(&self, seg: &Segment, t: f64, y: &[f64; N]) -> Tensions {
+        let st = self.stage(seg.stage);
+        let (l, dl, ddl) = self.law.eval(seg.piece, t);
+        let (mut first, mut last) = (f64::NAN, f64::NAN);
+        let (mut max, mut min) = (f64::NEG_INFINITY, f64::INFINITY);
+        self.segment_tensions(&st, l, dl, ddl, y, |k, tk| {
+            if k == 0 {
+                first = tk;
+            }
+            last = tk;
+            max = max.max(tk);
+            min = min.min(tk);
+        });
+        Tensions {
+            at_a: last,
+            at_b: first,
+            max,
+            min,
+        }
     }
 
     fn snapshot(&self, seg: &Segment, t: f64, y: &[f64; N]) -> Snapshot {

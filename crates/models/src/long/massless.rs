@@ -19,13 +19,25 @@
 //! theta'' = -R K2 sin theta / L - 2 (L'/L)(theta' + nu') - nu''
 //! ```
 //!
+//! The tether length equation (4.17d) gives the tension T the prescribed L(t) demands
+//! (mbar = ma mb / m the effective mass, a Newton balance along the tether of A minus B):
+//!
+//! ```text
+//! L'' = (ka La + kb Lb) + R K2 cos theta - T/mbar + fa/ma + fb/mb + (theta' + nu')^2 L
+//! ```
+//!
+//! so T = mbar [(ka La + kb Lb) + R K2 cos theta + fa/ma + fb/mb + (theta' + nu')^2 L - L''],
+//! uniform along the massless tether ([`Massless::tension`]). A massless tether cannot carry a
+//! compression: T < 0 means the prescribed law would need the tether to push (slack); the
+//! equations of motion above do not contain T, so the run goes on and only reports it.
+//!
 //! Without thrusters H = m R^2 nu' + m mbar_a mbar_b L^2 (theta' + nu') is conserved for any L(t);
 //! at fixed L so is the energy
 //! E = m (R'^2 + R^2 nu'^2)/2 + m mbar_a mbar_b L^2 (theta' + nu')^2 / 2 - mu (ma/ra + mb/rb).
 
 use super::law::{ConstantRate, DeploymentLaw};
 use super::{check_range, gravity_factor, idx, radius_of, split_segments, LongError, LongTether, Segment};
-use super::{Snapshot, N};
+use super::{Snapshot, Tensions, N};
 use tetherdyn_numerics::OdeSystem;
 
 /// Parameters of the massless model (consistent units of the caller's choice).
@@ -104,6 +116,23 @@ impl<D: DeploymentLaw> Massless<D> {
         let ddth = -r * k2 * s / l - 2.0 * dl / l * (dth + dnu) - ddnu;
         [ddr, ddnu, ddth]
     }
+
+    /// The tension demanded by the prescribed length L and its acceleration L'' in state `y`:
+    /// eq. 4.17d solved for T (module docs; docs/long.md, "Tension and feasibility"). L' does not
+    /// enter.
+    #[inline]
+    pub fn tension(&self, l: f64, ddl: f64, y: &[f64; N]) -> f64 {
+        let (r, th, dnu, dth) = (y[idx::R], y[idx::THETA], y[idx::DNU], y[idx::DTHETA]);
+        let c = th.cos();
+        let (la, lb) = (self.mbar_b() * l, self.mbar_a() * l);
+        let ka = gravity_factor(self.mu, r, la, c);
+        let kb = gravity_factor(self.mu, r, -lb, c);
+        let (ma, mb) = (self.mbar_a() * self.mass, self.mbar_b() * self.mass);
+        let mbar = ma * mb / self.mass;
+        let w = dth + dnu;
+        mbar * (ka * la + kb * lb + r * (ka - kb) * c + self.thrust_a / ma + self.thrust_b / mb + w * w * l
+            - ddl)
+    }
 }
 
 /// The smooth system of one segment of a [`Massless`] run.
@@ -159,6 +188,11 @@ impl<D: DeploymentLaw> LongTether for Massless<D> {
         let (l, dl, _) = self.law.eval(seg.piece, t);
         let (a, b) = (self.mbar_a(), self.mbar_b());
         [b * l, -a * l, b * dl, -a * dl]
+    }
+
+    fn tensions(&self, seg: &Segment, t: f64, y: &[f64; N]) -> Tensions {
+        let (l, _, ddl) = self.law.eval(seg.piece, t);
+        Tensions::uniform(self.tension(l, ddl, y))
     }
 
     fn snapshot(&self, seg: &Segment, t: f64, y: &[f64; N]) -> Snapshot {

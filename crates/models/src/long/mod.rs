@@ -134,6 +134,37 @@ pub struct Snapshot {
     pub energy: f64,
 }
 
+/// The tension the prescribed deployment demands of the tether at one instant (model units).
+///
+/// L(t) is prescribed, so the tension is not a state: it is whatever force along the tether keeps
+/// the end bodies (and beads) on the prescribed length — eq. 4.17d solved for T in the massless
+/// model, the along-tether force balance of every body in the bead model (docs/long.md,
+/// "Tension and feasibility"). A negative value is a compression the tether cannot carry (slack):
+/// the models do not represent slack, they only report it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tensions {
+    /// Tension where the tether leaves end body A (the upper one; the deployer's end).
+    pub at_a: f64,
+    /// Tension where the tether leaves end body B (the lower one).
+    pub at_b: f64,
+    /// Largest tension along the tether (massless: the uniform tension).
+    pub max: f64,
+    /// Smallest tension along the tether (< 0: slack demanded somewhere).
+    pub min: f64,
+}
+
+impl Tensions {
+    /// A uniform tension (massless tether).
+    pub fn uniform(t: f64) -> Self {
+        Tensions {
+            at_a: t,
+            at_b: t,
+            max: t,
+            min: t,
+        }
+    }
+}
+
 /// A long-tether model: piecewise-smooth ODE systems plus the derived quantities.
 pub trait LongTether: Sync {
     /// The smooth system of one segment.
@@ -155,6 +186,8 @@ pub trait LongTether: Sync {
     /// Signed offsets of A and B from C along e and their rates, `[s_a, s_b, s_a', s_b']`, at `t`
     /// on `seg` (cheap: no loop over beads).
     fn end_offsets(&self, seg: &Segment, t: f64) -> [f64; 4];
+    /// The tension the deployment demands at (t, y) on `seg` (see [`Tensions`]).
+    fn tensions(&self, seg: &Segment, t: f64, y: &[f64; N]) -> Tensions;
 }
 
 /// Splits [0, t_end] at the law's breakpoints and at `stage_changes` (ascending times; stage

@@ -618,7 +618,7 @@ impl TensionTrack {
             min_time_s: self.min.1 * sc.time_s,
             slack_first_time_s: self.intervals.first().map(|iv| iv[0] * sc.time_s),
             slack_intervals: self.intervals.len(),
-            slack_duration_s: self.intervals.iter().map(|iv| iv[1] - iv[0]).sum::<f64>() * sc.time_s,
+            slack_duration_s: self.intervals.iter().fold(0.0, |a, iv| a + (iv[1] - iv[0])) * sc.time_s,
             slack_s: self
                 .intervals
                 .iter()
@@ -708,8 +708,8 @@ pub fn resolve_section(
                     let implied = lam / rho;
                     need((a - implied).abs() <= SECTION_RTOL * implied.abs().max(a), || {
                         format!(
-                            "area: {a:e} m^2 disagrees with linear-density / density = {} kg/m / {} kg/m^3 \
-                             = {implied:e} m^2 ({}); give two of --area, --linear-density, --material",
+                            "area: {a:.4e} m^2 disagrees with linear-density / density = {} kg/m / {} kg/m^3 \
+                             = {implied:.4e} m^2 ({}); give two of --area, --linear-density, --material",
                             fmt_g(lam),
                             fmt_g(rho),
                             m.name

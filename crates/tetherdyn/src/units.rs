@@ -14,6 +14,8 @@ pub enum Dim {
     Stress,
     Density,
     LinearDensity,
+    /// Cross-section, m².
+    Area,
     /// N·s²/m² (quadratic friction coefficient).
     QuadraticDrag,
     /// Gravitational parameter GM, m³/s².
@@ -44,6 +46,14 @@ impl Dim {
             Dim::Stress => &[("Pa", 1.0), ("kPa", 1e3), ("MPa", 1e6), ("GPa", 1e9)],
             Dim::Density => &[("kg/m3", 1.0), ("kg/m^3", 1.0), ("g/cm3", 1e3), ("g/cm^3", 1e3)],
             Dim::LinearDensity => &[("kg/m", 1.0), ("g/m", 1e-3), ("kg/km", 1e-3)],
+            Dim::Area => &[
+                ("m2", 1.0),
+                ("m^2", 1.0),
+                ("cm2", 1e-4),
+                ("cm^2", 1e-4),
+                ("mm2", 1e-6),
+                ("mm^2", 1e-6),
+            ],
             Dim::QuadraticDrag => &[("Ns2/m2", 1.0), ("N*s^2/m^2", 1.0), ("kg/m", 1.0)],
             Dim::GravitationalParameter => &[
                 ("m3/s2", 1.0),
@@ -133,6 +143,10 @@ mod tests {
         assert_eq!(parse("1300kg/m3", Dim::Density).unwrap(), 1300.0);
         assert_eq!(parse("1e-3", Dim::Length).unwrap(), 1e-3);
         assert_eq!(parse("2e3m", Dim::Length).unwrap(), 2000.0);
+        assert_eq!(parse("0.5mm2", Dim::Area).unwrap(), 0.5e-6);
+        assert_eq!(parse("2cm^2", Dim::Area).unwrap(), 2e-4);
+        assert_eq!(parse("1e-6", Dim::Area).unwrap(), 1e-6);
+        assert!(parse("1mm", Dim::Area).is_err());
     }
 
     #[test]

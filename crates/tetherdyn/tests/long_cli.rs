@@ -81,7 +81,15 @@ fn long_json_csv_and_figures() {
     }
     let text = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
     assert!(text.lines().any(|l| l.starts_with("bead,")) && text.lines().any(|l| l.starts_with("massless,")));
-    for f in ["r.png", "theta.png", "r.svg", "theta.svg", "summary.json"] {
+    for f in [
+        "r.png",
+        "theta.png",
+        "tension.png",
+        "r.svg",
+        "theta.svg",
+        "tension.svg",
+        "summary.json",
+    ] {
         assert!(
             out.join(f).metadata().map(|m| m.len() > 1000).unwrap_or(false),
             "{f}"
@@ -141,6 +149,37 @@ fn bad_input_exits_2_with_one_line_and_no_files() {
         ),
         (vec!["long", "--speed", "0"], "duration:"),
         (vec!["long", "--case", "/nonexistent/case.toml"], ""),
+        // Cross-section and material.
+        (
+            vec!["long", "--area", "-0.5mm2"],
+            "area: must be a finite cross-section > 0",
+        ),
+        (
+            vec!["long", "--area", "0"],
+            "area: must be a finite cross-section > 0",
+        ),
+        (vec!["long", "--area", "0.5mm"], "area: unknown unit"),
+        (vec!["long", "--area", "inf"], "area:"),
+        (
+            vec!["long", "--material", "kryptonite"],
+            "material: unknown 'kryptonite'",
+        ),
+        (
+            vec![
+                "long",
+                "--material",
+                "kevlar",
+                "--area",
+                "1mm2",
+                "--linear-density",
+                "0.05kg/km",
+            ],
+            "area: 1.0000e-6 m^2 disagrees with linear-density / density",
+        ),
+        (
+            vec!["long", "--material", "kevlar", "--linear-density", "0"],
+            "linear-density: must be > 0",
+        ),
         (vec!["long-study", "--speeds", "1,,2"], "speeds:"),
         (vec!["long-study", "--mass-ratios", "0,2"], "mass-ratio:"),
         (vec!["long-study", "--model", "both"], "model:"),
@@ -288,4 +327,144 @@ fn contact_altitude_prints_as_zero_not_minus_zero() {
     assert!(text.contains("outcome    surface"), "{text}");
     assert!(text.contains("lowest altitude 0.0 km"), "{text}");
     assert!(!text.contains("-0.0 km"), "{text}");
+}
+
+#[test]
+fn long_tension_stress_and_slack_report() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("run");
+    let mut args = vec![
+        "long",
+        "--json",
+        "--model",
+        "both",
+        "--material",
+        "kevlar",
+        "--area",
+        "0.5mm2",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend(FAST);
+    let o = tetherdyn(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for k in [
+        "max_tension_n",
+        "max_tension_time_s",
+        "max_tension_deployer_n",
+        "max_tension_end_n",
+        "min_tension_n",
+        "max_stress_pa",
+        "safety_factor",
+        "strength_pa",
+        "area_m2",
+        "slack_first_time_s",
+        "slack_intervals",
+        "slack_duration_s",
+    ] {
+        assert!(v.get(k).is_some(), "missing {k} in {v}");
+        assert!(v["runs"][1].get(k).is_some(), "missing {k} in the bead run");
+    }
+    // The GEO deployment stays taut: no slack, null first time.
+    assert!(v["slack_first_time_s"].is_null());
+    assert_eq!(v["slack_intervals"], 0);
+    // Stress = max tension / area, safety factor = strength / max stress (kevlar: 3.6 GPa).
+    let t = v["max_tension_n"].as_f64().unwrap();
+    let s = v["max_stress_pa"].as_f64().unwrap();
+    assert!(t > 0.0 && (s - t / 0.5e-6).abs() < 1e-9 * s, "{t} {s}");
+    let sf = v["safety_factor"].as_f64().unwrap();
+    assert!((sf - 3.6e9 / s).abs() < 1e-9 * sf);
+    // Material and area without --linear-density: lambda = density x area.
+    assert!((v["case"]["linear_density_kg_m"].as_f64().unwrap() - 1440.0 * 0.5e-6).abs() < 1e-12);
+    assert_eq!(v["case"]["material"], "kevlar");
+    assert_eq!(v["case"]["area_from"], "area");
+    let header = csv_header(&out.join("trajectory.csv"));
+    for col in [
+        "tension_deployer_n",
+        "tension_end_n",
+        "tension_max_n",
+        "tension_min_n",
+    ] {
+        assert!(
+            header.iter().any(|h| h == col),
+            "missing column {col}: {header:?}"
+        );
+    }
+    // The CSV's largest deployer tension of the massless rows is at most the reported maximum
+    // (which is located between samples too), and the massless tension is uniform.
+    let text = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let (cd, ce) = (col("tension_deployer_n"), col("tension_end_n"));
+    let mut csv_max = f64::NEG_INFINITY;
+    for line in text.lines().skip(1).filter(|l| l.starts_with("massless,")) {
+        let f: Vec<&str> = line.split(',').collect();
+        let (d, e): (f64, f64) = (f[cd].parse().unwrap(), f[ce].parse().unwrap());
+        assert_eq!(d, e);
+        csv_max = csv_max.max(d);
+    }
+    assert!(
+        csv_max <= t * (1.0 + 1e-12) && csv_max > 0.99 * t,
+        "{csv_max} vs {t}"
+    );
+    assert!(out.join("tension.png").metadata().unwrap().len() > 1000);
+
+    // Text report; material alone: area = linear-density / density (default 0.05 kg/km).
+    let out2 = tmp.path().join("text");
+    let mut args = vec!["long", "--material", "kevlar", "--out", out2.to_str().unwrap()];
+    args.extend(FAST);
+    let o = tetherdyn(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8(o.stdout).unwrap();
+    assert!(text.contains("  tension    max "), "{text}");
+    assert!(
+        text.contains("  stress     max ") && text.contains("safety factor"),
+        "{text}"
+    );
+    assert!(text.contains("  slack      none"), "{text}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out2.join("summary.json")).unwrap()).unwrap();
+    let area = summary["area_m2"].as_f64().unwrap();
+    assert!((area - 5e-5 / 1440.0).abs() < 1e-20, "{area}");
+    assert_eq!(summary["case"]["area_from"], "linear-density/density");
+
+    // Slack: equal inward thrusts on both ends lower the tension by exactly F (eq. 4.17d) and
+    // leave the motion unchanged; 1000 N is more than this deployment's 318 N maximum.
+    let out3 = tmp.path().join("slack");
+    let mut args = vec![
+        "long",
+        "--json",
+        "--thrust-a",
+        "-1000N",
+        "--thrust-b",
+        "-1000N",
+        "--out",
+        out3.to_str().unwrap(),
+    ];
+    args.extend(FAST);
+    let o = tetherdyn(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let w: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(w["slack_first_time_s"], 0.0);
+    assert_eq!(w["slack_intervals"], 1);
+    assert_eq!(w["outcome"], "full-length");
+    let dur = w["slack_duration_s"].as_f64().unwrap();
+    assert!((dur - w["event_time_s"].as_f64().unwrap()).abs() < 1e-6, "{dur}");
+    assert!(w["safety_factor"].is_null() && w["max_stress_pa"].is_null());
+}
+
+#[test]
+fn linear_density_help_matches_the_default() {
+    let o = tetherdyn(&["long", "--help"]);
+    let help = String::from_utf8(o.stdout).unwrap();
+    assert!(help.contains("[default: 0.05kg/km = 5e-5 kg/m]"), "{help}");
+    assert!(!help.contains("50kg/km"), "{help}");
+    assert!(help.contains("--material") && help.contains("--area"), "{help}");
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("run");
+    let mut args = vec!["long", "--json", "--out", out.to_str().unwrap()];
+    args.extend(FAST);
+    let o = tetherdyn(&args);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["case"]["linear_density_kg_m"], 5e-5);
 }

@@ -18,6 +18,8 @@
 //! model = "both"            # massless | bead | both
 //! linear-density = "0.05kg/km" # = 5e-5 kg/m, the default
 //! bead-spacing = "1000km"
+//! material = "kevlar"       # stress and safety factor (area = linear-density / density)
+//! area = "0.5mm2"           # or a cross-section (with a material: linear-density = density x area)
 //! body = "earth"            # earth | mantri2007 | mars | moon, or a table:
 //! # [body]
 //! # name = "ceres"; gm_m3_s2 = 6.26e10; radius_m = 469.7e3; rotation_period_s = 32667
@@ -35,8 +37,11 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use serde::{Deserialize, Deserializer, Serialize};
 use std::path::{Path, PathBuf};
-use tetherdyn_analysis::long::{run_case, Case, ModelKind, Outcome, RunResult, Start};
+use tetherdyn_analysis::long::{
+    resolve_section, run_case, stress_of, Case, ModelKind, Outcome, RunResult, Section, Start,
+};
 use tetherdyn_models::body::Body;
+use tetherdyn_models::material::Material;
 
 /// A TOML value that is a quantity: a string with a unit or a bare number (SI).
 pub(crate) fn de_quantity<'de, D: Deserializer<'de>>(d: D) -> Result<Option<String>, D::Error> {
@@ -117,8 +122,8 @@ pub struct CaseArgs {
     )]
     #[serde(default, deserialize_with = "de_quantity")]
     pub duration: Option<String>,
-    /// Tether linear density lambda for the bead model, e.g. 0.05kg/km
-    /// [default: 0.05kg/km = 5e-5 kg/m].
+    /// Tether linear density lambda, e.g. 0.05kg/km: the bead model's tether mass, and with
+    /// --material the cross-section lambda/density [default: 0.05kg/km = 5e-5 kg/m].
     #[arg(
         long,
         allow_hyphen_values = true,
@@ -334,6 +339,21 @@ pub struct Args {
     /// Read the case from a TOML file (flags override its keys).
     #[arg(long = "case", value_name = "FILE.toml", help_heading = "Case")]
     pub case_file: Option<PathBuf>,
+    /// Tether material for the stress report (strength and density): steel, kevlar, spectra,
+    /// graphite, graphite-whisker, fullerene. Without --area the cross-section is
+    /// linear-density / density.
+    #[arg(long, value_name = "NAME", help_heading = "Tension")]
+    pub material: Option<String>,
+    /// Tether cross-section for the stress report, e.g. 0.5mm2 (m2, cm2, mm2; bare: m^2). With
+    /// --material and no --linear-density it sets the linear density to density x area; with
+    /// all three they must agree.
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        value_name = "AREA",
+        help_heading = "Tension"
+    )]
+    pub area: Option<String>,
     #[command(flatten)]
     pub output: OutputArgs,
 }
@@ -358,6 +378,10 @@ struct Row {
     energy_j: f64,
     specific_energy_c_j_kg: f64,
     beads: usize,
+    tension_deployer_n: f64,
+    tension_end_n: f64,
+    tension_max_n: f64,
+    tension_min_n: f64,
 }
 
 /// The report of one run (JSON and text).
@@ -380,13 +404,29 @@ pub(crate) struct RunReport {
     contact_descent_speed_m_s: Option<f64>,
     angular_momentum_rel_drift: f64,
     beads_final: usize,
+    max_tension_n: f64,
+    max_tension_time_s: f64,
+    max_tension_deployer_n: f64,
+    max_tension_end_n: f64,
+    min_tension_n: f64,
+    min_tension_time_s: f64,
+    slack_first_time_s: Option<f64>,
+    slack_intervals: usize,
+    slack_duration_s: f64,
+    area_m2: Option<f64>,
+    max_stress_pa: Option<f64>,
+    strength_pa: Option<f64>,
+    safety_factor: Option<f64>,
     steps: usize,
     rhs_evals: usize,
     wall_time_s: f64,
 }
 
 impl RunReport {
-    pub(crate) fn new(r: &RunResult, wall_time_s: f64) -> Self {
+    /// The report of `r`, with the stress over `section` when one is given.
+    pub(crate) fn new(r: &RunResult, wall_time_s: f64, section: Option<&Section>) -> Self {
+        let t = &r.tension;
+        let stress = section.map(|s| stress_of(t, s));
         RunReport {
             model: r.model.name(),
             outcome: r.outcome.name(),
@@ -405,6 +445,19 @@ impl RunReport {
             contact_descent_speed_m_s: r.contact.map(|c| c.descent_speed_m_s),
             angular_momentum_rel_drift: r.angular_momentum_rel_drift,
             beads_final: r.beads_final,
+            max_tension_n: t.max_n,
+            max_tension_time_s: t.max_time_s,
+            max_tension_deployer_n: t.max_a_n,
+            max_tension_end_n: t.max_b_n,
+            min_tension_n: t.min_n,
+            min_tension_time_s: t.min_time_s,
+            slack_first_time_s: t.slack_first_time_s,
+            slack_intervals: t.slack_intervals,
+            slack_duration_s: t.slack_duration_s,
+            area_m2: section.map(|s| s.area_m2),
+            max_stress_pa: stress.map(|s| s.max_stress_pa),
+            strength_pa: section.and_then(|s| s.strength_pa),
+            safety_factor: stress.and_then(|s| s.safety_factor),
             steps: r.steps,
             rhs_evals: r.rhs_evals,
             wall_time_s,
@@ -438,6 +491,10 @@ struct CaseEcho<'a> {
     duration_s: Option<f64>,
     linear_density_kg_m: f64,
     bead_spacing_km: f64,
+    material: Option<&'a str>,
+    area_m2: Option<f64>,
+    /// "area" (given) or "linear-density/density".
+    area_from: Option<&'static str>,
 }
 
 fn models(name: Option<&str>) -> Result<Vec<ModelKind>> {
@@ -451,20 +508,50 @@ fn models(name: Option<&str>) -> Result<Vec<ModelKind>> {
 
 /// Runs the subcommand.
 pub fn run(args: Args) -> Result<()> {
-    let (file_args, file_body, file_model) = match &args.case_file {
+    let (file_args, file_body, file_model, file_material, file_area) = match &args.case_file {
         Some(p) => {
-            let (a, b, t) = read_case_file(p, &["model"])?;
+            let (a, b, t) = read_case_file(p, &["model", "material", "area"])?;
             let m = match t.get("model") {
                 None => None,
                 Some(toml::Value::String(s)) => Some(s.clone()),
                 Some(_) => input_bail!("model: must be a string (massless, bead, both)"),
             };
-            (a, b, m)
+            let mat = match t.get("material") {
+                None => None,
+                Some(toml::Value::String(s)) => Some(s.clone()),
+                Some(_) => input_bail!("material: must be a string ({})", Material::NAMES.join(", ")),
+            };
+            let area = match t.get("area") {
+                None => None,
+                Some(toml::Value::String(s)) => Some(s.clone()),
+                Some(toml::Value::Float(f)) => Some(f.to_string()),
+                Some(toml::Value::Integer(i)) => Some(i.to_string()),
+                Some(_) => input_bail!("area: must be a cross-section, e.g. \"0.5mm2\""),
+            };
+            (a, b, m, mat, area)
         }
-        None => (CaseArgs::default(), None, None),
+        None => (CaseArgs::default(), None, None, None, None),
     };
     let spec = args.case.clone().over(file_args);
-    let base = spec.case(file_body)?;
+    let mut base = spec.case(file_body)?;
+    let material = match args.material.as_deref().or(file_material.as_deref()) {
+        None => None,
+        Some(n) => Some(Material::by_name(n).ok_or_else(|| {
+            input(format!(
+                "material: unknown '{n}' (allowed: {})",
+                Material::NAMES.join(", ")
+            ))
+        })?),
+    };
+    let area = quantity("area", &args.area.clone().or(file_area), Dim::Area)?;
+    let (section, lambda) = resolve_section(
+        material.as_ref(),
+        area,
+        base.linear_density_kg_m,
+        spec.linear_density.is_some(),
+    )
+    .map_err(|e| input(e.0))?;
+    base.linear_density_kg_m = lambda;
     let kinds = models(args.model.as_deref().or(file_model.as_deref()))?;
     let cases: Vec<Case> = kinds
         .iter()
@@ -485,10 +572,14 @@ pub fn run(args: Args) -> Result<()> {
     }
     check_integration(results.iter().map(|(r, _)| r))?;
     let rows: Vec<Row> = results.iter().flat_map(|(r, _)| rows_of(r)).collect();
-    if rows
-        .iter()
-        .any(|r| !(r.r_km.is_finite() && r.theta_deg.is_finite()))
-    {
+    if rows.iter().any(|r| {
+        !(r.r_km.is_finite()
+            && r.theta_deg.is_finite()
+            && r.tension_deployer_n.is_finite()
+            && r.tension_end_n.is_finite()
+            && r.tension_max_n.is_finite()
+            && r.tension_min_n.is_finite())
+    }) {
         input_bail!("case: the integration produced non-finite values; check the inputs");
     }
 
@@ -496,7 +587,7 @@ pub fn run(args: Args) -> Result<()> {
     let mut out = OutputGuard::create(args.output.out.as_deref(), "long")?;
     let dir = out.dir().to_path_buf();
     out.write("trajectory.csv", &csv_bytes(&rows)?)?;
-    for name in ["r", "theta"] {
+    for name in ["r", "theta", "tension"] {
         out.track(&format!("{name}.png"));
         if args.output.svg {
             out.track(&format!("{name}.svg"));
@@ -530,8 +621,48 @@ pub fn run(args: Args) -> Result<()> {
         "theta, tether angle from the local vertical (deg)",
         &curves(|s| s.theta_rad.to_degrees()),
     )?;
+    // Tension at the deployer (A) for every model; the bead model's end B and largest segment
+    // tension too (the massless tether's tension is uniform).
+    let mut tension_curves = Vec::new();
+    for (r, _) in &results {
+        let pts = |f: fn(&tetherdyn_analysis::long::Sample) -> f64| -> Vec<(f64, f64)> {
+            r.samples.iter().map(|s| (s.t_s / 86_400.0, f(s))).collect()
+        };
+        match r.model {
+            ModelKind::Massless => tension_curves.push(Curve {
+                label: "massless model (uniform, eq. 4.17d)".into(),
+                points: pts(|s| s.tension_a_n),
+            }),
+            ModelKind::Bead => {
+                tension_curves.push(Curve {
+                    label: "bead model, at A (deployer)".into(),
+                    points: pts(|s| s.tension_a_n),
+                });
+                tension_curves.push(Curve {
+                    label: "bead model, at B (end)".into(),
+                    points: pts(|s| s.tension_b_n),
+                });
+                tension_curves.push(Curve {
+                    label: "bead model, largest segment".into(),
+                    points: pts(|s| s.tension_max_n),
+                });
+            }
+        }
+    }
+    save_plot(
+        &dir,
+        "tension",
+        args.output.svg,
+        &title,
+        "time (days)",
+        "tension demanded by the deployment (N; < 0: slack)",
+        &tension_curves,
+    )?;
 
-    let reports: Vec<RunReport> = results.iter().map(|(r, w)| RunReport::new(r, *w)).collect();
+    let reports: Vec<RunReport> = results
+        .iter()
+        .map(|(r, w)| RunReport::new(r, *w, section.as_ref()))
+        .collect();
     let report = Report {
         first: &reports[0],
         runs: &reports,
@@ -553,6 +684,9 @@ pub fn run(args: Args) -> Result<()> {
             duration_s: base.duration_s,
             linear_density_kg_m: base.linear_density_kg_m,
             bead_spacing_km: base.bead_spacing_m / 1e3,
+            material: section.as_ref().and_then(|s| s.material.as_deref()),
+            area_m2: section.as_ref().map(|s| s.area_m2),
+            area_from: section.as_ref().map(|s| s.area_from),
         },
         out_dir: dir.display().to_string(),
     };
@@ -598,13 +732,48 @@ pub fn run(args: Args) -> Result<()> {
                 no_negative_zero(r.min_end_altitude_km, 0.05)
             );
             println!(
+                "  tension    max {} at t = {:.4} d (deployer A: max {}, end B: max {}); min {}",
+                newtons(r.max_tension_n),
+                r.max_tension_time_s / 86_400.0,
+                newtons(r.max_tension_deployer_n),
+                newtons(r.max_tension_end_n),
+                newtons(r.min_tension_n)
+            );
+            if let (Some(a), Some(s)) = (r.area_m2, r.max_stress_pa) {
+                let sf = match (r.strength_pa, r.safety_factor) {
+                    (Some(st), Some(f)) => format!(
+                        ", strength {st:.3e} Pa: safety factor {f:.3}{}",
+                        if f < 1.0 {
+                            " (below 1: the tether would break)"
+                        } else {
+                            ""
+                        }
+                    ),
+                    (Some(st), None) => format!(", strength {st:.3e} Pa: no safety factor (never taut)"),
+                    _ => String::new(),
+                };
+                println!("  stress     max {s:.4e} Pa over {a:.4e} m^2{sf}");
+            }
+            match r.slack_first_time_s {
+                Some(t) => println!(
+                    "  slack      first at t = {:.4} d ({:.1} s); {} interval(s), {:.4} d in all \
+                     (flagged only: the {} model cannot represent slack)",
+                    t / 86_400.0,
+                    t,
+                    r.slack_intervals,
+                    r.slack_duration_s / 86_400.0,
+                    r.model
+                ),
+                None => println!("  slack      none (the demanded tension stays >= 0)"),
+            }
+            println!(
                 "  numerics   {} steps, {} RHS evaluations, H drift {:.2e}, {:.3} s",
                 r.steps, r.rhs_evals, r.angular_momentum_rel_drift, r.wall_time_s
             );
         }
         let ext = if args.output.svg { " (+ .svg)" } else { "" };
         println!(
-            "wrote        {}/trajectory.csv, r.png, theta.png{ext}, summary.json",
+            "wrote        {}/trajectory.csv, r.png, theta.png, tension.png{ext}, summary.json",
             dir.display()
         );
     }
@@ -687,8 +856,17 @@ fn rows_of(r: &RunResult) -> Vec<Row> {
             energy_j: s.energy_j,
             specific_energy_c_j_kg: s.specific_energy_c_j_kg,
             beads: s.beads,
+            tension_deployer_n: s.tension_a_n,
+            tension_end_n: s.tension_b_n,
+            tension_max_n: s.tension_max_n,
+            tension_min_n: s.tension_min_n,
         })
         .collect()
+}
+
+/// A force for the text report: N with 4 significant digits.
+fn newtons(x: f64) -> String {
+    format!("{x:.4e} N")
 }
 
 /// One labelled curve of a line plot.

@@ -375,7 +375,13 @@ fn run_impl<P, const N: usize, const W: usize, const E: usize>(
             accept[l] = ok;
             let fac = if ok { (s3 * s4) / prev32[l] } else { s3 * s4 };
             // h_new = h * clamp(safety / fac, FAC_MIN, FAC_MAX); after a rejection never grow.
-            let mut f = (SAFETY / fac).clamp(FAC_MIN, FAC_MAX);
+            // A non-finite error (overflow in a stage) shrinks the step hard and retries, as the
+            // scalar stepper does; repeated failure ends in step-size underflow (NonFinite).
+            let mut f = if err.is_finite() {
+                (SAFETY / fac).clamp(FAC_MIN, FAC_MAX)
+            } else {
+                FAC_MIN
+            };
             if !ok {
                 f = f.min(1.0);
             }

@@ -69,7 +69,7 @@ fn main() {
                         .lines()
                         .find(|l| !l.trim().is_empty())
                         .unwrap_or("error: invalid arguments");
-                    eprintln!("{} (see --help)", first.trim_end());
+                    let _ = errln!("{} (see --help)", first.trim_end());
                     std::process::exit(2);
                 }
             }
@@ -87,7 +87,17 @@ fn main() {
         Command::LongStudy(a) => commands::long_study::run(a),
         Command::Elevator(a) => commands::elevator::run(a),
     };
+    // Every report goes through `output::write_stdout`: a write error (a full disk, a closed
+    // file) comes back here as an error, and so does a line still buffered at the end.
+    let result = result.and_then(|()| output::flush_stdout());
     if let Err(e) = result {
+        // A closed pipe with SIGPIPE ignored by a parent: end quietly, as the signal would.
+        if e.chain().any(|c| {
+            c.downcast_ref::<std::io::Error>()
+                .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+        }) {
+            std::process::exit(141);
+        }
         let code = if e.downcast_ref::<error::InputError>().is_some() {
             2
         } else {
@@ -95,7 +105,8 @@ fn main() {
         };
         // One line: the outermost context and its causes joined.
         let msg = e.chain().map(|c| c.to_string()).collect::<Vec<_>>().join(": ");
-        eprintln!("error: {}", msg.replace('\n', " "));
+        // Nothing is left to report to when stderr itself fails.
+        let _ = errln!("error: {}", msg.replace('\n', " "));
         std::process::exit(code);
     }
 }

@@ -31,6 +31,7 @@
 //! ([`MissionArgs::resolve_for_deploy`]): its length does not depend on the initial position, so the
 //! sweeping commands have nothing to map, and [`MissionArgs::resolve`] refuses it.
 
+use crate::errln;
 use crate::error::input;
 use crate::input_bail;
 use crate::units::{parse, Dim};
@@ -446,7 +447,7 @@ impl MissionArgs {
     pub fn resolve_for_deploy(&self) -> Result<Resolved> {
         let r = self.resolve_any()?;
         if let Some(note) = r.prescribed.as_ref().and_then(exponential_note) {
-            eprintln!("{note}");
+            errln!("{note}")?;
         }
         Ok(r)
     }

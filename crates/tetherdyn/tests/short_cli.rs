@@ -80,8 +80,9 @@ fn deploy_writes_csv_figure_and_json() {
     }
     assert!(csv.lines().count() > 10);
     assert!(out_dir.join("deploy.png").metadata().unwrap().len() > 1000);
-    // Text report mode too.
-    let text = run(&["deploy", "--theta", "10", "--out", out_dir.to_str().unwrap()]);
+    // Text report mode too (into a new folder: a used one is refused).
+    let text_dir = dir.path().join("text");
+    let text = run(&["deploy", "--theta", "10", "--out", text_dir.to_str().unwrap()]);
     assert!(text.status.success());
     let s = String::from_utf8_lossy(&text.stdout);
     assert!(
@@ -93,10 +94,12 @@ fn deploy_writes_csv_figure_and_json() {
 #[test]
 fn deploy_spherical_matches_cartesian() {
     let dir = tempfile::tempdir().unwrap();
-    let o = dir.path().to_str().unwrap();
+    let (oc, os) = (dir.path().join("c"), dir.path().join("s"));
+    let o = oc.to_str().unwrap();
     let c = json(&run(&[
         "deploy", "--theta", "25", "--phi", "40", "--json", "--out", o,
     ]));
+    let o = os.to_str().unwrap();
     let s = json(&run(&[
         "deploy",
         "--theta",
@@ -233,7 +236,7 @@ fn map_default_mission_outputs() {
         "--mission",
         toml.to_str().unwrap(),
         "--out",
-        o.to_str().unwrap(),
+        dir.path().join("m-toml").to_str().unwrap(),
     ]));
     assert_eq!(v["ad"], w["ad"]);
     assert_eq!(v["pfd"], w["pfd"]);
@@ -246,7 +249,7 @@ fn map_default_mission_outputs() {
         "--nd-speed",
         &v["nd_speed"].to_string(),
         "--out",
-        o.to_str().unwrap(),
+        dir.path().join("m-nd").to_str().unwrap(),
     ]));
     assert_eq!(v["ad"], nd["ad"]);
 }
@@ -312,7 +315,7 @@ fn study_table_2_1_json() {
         "50mN,100mN",
         "--json",
         "--out",
-        o.to_str().unwrap(),
+        dir.path().join("s2").to_str().unwrap(),
     ]));
     let rows = v.as_array().unwrap();
     assert_eq!(rows.len(), 2);

@@ -8,6 +8,7 @@ use crate::error::input;
 use crate::input_bail;
 use crate::mission::{check_range, MissionArgs};
 use crate::numargs::NumArgs;
+use crate::outln;
 use crate::output::OutputArgs;
 use crate::output::{csv_bytes, write_figure_atomic, OutputGuard};
 use crate::plot::{init_fonts, FONT};
@@ -134,6 +135,7 @@ struct RunOut {
 
 /// Runs the subcommand.
 pub fn run(args: Args) -> Result<()> {
+    crate::output::check_given(args.output.out.as_deref())?;
     let m = args.mission.resolve_for_deploy()?;
     let theta = check_range("theta", args.theta, -90.0, 90.0)?;
     let phi = check_range("phi", args.phi, -90.0, 90.0)?;
@@ -336,28 +338,28 @@ pub fn run(args: Args) -> Result<()> {
         out_dir: dir.display().to_string(),
     };
     if args.output.json {
-        println!("{}", serde_json::to_string(&report)?);
+        outln!("{}", serde_json::to_string(&report)?)?;
     } else {
-        print_report(&report, &m.label, theta, phi);
+        print_report(&report, &m.label, theta, phi)?;
     }
     Ok(())
 }
 
-fn print_report(r: &Report, label: &str, theta: f64, phi: f64) {
-    println!("mission      {label}");
-    println!("law          {}", r.law);
+fn print_report(r: &Report, label: &str, theta: f64, phi: f64) -> Result<()> {
+    outln!("mission      {label}")?;
+    outln!("law          {}", r.law)?;
     if r.law != "prescribed" {
-        println!("nondim       T~0 = {:.6}, L~'0 = {:.6}", r.nd_tension, r.nd_speed);
+        outln!("nondim       T~0 = {:.6}, L~'0 = {:.6}", r.nd_tension, r.nd_speed)?;
     }
-    println!("IP           theta0 = {theta} deg, phi0 = {phi} deg");
-    println!("outcome      {}", r.outcome);
+    outln!("IP           theta0 = {theta} deg, phi0 = {phi} deg")?;
+    outln!("outcome      {}", r.outcome)?;
     match r.final_length_m {
-        Some(l) => println!(
+        Some(l) => outln!(
             "final length {:.3} m ({:.4} % of Lf)",
             l,
             100.0 * r.final_length_fraction
-        ),
-        None => println!("final length {:.4} % of Lf", 100.0 * r.final_length_fraction),
+        )?,
+        None => outln!("final length {:.4} % of Lf", 100.0 * r.final_length_fraction)?,
     }
     let time = match r.stop_time_s {
         Some(t) => format!(
@@ -368,37 +370,39 @@ fn print_report(r: &Report, label: &str, theta: f64, phi: f64) {
         ),
         None => format!("t~ = {:.6} ({:.5} orbits)", r.stop_time_nd, r.stop_time_orbits),
     };
-    println!("stop time    {time}");
+    outln!("stop time    {time}")?;
     if r.law != "constant" {
         match r.final_speed_m_s {
-            Some(v) => println!("final speed  {v:.5} m/s"),
-            None => println!("final speed  L~' = {:.6}", r.final_speed_nd),
+            Some(v) => outln!("final speed  {v:.5} m/s")?,
+            None => outln!("final speed  L~' = {:.6}", r.final_speed_nd)?,
         }
         match (r.tension_min_n, r.tension_max_n) {
-            (Some(a), Some(b)) => println!("tension      {a:.5} N to {b:.5} N"),
-            _ => println!(
+            (Some(a), Some(b)) => outln!("tension      {a:.5} N to {b:.5} N")?,
+            _ => outln!(
                 "tension      T~ from {:.6} to {:.6}",
-                r.tension_min_nd, r.tension_max_nd
-            ),
+                r.tension_min_nd,
+                r.tension_max_nd
+            )?,
         }
-        println!(
+        outln!(
             "libration    max |theta| = {:.3} deg, max |phi| = {:.3} deg (to the end event)",
-            r.theta_max_abs_deg, r.phi_max_abs_deg
-        );
+            r.theta_max_abs_deg,
+            r.phi_max_abs_deg
+        )?;
     }
     if let Some(l) = &r.libration_after {
-        println!(
+        outln!(
             "after        {:.2} orbits at Lc: max |theta| = {:.4} deg, max |phi| = {:.4} deg, max |L - Lc| = {:.4} % of Lc",
             l.window_orbits,
             l.theta_max_abs_deg,
             l.phi_max_abs_deg,
             100.0 * l.length_error_max_fraction_of_lc
-        );
+        )?;
     }
     match (r.slack_time_s, r.slack_time_nd) {
-        (Some(t), _) => println!("slack        first at {t:.3} s"),
-        (None, Some(t)) => println!("slack        first at t~ = {t:.6}"),
-        _ if r.law == "prescribed" => println!("slack        none (the required tension stays >= 0)"),
+        (Some(t), _) => outln!("slack        first at {t:.3} s")?,
+        (None, Some(t)) => outln!("slack        first at t~ = {t:.6}")?,
+        _ if r.law == "prescribed" => outln!("slack        none (the required tension stays >= 0)")?,
         _ => {}
     }
     for e in &r.events {
@@ -410,13 +414,16 @@ fn print_report(r: &Report, label: &str, theta: f64, phi: f64) {
             (Some(l), Some(v)) => format!("L = {l:.3} m, L' = {v:.5} m/s"),
             _ => format!("L~ = {:.6}", e.length_fraction),
         };
-        println!("event        {:<17} {when:>14}  {at}", e.name);
+        outln!("event        {:<17} {when:>14}  {at}", e.name)?;
     }
-    println!(
+    outln!(
         "steps        {} accepted, {} rejected, {} RHS evaluations",
-        r.steps, r.rejected_steps, r.rhs_evaluations
-    );
-    println!("wrote        {}/trajectory.csv, deploy.png", r.out_dir);
+        r.steps,
+        r.rejected_steps,
+        r.rhs_evaluations
+    )?;
+    outln!("wrote        {}/trajectory.csv, deploy.png", r.out_dir)?;
+    Ok(())
 }
 
 /// The time-history figure: L, theta, phi; with L', tension for laws other than constant.

@@ -16,6 +16,7 @@ use crate::numargs::{IpArgs, NumArgs};
 use crate::output::OutputArgs;
 use crate::output::{csv_bytes, out_dir, write_atomic};
 use crate::units::{parse, Dim};
+use crate::{out, outln};
 use anyhow::Result;
 use serde::Serialize;
 use tetherdyn_analysis::design::{
@@ -292,30 +293,31 @@ pub fn subgrid_csv(sg: &SubGrid) -> Result<Vec<u8>> {
 
 /// Prints AD and PFD tables of a sub-grid: T~0 by rows (largest on top, as in the figures),
 /// L~'0 by columns; `*` marks a point meeting the target.
-pub fn print_subgrid(sg: &SubGrid, target: &Target) {
+pub fn print_subgrid(sg: &SubGrid, target: &Target) -> Result<()> {
     for (name, ad) in [("AD (%)", true), ("PFD (%)", false)] {
-        println!(
+        outln!(
             "{name}: rows T~0, columns L~'0; * meets {} >= {} %",
             target.name(),
             target.percent()
-        );
-        print!("{:>8} |", "T~0");
+        )?;
+        out!("{:>8} |", "T~0")?;
         for v in &sg.nd_speed {
-            print!("{v:>7.3}");
+            out!("{v:>7.3}")?;
         }
-        println!();
-        println!("{}", "-".repeat(10 + 7 * sg.nd_speed.len()));
+        outln!()?;
+        outln!("{}", "-".repeat(10 + 7 * sg.nd_speed.len()))?;
         for i in (0..sg.nd_tension.len()).rev() {
-            print!("{:>8.3} |", sg.nd_tension[i]);
+            out!("{:>8.3} |", sg.nd_tension[i])?;
             for j in 0..sg.nd_speed.len() {
                 let p = sg.at(i, j);
                 let v = if ad { p.ad } else { p.pfd };
-                print!("{:>6.1}{}", v, if p.meets { '*' } else { ' ' });
+                out!("{:>6.1}{}", v, if p.meets { '*' } else { ' ' })?;
             }
-            println!();
+            outln!()?;
         }
-        println!("{:>8}   L~'0", "");
+        outln!("{:>8}   L~'0", "")?;
     }
+    Ok(())
 }
 
 fn describe(e: &Evaluation) -> String {
@@ -329,6 +331,7 @@ fn describe(e: &Evaluation) -> String {
 
 /// Runs the subcommand.
 pub fn run(args: Args) -> Result<()> {
+    crate::output::check_given(args.output.out.as_deref())?;
     let start_time = std::time::Instant::now();
     let m = args.mission.resolve()?;
     let Some(dim) = m.dim.clone() else {
@@ -490,20 +493,20 @@ pub fn run(args: Args) -> Result<()> {
     )?;
 
     if args.output.json {
-        println!("{}", serde_json::to_string(&out)?);
+        outln!("{}", serde_json::to_string(&out)?)?;
         return Ok(());
     }
-    println!("mission   {}", m.label);
-    println!("point     (L~'0 = {:.4}, T~0 = {:.4})", s.nd_speed, s.nd_tension);
-    println!("AD        {:.2} %", s.ad);
-    println!("PFD       {:.2} %", s.pfd);
-    println!(
+    outln!("mission   {}", m.label)?;
+    outln!("point     (L~'0 = {:.4}, T~0 = {:.4})", s.nd_speed, s.nd_tension)?;
+    outln!("AD        {:.2} %", s.ad)?;
+    outln!("PFD       {:.2} %", s.pfd)?;
+    outln!(
         "target    {} >= {} %: {}",
         target.name(),
         target.percent(),
         if s.meets { "met" } else { "not met" }
-    );
-    println!(
+    )?;
+    outln!(
         "ranges    T0 [{}, {}] mN, mbar [{}, {}] kg, L'0 [{}, {}] m/s",
         fmt_num(ranges.tension_n.min * 1e3),
         fmt_num(ranges.tension_n.max * 1e3),
@@ -511,11 +514,11 @@ pub fn run(args: Args) -> Result<()> {
         fmt_num(ranges.mass_kg.max),
         fmt_num(ranges.speed_m_s.min),
         fmt_num(ranges.speed_m_s.max)
-    );
-    println!();
-    print_subgrid(&sg, &target);
-    println!();
-    println!("recommendations (each verified by a direct run):");
+    )?;
+    outln!()?;
+    print_subgrid(&sg, &target)?;
+    outln!()?;
+    outln!("recommendations (each verified by a direct run):")?;
     for (r, o) in rep.recommendations.iter().zip(&out.recommendations) {
         let what = match r.parameter {
             Parameter::Speed => "raise L'0",
@@ -539,22 +542,26 @@ pub fn run(args: Args) -> Result<()> {
             .join(", ");
         let moved = o.changes.iter().any(|c| c.to != c.from);
         if r.reachable && !moved {
-            println!("  {what:<11} {}  (AD {:.2} %, PFD {:.2} %)", r.note, o.ad, o.pfd);
+            outln!("  {what:<11} {}  (AD {:.2} %, PFD {:.2} %)", r.note, o.ad, o.pfd)?;
         } else if r.reachable {
-            println!(
+            outln!(
                 "  {what:<11} {change}  => AD {:.2} %, PFD {:.2} % at (L~'0 = {:.3}, T~0 = {:.3})",
-                o.ad, o.pfd, o.nd_speed, o.nd_tension
-            );
+                o.ad,
+                o.pfd,
+                o.nd_speed,
+                o.nd_tension
+            )?;
             if let Some(short) = &r.just_short {
                 let label = if short.mission == s.mission {
                     "the start (outside the range) fails"
                 } else {
                     "one tolerance short"
                 };
-                println!(
+                outln!(
                     "              {label}: AD {:.2} %, PFD {:.2} %",
-                    short.ad, short.pfd
-                );
+                    short.ad,
+                    short.pfd
+                )?;
             }
         } else if moved {
             let one_point = r.parameter != Parameter::Combined
@@ -568,15 +575,16 @@ pub fn run(args: Args) -> Result<()> {
             } else {
                 "at the range end"
             };
-            println!(
+            outln!(
                 "  {what:<11} not reachable within range: {at} ({change}) AD {:.2} %, PFD {:.2} %",
-                o.ad, o.pfd
-            );
+                o.ad,
+                o.pfd
+            )?;
         } else {
-            println!("  {what:<11} {}", r.note);
+            outln!("  {what:<11} {}", r.note)?;
         }
         if let Some(mono) = &r.monotonicity {
-            println!(
+            outln!(
                 "              monotonicity check on {} evaluations{}: {}",
                 mono.values_si.len(),
                 if r.parameter == Parameter::Combined {
@@ -585,15 +593,15 @@ pub fn run(args: Args) -> Result<()> {
                     ""
                 },
                 if mono.monotone { "monotone" } else { "NOT monotone" }
-            );
+            )?;
         }
     }
-    println!();
-    println!("runtime   {runtime:.2} s");
-    println!(
+    outln!()?;
+    outln!("runtime   {runtime:.2} s")?;
+    outln!(
         "wrote     {}/design.json, subgrid.csv, subgrid_ad.png, subgrid_pfd.png, space_ad.png, space_pfd.png, {}",
         dir.display(),
         written.join(", ")
-    );
+    )?;
     Ok(())
 }

@@ -3,6 +3,7 @@
 //! counterweight masses; a material comparison table, a taper-profile CSV and a figure.
 
 use crate::error::input;
+use crate::outln;
 use crate::output::{csv_bytes, out_dir, write_atomic, write_figure_atomic};
 use crate::units::{parse, Dim};
 use anyhow::{anyhow, Result};
@@ -250,6 +251,7 @@ fn compare_row(body: &Body, m: &Material, sf: f64, top_radius_m: f64, anchor: An
 
 /// Runs the subcommand: validates every input, computes, then writes files (if --out).
 pub fn run(args: Args) -> Result<()> {
+    crate::output::check_given(args.out.as_deref())?;
     // --- validate and compute everything before touching the file system ---
     let body = resolve_body(&args)?;
     let material = resolve_material(&args)?;
@@ -385,7 +387,7 @@ pub fn run(args: Args) -> Result<()> {
             top_default,
             compare.as_deref(),
             &written,
-        );
+        )?;
     }
     Ok(())
 }
@@ -443,7 +445,7 @@ fn print_json(
                 .collect::<Vec<_>>(),
         )?;
     }
-    println!("{}", serde_json::to_string(&v)?);
+    outln!("{}", serde_json::to_string(&v)?)?;
     Ok(())
 }
 
@@ -471,9 +473,9 @@ fn print_text(
     top_default: bool,
     compare: Option<&[CompareRow]>,
     written: &[PathBuf],
-) {
+) -> Result<()> {
     let r = body.radius_m;
-    println!(
+    outln!(
         "space elevator: {} (GM {:.6e} m3/s2, R {:.1} km, rotation {:.4} h), {} ({} GPa, {} kg/m3), safety factor {}",
         body.name,
         body.gm_m3_s2,
@@ -483,13 +485,13 @@ fn print_text(
         m.strength_pa / 1e9,
         m.density_kg_m3,
         sf
-    );
-    println!(
+    )?;
+    outln!(
         "  synchronous radius        {:.1} km (altitude {:.1} km)",
         s.synchronous_radius_m / 1e3,
         (s.synchronous_radius_m - r) / 1e3
-    );
-    println!(
+    )?;
+    outln!(
         "  top radius                {:.1} km (altitude {:.1} km){}",
         s.top_radius_m / 1e3,
         (s.top_radius_m - r) / 1e3,
@@ -498,48 +500,52 @@ fn print_text(
         } else {
             ""
         }
-    );
-    println!(
+    )?;
+    outln!(
         "  working strength          {:.4} GPa",
         s.working_strength_pa / 1e9
-    );
-    println!(
+    )?;
+    outln!(
         "  characteristic length Lc  {:.1} km (free-standing height in 1 g; {:.1} km at safety factor {}; {:.1} km under {}'s gravity)",
         s.characteristic_length_m / 1e3,
         s.working_characteristic_length_m / 1e3,
         sf,
         s.free_standing_height_surface_gravity_m / 1e3,
         body.name
-    );
-    println!(
+    )?;
+    outln!(
         "  taper ratio A(rs)/A(R)    {} (sf 1: {}, sf 2: {}; bracket {:.5})",
         fmt_ratio(Some(s.taper_ratio)),
         fmt_ratio(tr1),
         fmt_ratio(tr2),
         s.taper_bracket
-    );
-    println!(
+    )?;
+    outln!(
         "  anchor tension            {:.4e} N (payload {:.4e} kg at g_eff {:.4} m/s2); base area {:.4e} m2",
-        s.anchor_tension_n, s.payload_mass_kg, s.effective_surface_gravity_m_s2, s.base_area_m2
-    );
-    println!(
+        s.anchor_tension_n,
+        s.payload_mass_kg,
+        s.effective_surface_gravity_m_s2,
+        s.base_area_m2
+    )?;
+    outln!(
         "  tether mass               {:.4e} kg to the top ({:.4e} kg to synchronous orbit)",
-        s.tether_mass_kg, s.tether_mass_to_synchronous_kg
-    );
-    println!(
+        s.tether_mass_kg,
+        s.tether_mass_to_synchronous_kg
+    )?;
+    outln!(
         "  counterweight             {:.4e} kg at the top",
         s.counterweight_mass_kg
-    );
-    println!(
+    )?;
+    outln!(
         "  mass ratio tether/payload {} ({} to synchronous orbit; {} with counterweight)",
         sig(s.mass_ratio, 5),
         sig(s.mass_ratio_to_synchronous, 5),
         sig(s.total_mass_ratio, 5)
-    );
+    )?;
     if let Some(rows) = compare {
         // The run's own safety factor gets a column when it is neither 1 nor 2.
         let extra = sf != 1.0 && sf != 2.0;
-        println!();
+        outln!()?;
         let mut head = format!(
             "{:<22} {:>9} {:>8} {:>9} {:>10} {:>10}",
             "material", "sigma_GPa", "rho_kg_m3", "Lc_km", "TR_sf1", "TR_sf2"
@@ -547,7 +553,7 @@ fn print_text(
         if extra {
             head += &format!(" {:>10}", format!("TR_sf{sf}"));
         }
-        println!("{head} {:>11} {:>11}", "mass_ratio", "with_cw");
+        outln!("{head} {:>11} {:>11}", "mass_ratio", "with_cw")?;
         for c in rows {
             let mut line = format!(
                 "{:<22} {:>9.3} {:>9.0} {:>9.1} {:>10} {:>10}",
@@ -561,17 +567,18 @@ fn print_text(
             if extra {
                 line += &format!(" {:>10}", fmt_ratio(c.taper_ratio));
             }
-            println!(
+            outln!(
                 "{line} {:>11} {:>11}",
                 fmt_ratio(c.mass_ratio),
                 fmt_ratio(c.total_mass_ratio)
-            );
+            )?;
         }
-        println!("(mass ratios at safety factor {sf}: tether / payload, and with the counterweight)");
+        outln!("(mass ratios at safety factor {sf}: tether / payload, and with the counterweight)")?;
     }
     for p in written {
-        println!("wrote {}", p.display());
+        outln!("wrote {}", p.display())?;
     }
+    Ok(())
 }
 
 /// (label, points (altitude_km, area_ratio)) for the selected material and the built-in ones whose

@@ -19,6 +19,7 @@ use crate::input_bail;
 use crate::numargs::{pair, IpArgs, NumArgs};
 use crate::output::{csv_bytes, out_dir, write_atomic};
 use crate::progress::bar;
+use crate::{errln, outln};
 use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
@@ -624,7 +625,7 @@ pub fn write_outputs(
 }
 
 /// Prints the text report.
-pub fn print_report(dir: &Path, spec: &GridSpec, s: &GridSummary, from_checkpoint: usize) {
+pub fn print_report(dir: &Path, spec: &GridSpec, s: &GridSummary, from_checkpoint: usize) -> Result<()> {
     let ax = |a: &Axis| {
         if a.points == 1 {
             format!("= {}", a.min)
@@ -632,7 +633,7 @@ pub fn print_report(dir: &Path, spec: &GridSpec, s: &GridSummary, from_checkpoin
             format!("[{}, {}] {}", a.min, a.max, if a.log { "log" } else { "linear" })
         }
     };
-    println!(
+    outln!(
         "grid      {} x {} = {} points: T~0 {} (rows), L~'0 {} (columns); {} IPs each; {}",
         spec.nd_tension.points,
         spec.nd_speed.points,
@@ -641,89 +642,89 @@ pub fn print_report(dir: &Path, spec: &GridSpec, s: &GridSummary, from_checkpoin
         ax(&spec.nd_speed),
         s.ips_per_point,
         figure_title(spec)
-    );
+    )?;
     if s.shard.n > 1 {
-        println!(
+        outln!(
             "shard     {}/{}: {} points",
-            s.shard.k, s.shard.n, s.points_in_output
-        );
+            s.shard.k,
+            s.shard.n,
+            s.points_in_output
+        )?;
     }
     match &s.merged_from {
-        Some(dirs) => println!(
+        Some(dirs) => outln!(
             "merged    {} points from {} shard folders",
             s.points_in_output,
             dirs.len()
-        ),
-        None => println!(
+        )?,
+        None => outln!(
             "computed  {} points in {:.2} s ({} from the checkpoint)",
-            s.points_computed, s.runtime_invocation_s, from_checkpoint
-        ),
+            s.points_computed,
+            s.runtime_invocation_s,
+            from_checkpoint
+        )?,
     }
-    println!(
+    outln!(
         "compute   {:.2} s in all for {} points: {:.0} trajectories/s ({:.0} integrated/s)",
-        s.runtime_s, s.points_in_output, s.trajectories_per_s, s.trajectories_integrated_per_s
-    );
-    println!(
+        s.runtime_s,
+        s.points_in_output,
+        s.trajectories_per_s,
+        s.trajectories_integrated_per_s
+    )?;
+    outln!(
         "AD        {:.2} % to {:.2} %; full deployment at every IP on {} of {} points",
-        s.ad_min, s.ad_max, s.points_full_deployment, s.points_in_output
-    );
-    println!("did not finish: {} runs", s.did_not_finish);
+        s.ad_min,
+        s.ad_max,
+        s.points_full_deployment,
+        s.points_in_output
+    )?;
+    outln!("did not finish: {} runs", s.did_not_finish)?;
     let figs = if s.shard.n == 1 {
         ", grid_ad.png, grid_pfd.png"
     } else {
         " (figures after tetherdyn merge)"
     };
-    println!("wrote     {}/grid.csv, summary.json{figs}", dir.display());
+    outln!("wrote     {}/grid.csv, summary.json{figs}", dir.display())?;
+    Ok(())
 }
 
 /// Warns on stderr when IPs of the output did not finish within the time limit.
-pub fn warn_did_not_finish(spec: &GridSpec, s: &GridSummary, points: &[(usize, Summary)]) {
+pub fn warn_did_not_finish(spec: &GridSpec, s: &GridSummary, points: &[(usize, Summary)]) -> Result<()> {
     if s.did_not_finish == 0 {
-        return;
+        return Ok(());
     }
     let at = points.iter().filter(|(_, p)| p.did_not_finish > 0).count();
-    eprintln!(
+    errln!(
         "warning: {} of {} IP runs (at {} of {} grid points) did not finish within the time limit \
          t~ = {}: they are in no band and count in AD at their length at the limit; raise --time-limit",
-        s.did_not_finish, s.trajectories, at, s.points_in_output, spec.options.t_max
-    );
+        s.did_not_finish,
+        s.trajectories,
+        at,
+        s.points_in_output,
+        spec.options.t_max
+    )?;
+    Ok(())
 }
 
 /// Refuses an `--out` folder that is neither new nor empty (a grid run is continued only with
 /// `--resume`, which reads its manifest instead): nothing of another run or another tool is
 /// ever overwritten. `resume_hint`: mention `--resume` for an existing grid run.
 pub fn refuse_used_out(d: &Path, resume_hint: bool) -> Result<()> {
-    if !d.exists() {
-        return Ok(());
-    }
-    if !d.is_dir() {
-        input_bail!(
-            "out: {} exists and is not a folder; choose a new or empty folder",
-            d.display()
-        );
-    }
-    if d.join(MANIFEST).exists() {
-        if resume_hint {
+    crate::output::check_out_with(d, |d| {
+        if d.join(MANIFEST).exists() {
+            if resume_hint {
+                input_bail!(
+                    "out: {} already holds a grid run ({MANIFEST}); continue it with --resume or choose another folder",
+                    d.display()
+                );
+            }
             input_bail!(
-                "out: {} already holds a grid run ({MANIFEST}); continue it with --resume or choose another folder",
+                "out: {} already holds a grid run ({MANIFEST}); choose another folder",
                 d.display()
             );
         }
-        input_bail!(
-            "out: {} already holds a grid run ({MANIFEST}); choose another folder",
-            d.display()
-        );
-    }
-    let used = std::fs::read_dir(d)
-        .map(|mut r| r.next().is_some())
-        .unwrap_or(false);
-    if used {
-        input_bail!(
-            "out: {} is not empty and holds no grid run (no {MANIFEST}); choose a new or empty folder",
-            d.display()
-        );
-    }
-    Ok(())
+        Ok(())
+    })
 }
 
 fn env_usize(name: &str) -> Option<usize> {
@@ -781,7 +782,10 @@ pub fn run(args: Args) -> Result<()> {
     } else if let Some(d) = &args.out {
         refuse_used_out(d, true)?;
     }
-    let dir = out_dir(args.out.as_deref(), "grid")?;
+    let dir = match (&args.out, args.resume) {
+        (Some(d), true) => crate::output::RunDir::lock(d.clone(), false)?,
+        _ => out_dir(args.out.as_deref(), "grid")?,
+    };
     let ckpt = dir.join(CHECKPOINT);
     let total = spec.len();
     let mut done: Vec<Finished> = Vec::new();
@@ -792,9 +796,9 @@ pub fn run(args: Args) -> Result<()> {
             .filter(|f| f.index < total && shard.contains(f.index))
             .collect();
         if dropped > 0 {
-            eprintln!(
+            errln!(
                 "note: dropped {dropped} damaged or torn checkpoint line(s); those points are recomputed"
-            );
+            )?;
         }
         // Rewrite the clean checkpoint so that appends never follow a torn line.
         let clean: String = done.iter().map(encode_line).collect();
@@ -860,13 +864,14 @@ pub fn run(args: Args) -> Result<()> {
     }
     pb.finish_and_clear();
     if computed < todo.len() {
-        eprintln!(
+        errln!(
             "interrupted: {} of {} points are checkpointed in {}; continue with:\n  {}",
             done.len(),
             shard.indices(total).len(),
             dir.display(),
             resume_command(&dir)
-        );
+        )?;
+        drop(dir); // exit runs no destructor: release the lock
         std::process::exit(130);
     }
     done.sort_by_key(|f| f.index);
@@ -879,11 +884,11 @@ pub fn run(args: Args) -> Result<()> {
     };
     let points: Vec<(usize, Summary)> = done.iter().map(|f| (f.index, f.summary)).collect();
     let summary = write_outputs(&dir, &spec, shard, &points, info, args.svg)?;
-    warn_did_not_finish(&spec, &summary, &points);
+    warn_did_not_finish(&spec, &summary, &points)?;
     if args.json {
-        println!("{}", serde_json::to_string(&summary)?);
+        outln!("{}", serde_json::to_string(&summary)?)?;
     } else {
-        print_report(&dir, &spec, &summary, from_checkpoint);
+        print_report(&dir, &spec, &summary, from_checkpoint)?;
     }
     Ok(())
 }

@@ -10,6 +10,7 @@ use crate::heatmap::{subgrid_figures, Mark};
 use crate::input_bail;
 use crate::mission::{constants_body, fmt_num, DeployerArgs, MissionArgs};
 use crate::numargs::{IpArgs, NumArgs};
+use crate::outln;
 use crate::output::OutputArgs;
 use crate::output::{out_dir, write_atomic};
 use crate::units::{parse, Dim};
@@ -158,6 +159,7 @@ fn fmt_k(k: f64) -> String {
 
 /// Runs the subcommand.
 pub fn run(args: Args) -> Result<()> {
+    crate::output::check_given(args.output.out.as_deref())?;
     let start_time = std::time::Instant::now();
     // The mission file (if any) supplies h, Lf, constants, the law and its own design; the law
     // flags are resolved exactly as for `design` (flags over the file).
@@ -376,7 +378,7 @@ pub fn run(args: Args) -> Result<()> {
         serde_json::to_string_pretty(&out)?.as_bytes(),
     )?;
     if args.output.json {
-        println!("{}", serde_json::to_string(&out)?);
+        outln!("{}", serde_json::to_string(&out)?)?;
         return Ok(());
     }
     let law = match deployer {
@@ -385,12 +387,12 @@ pub fn run(args: Args) -> Result<()> {
             format!("quadratic (k = {} N s^2/m^2)", fmt_k(k_n_s2_per_m2))
         }
     };
-    println!(
+    outln!(
         "mission   h = {} km, Lf = {} km, constants {constants}, deployer {law}",
         fmt_num(altitude_m / 1e3),
         fmt_num(length_m / 1e3),
-    );
-    println!(
+    )?;
+    outln!(
         "ranges    T0 [{}, {}] mN, mbar [{}, {}] kg, L'0 [{}, {}] m/s",
         fmt_num(ranges.tension_n.min * 1e3),
         fmt_num(ranges.tension_n.max * 1e3),
@@ -398,21 +400,24 @@ pub fn run(args: Args) -> Result<()> {
         fmt_num(ranges.mass_kg.max),
         fmt_num(ranges.speed_m_s.min),
         fmt_num(ranges.speed_m_s.max)
-    );
-    println!(
+    )?;
+    outln!(
         "nondim    T~0 in [{:.4}, {:.4}], L~'0 in [{:.4}, {:.4}]",
-        nr.nd_tension.min, nr.nd_tension.max, nr.nd_speed.min, nr.nd_speed.max
-    );
-    println!();
-    print_subgrid(&rep.subgrid, &target);
-    println!();
+        nr.nd_tension.min,
+        nr.nd_tension.max,
+        nr.nd_speed.min,
+        nr.nd_speed.max
+    )?;
+    outln!()?;
+    print_subgrid(&rep.subgrid, &target)?;
+    outln!()?;
     let region: Vec<_> = rep.subgrid.points.iter().filter(|p| p.meets).collect();
     if region.is_empty() {
-        println!(
+        outln!(
             "region    no sub-grid point meets {} >= {} %",
             target.name(),
             target.percent()
-        );
+        )?;
     } else {
         let (tmin, tmax) = region
             .iter()
@@ -424,7 +429,7 @@ pub fn run(args: Args) -> Result<()> {
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
                 (a.min(p.nd_speed), b.max(p.nd_speed))
             });
-        println!(
+        outln!(
             "region    {} of {} sub-grid points meet {} >= {} % (T~0 {:.3}..{:.3}, L~'0 {:.3}..{:.3})",
             region.len(),
             rep.subgrid.points.len(),
@@ -434,12 +439,12 @@ pub fn run(args: Args) -> Result<()> {
             tmax,
             vmin,
             vmax
-        );
+        )?;
     }
-    println!();
+    outln!()?;
     if out.designs.is_empty() {
         let b = &out.best;
-        println!(
+        outln!(
             "designs   no design within the ranges meets {} >= {} %{}",
             target.name(),
             target.percent(),
@@ -448,8 +453,8 @@ pub fn run(args: Args) -> Result<()> {
             } else {
                 ""
             }
-        );
-        println!(
+        )?;
+        outln!(
             "best      AD {:.2} %, PFD {:.2} % at T0={} mN, mbar={} kg, L'0={} m/s (L~'0 = {:.4}, T~0 = {:.4}; direct run)",
             b.ad,
             b.pfd,
@@ -458,30 +463,46 @@ pub fn run(args: Args) -> Result<()> {
             fmt_num(b.speed_ms),
             b.nd_speed,
             b.nd_tension
-        );
+        )?;
     } else {
-        println!(
+        outln!(
             "designs (ranked by margin = normalised distance to the nearest failing sub-grid point; verified):"
-        );
-        println!(
+        )?;
+        outln!(
             "{:>4} {:>10} {:>9} {:>9} {:>8} {:>8} {:>8} {:>8} {:>7}",
-            "rank", "T0 (mN)", "mbar (kg)", "L'0 (m/s)", "L~'0", "T~0", "AD (%)", "PFD (%)", "margin"
-        );
+            "rank",
+            "T0 (mN)",
+            "mbar (kg)",
+            "L'0 (m/s)",
+            "L~'0",
+            "T~0",
+            "AD (%)",
+            "PFD (%)",
+            "margin"
+        )?;
         for d in &out.designs {
-            println!(
+            outln!(
                 "{:>4} {:>10.2} {:>9.3} {:>9.3} {:>8.4} {:>8.4} {:>8.2} {:>8.2} {:>7.4}",
-                d.rank, d.tension_mn, d.mass_kg, d.speed_ms, d.nd_speed, d.nd_tension, d.ad, d.pfd, d.margin
-            );
+                d.rank,
+                d.tension_mn,
+                d.mass_kg,
+                d.speed_ms,
+                d.nd_speed,
+                d.nd_tension,
+                d.ad,
+                d.pfd,
+                d.margin
+            )?;
         }
     }
     if rep.rejected_on_verification > 0 {
-        println!(
+        outln!(
             "({} candidates dropped: their rounded dimensional design missed the target in a direct run)",
             rep.rejected_on_verification
-        );
+        )?;
     }
     if let Some(f) = &out.file_design {
-        println!(
+        outln!(
             "file      T0={} mN, mbar={} kg, L'0={} m/s at (L~'0 = {:.4}, T~0 = {:.4}): AD {:.2} %, PFD {:.2} % ({})",
             fmt_num(f.tension_mn),
             fmt_num(f.mass_kg),
@@ -491,15 +512,15 @@ pub fn run(args: Args) -> Result<()> {
             f.ad,
             f.pfd,
             if f.meets_target { "meets the target" } else { "misses the target" }
-        );
+        )?;
     }
-    println!();
-    println!("runtime   {runtime:.2} s");
-    println!(
+    outln!()?;
+    outln!("runtime   {runtime:.2} s")?;
+    outln!(
         "wrote     {}/identify.json, subgrid.csv, subgrid_ad.png, subgrid_pfd.png{}{}",
         dir.display(),
         if written.is_empty() { "" } else { ", " },
         written.join(", ")
-    );
+    )?;
     Ok(())
 }

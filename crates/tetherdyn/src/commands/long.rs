@@ -26,6 +26,7 @@
 use crate::error::input;
 use crate::figures::render;
 use crate::input_bail;
+use crate::outln;
 use crate::output::OutputArgs;
 use crate::output::{csv_bytes, OutputGuard};
 use crate::plot::FONT;
@@ -450,6 +451,7 @@ fn models(name: Option<&str>) -> Result<Vec<ModelKind>> {
 
 /// Runs the subcommand.
 pub fn run(args: Args) -> Result<()> {
+    crate::output::check_given(args.output.out.as_deref())?;
     let (file_args, file_body, file_model) = match &args.case_file {
         Some(p) => {
             let (a, b, t) = read_case_file(p, &["model"])?;
@@ -559,53 +561,60 @@ pub fn run(args: Args) -> Result<()> {
     out.write("summary.json", json.as_bytes())?;
     out.commit();
     if args.output.json {
-        println!("{}", serde_json::to_string(&report)?);
+        outln!("{}", serde_json::to_string(&report)?)?;
     } else {
-        println!("case         {title}");
+        outln!("case         {title}")?;
         for r in &reports {
-            println!("[{}]", r.model);
-            println!(
+            outln!("[{}]", r.model)?;
+            outln!(
                 "  outcome    {} at t = {:.4} d ({:.1} s)",
-                r.outcome, r.event_time_days, r.event_time_s
-            );
+                r.outcome,
+                r.event_time_days,
+                r.event_time_s
+            )?;
             if let (Some(end), Some(lon)) = (r.contact_end, r.contact_longitude_deg) {
-                println!(
+                outln!(
                     "  contact    end body {end} at longitude {lon:.2} deg, {:.1} m/s relative to the ground \
                      ({:.1} m/s downward)",
                     r.contact_ground_speed_m_s.unwrap_or(f64::NAN),
                     r.contact_descent_speed_m_s.unwrap_or(f64::NAN)
-                );
+                )?;
             }
             match r.full_length_time_s {
-                Some(t) => println!(
+                Some(t) => outln!(
                     "  full length {:.1} km reached at {:.4} d",
                     base.final_length_m / 1e3,
                     t / 86_400.0
-                ),
-                None => println!(
+                )?,
+                None => outln!(
                     "  length     {:.1} km at the end (full length not reached)",
                     r.final_length_km
-                ),
+                )?,
             }
-            println!(
+            outln!(
                 "  R          min {:.1} km, max {:.1} km, final {:.1} km",
-                r.r_min_km, r.r_max_km, r.r_final_km
-            );
-            println!("  theta      max |theta| = {:.3} deg", r.theta_max_deg);
-            println!(
+                r.r_min_km,
+                r.r_max_km,
+                r.r_final_km
+            )?;
+            outln!("  theta      max |theta| = {:.3} deg", r.theta_max_deg)?;
+            outln!(
                 "  ends       lowest altitude {:.1} km",
                 no_negative_zero(r.min_end_altitude_km, 0.05)
-            );
-            println!(
+            )?;
+            outln!(
                 "  numerics   {} steps, {} RHS evaluations, H drift {:.2e}, {:.3} s",
-                r.steps, r.rhs_evals, r.angular_momentum_rel_drift, r.wall_time_s
-            );
+                r.steps,
+                r.rhs_evals,
+                r.angular_momentum_rel_drift,
+                r.wall_time_s
+            )?;
         }
         let ext = if args.output.svg { " (+ .svg)" } else { "" };
-        println!(
+        outln!(
             "wrote        {}/trajectory.csv, r.png, theta.png{ext}, summary.json",
             dir.display()
-        );
+        )?;
     }
     Ok(())
 }

@@ -9,6 +9,7 @@
 use super::long::{check_integration, number, quantity, read_case_file, save_plot, CaseArgs, Curve};
 use crate::error::input;
 use crate::input_bail;
+use crate::outln;
 use crate::output::{csv_bytes, OutputGuard};
 use crate::units::Dim;
 use anyhow::Result;
@@ -156,6 +157,7 @@ fn row(r: &StudyRow) -> Row {
 
 /// Runs the subcommand.
 pub fn run(args: Args) -> Result<()> {
+    crate::output::check_given(args.out.as_deref())?;
     let (file_args, file_body, table) = match &args.case_file {
         Some(p) => {
             let (a, b, t) = read_case_file(p, &LIST_KEYS)?;
@@ -259,9 +261,9 @@ pub fn run(args: Args) -> Result<()> {
             figures: &figures,
             out_dir: dir.display().to_string(),
         };
-        println!("{}", serde_json::to_string(&out)?);
+        outln!("{}", serde_json::to_string(&out)?)?;
     } else {
-        println!(
+        outln!(
             "{:>4} {:>6} {:>7} {:>5} {:>9} {:>7} {:>12} {:>10} {:>11} {:>10} {:>10} {:>9}",
             "#",
             "m~",
@@ -275,9 +277,9 @@ pub fn run(args: Args) -> Result<()> {
             "Rmin_km",
             "Rmax_km",
             "thmaxdeg"
-        );
+        )?;
         for r in &table_rows {
-            println!(
+            outln!(
                 "{:>4} {:>6.2} {:>7.2} {:>5.2} {:>9.0} {:>7.1} {:>12} {:>10.3} {:>11.1} {:>10.1} {:>10.1} {:>9.2}",
                 r.index,
                 r.mass_ratio,
@@ -291,13 +293,13 @@ pub fn run(args: Args) -> Result<()> {
                 r.r_min_km,
                 r.r_max_km,
                 r.theta_max_deg
-            );
+            )?;
         }
-        println!(
+        outln!(
             "wrote {}/summary.csv and {} figures",
             dir.display(),
             figures.len()
-        );
+        )?;
     }
     Ok(())
 }

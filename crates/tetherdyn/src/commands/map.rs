@@ -6,6 +6,7 @@ use crate::numargs::{IpArgs, NumArgs};
 use crate::output::OutputArgs;
 use crate::output::{csv_bytes, write_atomic, OutputGuard};
 use crate::progress::bar;
+use crate::{errln, outln};
 use anyhow::Result;
 use serde::Serialize;
 use std::time::Instant;
@@ -60,16 +61,17 @@ pub struct MapSummary<'a> {
 }
 
 /// Prints the text report of one sweep.
-pub fn print_summary(label: &str, nd_t: f64, nd_v: f64, s: &Summary) {
-    println!("mission   {label}");
-    println!("nondim    T~0 = {nd_t:.6}, L~'0 = {nd_v:.6}");
-    println!("AD        {:.2} %", s.ad);
-    println!("PFD       {:.2} %", s.pfd);
-    println!("band        IPs   share");
+pub fn print_summary(label: &str, nd_t: f64, nd_v: f64, s: &Summary) -> Result<()> {
+    outln!("mission   {label}")?;
+    outln!("nondim    T~0 = {nd_t:.6}, L~'0 = {nd_v:.6}")?;
+    outln!("AD        {:.2} %", s.ad)?;
+    outln!("PFD       {:.2} %", s.pfd)?;
+    outln!("band        IPs   share")?;
     for ((label, count), share) in BAND_LABELS.iter().zip(s.band_counts).zip(s.bands) {
-        println!("{label:<10} {count:>5} {share:>6.2} %");
+        outln!("{label:<10} {count:>5} {share:>6.2} %")?;
     }
-    println!("did not finish: {} of {} IPs", s.did_not_finish, s.n_ips);
+    outln!("did not finish: {} of {} IPs", s.did_not_finish, s.n_ips)?;
+    Ok(())
 }
 
 /// Writes ips.csv for a sweep.
@@ -90,6 +92,7 @@ pub fn write_ips_csv(path: &std::path::Path, sw: &Sweep, dim: Option<&DimMission
 
 /// Runs the subcommand.
 pub fn run(args: Args) -> Result<()> {
+    crate::output::check_given(args.output.out.as_deref())?;
     let m = args.mission.resolve()?;
     let grid = args.ips.grid()?;
     let opts = args.num.options()?;
@@ -97,12 +100,12 @@ pub fn run(args: Args) -> Result<()> {
 
     if !grid.ends_on_max() {
         let (t, p) = (grid.thetas(), grid.phis());
-        eprintln!(
+        errln!(
             "note: ip-step {} does not divide the ranges: theta0 ends at {}, phi0 at {}",
             grid.step_deg,
             t[t.len() - 1],
             p[p.len() - 1]
-        );
+        )?;
     }
     let n = grid.points().len() as u64;
     let pb = bar(n, args.output.json, "map");
@@ -112,11 +115,13 @@ pub fn run(args: Args) -> Result<()> {
     pb.finish_and_clear();
 
     if sw.summary.did_not_finish > 0 {
-        eprintln!(
+        errln!(
             "warning: {} of {} IPs did not finish within the time limit t~ = {}: they are in no band, \
              count in AD at their length at the limit, and are red in the map; raise --time-limit",
-            sw.summary.did_not_finish, sw.summary.n_ips, opts.t_max
-        );
+            sw.summary.did_not_finish,
+            sw.summary.n_ips,
+            opts.t_max
+        )?;
     }
     let mut out = OutputGuard::create(args.output.out.as_deref(), "map")?;
     let dir = out.dir().to_path_buf();
@@ -151,17 +156,19 @@ pub fn run(args: Args) -> Result<()> {
     out.commit();
 
     if args.output.json {
-        println!("{}", serde_json::to_string(&summary)?);
+        outln!("{}", serde_json::to_string(&summary)?)?;
     } else {
-        print_summary(&m.label, m.nd.nd_tension, m.nd.nd_speed, s);
-        println!(
+        print_summary(&m.label, m.nd.nd_tension, m.nd.nd_speed, s)?;
+        outln!(
             "runtime   {:.3} s for {} IPs ({} trajectories integrated)",
-            runtime, s.n_ips, sw.trajectories
-        );
-        println!(
+            runtime,
+            s.n_ips,
+            sw.trajectories
+        )?;
+        outln!(
             "wrote     {}/ips.csv, summary.json, deployment_map.png, deployment_surface.png",
             dir.display()
-        );
+        )?;
     }
     Ok(())
 }

@@ -8,6 +8,7 @@ use super::grid::{
     total_runtime, warn_did_not_finish, write_outputs, RunInfo, CHECKPOINT, MANIFEST,
 };
 use crate::input_bail;
+use crate::outln;
 use crate::output::{out_dir, write_atomic};
 use anyhow::Result;
 use std::path::{Path, PathBuf};
@@ -147,11 +148,11 @@ pub fn run(args: Args) -> Result<()> {
     };
     let points: Vec<(usize, Summary)> = points.iter().map(|f| (f.index, f.summary)).collect();
     let summary = write_outputs(&dir, &spec, whole, &points, info, args.svg)?;
-    warn_did_not_finish(&spec, &summary, &points);
+    warn_did_not_finish(&spec, &summary, &points)?;
     if args.json {
-        println!("{}", serde_json::to_string(&summary)?);
+        outln!("{}", serde_json::to_string(&summary)?)?;
     } else {
-        print_report(&dir, &spec, &summary, 0);
+        print_report(&dir, &spec, &summary, 0)?;
     }
     Ok(())
 }

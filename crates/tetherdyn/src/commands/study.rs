@@ -4,6 +4,7 @@ use crate::error::input;
 use crate::input_bail;
 use crate::mission::{constants_body, MissionArgs};
 use crate::numargs::{IpArgs, NumArgs};
+use crate::outln;
 use crate::output::{csv_bytes, OutputGuard};
 use crate::units::{parse, Dim};
 use anyhow::Result;
@@ -110,6 +111,7 @@ fn list(field: &str, text: &str, dim: Dim) -> Result<Vec<f64>> {
 
 /// Runs the subcommand.
 pub fn run(args: Args) -> Result<()> {
+    crate::output::check_given(args.out.as_deref())?;
     let grid = args.ips.grid()?;
     let opts = args.num.options()?;
     args.num.install_threads()?;
@@ -186,20 +188,20 @@ pub fn run(args: Args) -> Result<()> {
     out.write("study.csv", &csv_bytes(&rows)?)?;
     out.commit();
     if args.json {
-        println!("{}", serde_json::to_string(&rows)?);
+        outln!("{}", serde_json::to_string(&rows)?)?;
         return Ok(());
     }
     if args.table_2_1 {
-        println!(
+        outln!(
             "Table 2.1 (h = 1200 km, Lf = 2.85 km, {} IPs, eps = {:e}, rtol = {:e}, atol = {:e})",
             grid.points().len(),
             opts.eps,
             opts.rtol,
             opts.atol
-        );
-        println!("T0 mN  mbar kg  L'0 m/s |   AD %  publ.   diff |  PFD %  publ.   diff");
+        )?;
+        outln!("T0 mN  mbar kg  L'0 m/s |   AD %  publ.   diff |  PFD %  publ.   diff")?;
         for r in &rows {
-            println!(
+            outln!(
                 "{:>5} {:>8} {:>8} | {:>6.2} {:>6.2} {:>+6.2} | {:>6.2} {:>6.2} {:>+6.2}",
                 r.tension_mn,
                 r.mass_kg,
@@ -210,12 +212,12 @@ pub fn run(args: Args) -> Result<()> {
                 r.pfd,
                 r.published_pfd.unwrap_or(f64::NAN),
                 r.pfd_diff.unwrap_or(0.0)
-            );
+            )?;
         }
     } else {
-        println!("varied    T0 mN  mbar kg  L'0 m/s   h km  Lf km |    T~0   L~'0 |   AD %  PFD %  DNF");
+        outln!("varied    T0 mN  mbar kg  L'0 m/s   h km  Lf km |    T~0   L~'0 |   AD %  PFD %  DNF")?;
         for r in &rows {
-            println!(
+            outln!(
                 "{:<8} {:>6} {:>8} {:>8} {:>6} {:>6} | {:>6.3} {:>6.3} | {:>6.2} {:>6.2} {:>4}",
                 r.varied
                     .map(|p| format!("{p:?}").to_lowercase())
@@ -230,9 +232,9 @@ pub fn run(args: Args) -> Result<()> {
                 r.ad,
                 r.pfd,
                 r.did_not_finish
-            );
+            )?;
         }
     }
-    println!("wrote {}/study.csv", dir.display());
+    outln!("wrote {}/study.csv", dir.display())?;
     Ok(())
 }

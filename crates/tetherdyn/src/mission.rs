@@ -613,32 +613,8 @@ impl MissionArgs {
             });
         }
         let get = |v: Option<String>, i: usize| v.unwrap_or_else(|| DEFAULT_MISSION[i].1.to_string());
-        if any_dim {
-            let required: &[(&Option<String>, &str)] = if prescribed {
-                &[(&mass, "mass"), (&altitude, "altitude"), (&length, "length")]
-            } else if feedback {
-                &[
-                    (&mass, "mass"),
-                    (&speed, "speed"),
-                    (&altitude, "altitude"),
-                    (&length, "length"),
-                ]
-            } else {
-                &[
-                    (&tension, "tension"),
-                    (&mass, "mass"),
-                    (&speed, "speed"),
-                    (&altitude, "altitude"),
-                    (&length, "length"),
-                ]
-            };
-            for (v, name) in required {
-                if v.is_none() {
-                    let all = required.iter().map(|(_, n)| *n).collect::<Vec<_>>().join(", ");
-                    input_bail!("{name}: missing (give all of {all}, or none for the default mission)");
-                }
-            }
-        }
+        // A field not given (by flag or file) is the default mission's: `deploy --tension 50mN`
+        // changes one field of the default mission, and the text output names all five.
         let mut dim = DimMission {
             tension_n: if feedback || prescribed {
                 0.0

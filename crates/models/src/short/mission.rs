@@ -67,14 +67,78 @@ pub struct NdMission {
     pub nd_speed: f64,
 }
 
+/// Largest T~0 and L~'0 the short-tether engine accepts (the grids' axes have the same bound).
+pub const ND_MAX: f64 = 1e6;
+/// Largest effective mass, kg.
+pub const MASS_MAX_KG: f64 = 1e12;
+/// Largest altitude, m (ten million km: any circular orbit of a planet lies below it).
+pub const ALTITUDE_MAX_M: f64 = 1e10;
+/// Largest tether length as a share of the orbit radius R + h: the model linearises gravity about
+/// the centre of mass (L << R); longer tethers are `tetherdyn long`'s business.
+pub const LENGTH_MAX_SHARE: f64 = 0.05;
+
+fn bounded(ok: bool, field: &'static str, allowed: &'static str, value: f64) -> Result<(), MissionError> {
+    if ok && value.is_finite() {
+        Ok(())
+    } else {
+        Err(MissionError::OutOfRange { field, allowed, value })
+    }
+}
+
 impl DimMission {
-    /// Validates every field: mass, speed, altitude, length > 0 and finite; tension >= 0.
+    /// Validates every field and what follows from them, before any work: mass in (0, 1e12] kg,
+    /// speed > 0, altitude in (0, 1e10] m, length > 0 and at most 5 % of the orbit radius, tension
+    /// >= 0, all finite; then the derived orbital rate and scales must be finite and positive, and
+    /// T~0 and L~'0 (eq. 2.10) in the engine's range [0, 1e6] and (0, 1e6]. A derived quantity out
+    /// of range is reported against the input that sets it (T~0: tension; L~'0: speed).
     pub fn validate(&self) -> Result<(), MissionError> {
         non_negative("tension", self.tension_n)?;
         positive("mass", self.mass_kg)?;
         positive("speed", self.speed_m_s)?;
         positive("altitude", self.altitude_m)?;
         positive("length", self.length_m)?;
+        bounded(self.mass_kg <= MASS_MAX_KG, "mass", "in (0, 1e12] kg", self.mass_kg)?;
+        bounded(
+            self.altitude_m <= ALTITUDE_MAX_M,
+            "altitude",
+            "in (0, 1e10] m",
+            self.altitude_m,
+        )?;
+        let r = self.body.radius_m + self.altitude_m;
+        bounded(
+            self.length_m <= LENGTH_MAX_SHARE * r,
+            "length",
+            "at most 5 % of the orbit radius R + h (the short-tether model linearises gravity; \
+             use `tetherdyn long` for longer tethers)",
+            self.length_m,
+        )?;
+        let w = self.orbital_rate();
+        bounded(
+            w.is_finite() && w > 0.0,
+            "altitude",
+            "an altitude with a finite orbital rate > 0",
+            self.altitude_m,
+        )?;
+        let force_scale = self.mass_kg * self.length_m * w * w;
+        bounded(
+            force_scale.is_finite() && force_scale > 0.0,
+            "mass",
+            "such that the force scale mbar Lf Omega^2 is finite and > 0",
+            self.mass_kg,
+        )?;
+        let nd = self.nondimensional();
+        bounded(
+            nd.nd_tension <= ND_MAX,
+            "tension",
+            "such that T~0 = T0/(mbar Lf Omega^2) is in [0, 1e6]",
+            self.tension_n,
+        )?;
+        bounded(
+            nd.nd_speed > 0.0 && nd.nd_speed <= ND_MAX,
+            "speed",
+            "such that L~'0 = L'0/(Omega Lf) is in (0, 1e6]",
+            self.speed_m_s,
+        )?;
         Ok(())
     }
 
@@ -99,10 +163,12 @@ impl DimMission {
 }
 
 impl NdMission {
-    /// Validates: T~0 >= 0 and L~'0 > 0, both finite.
+    /// Validates: T~0 in [0, 1e6] and L~'0 in (0, 1e6], both finite.
     pub fn validate(&self) -> Result<(), MissionError> {
         non_negative("nd-tension", self.nd_tension)?;
         positive("nd-speed", self.nd_speed)?;
+        bounded(self.nd_tension <= ND_MAX, "nd-tension", "in [0, 1e6]", self.nd_tension)?;
+        bounded(self.nd_speed <= ND_MAX, "nd-speed", "in (0, 1e6]", self.nd_speed)?;
         Ok(())
     }
 }
@@ -151,5 +217,33 @@ mod tests {
         m.tension_n = 1.0;
         m.length_m = f64::NAN;
         assert!(m.validate().unwrap_err().to_string().starts_with("length"));
+    }
+
+    #[test]
+    fn derived_quantities_are_bounded_and_name_the_input() {
+        let base = DimMission {
+            tension_n: 0.075,
+            mass_kg: 17.5,
+            speed_m_s: 4.0,
+            altitude_m: 1.2e6,
+            length_m: 2850.0,
+            body: Body::earth_mantri2007(),
+        };
+        assert!(base.validate().is_ok());
+        let field = |m: DimMission| match m.validate() {
+            Err(MissionError::OutOfRange { field, .. }) => field,
+            Ok(()) => "ok",
+        };
+        assert_eq!(field(DimMission { mass_kg: 1e308, ..base.clone() }), "mass");
+        assert_eq!(field(DimMission { length_m: 1e308, ..base.clone() }), "length");
+        assert_eq!(field(DimMission { altitude_m: 1e308, ..base.clone() }), "altitude");
+        assert_eq!(field(DimMission { tension_n: 1e308, ..base.clone() }), "tension");
+        assert_eq!(field(DimMission { speed_m_s: 1e308, ..base.clone() }), "speed");
+        // 5 % of R + h = 0.05 * 7578 km = 378.9 km.
+        assert_eq!(field(DimMission { length_m: 378e3, ..base.clone() }), "ok");
+        assert_eq!(field(DimMission { length_m: 380e3, ..base.clone() }), "length");
+        assert!(NdMission { nd_tension: 1e6, nd_speed: 1e6 }.validate().is_ok());
+        assert!(NdMission { nd_tension: 1.1e6, nd_speed: 1.0 }.validate().is_err());
+        assert!(NdMission { nd_tension: 1.0, nd_speed: f64::INFINITY }.validate().is_err());
     }
 }

@@ -250,6 +250,11 @@ pub struct DesignOptions {
     pub monotonicity_samples: usize,
     /// Resolution n of the simplex lattice of combined-change directions.
     pub combined_lattice: usize,
+    /// Static friction in N of a stick-slip brake (`sweep.brake`), fixed while T0, mbar and L'0
+    /// move (made nondimensional per mission, [`crate::study::brake_for`]); `None` keeps
+    /// `sweep.brake` as it is.
+    #[serde(default)]
+    pub static_friction_n: Option<f64>,
 }
 
 impl Default for DesignOptions {
@@ -260,6 +265,7 @@ impl Default for DesignOptions {
             tol_fraction: 1e-3,
             monotonicity_samples: 9,
             combined_lattice: 8,
+            static_friction_n: None,
         }
     }
 }
@@ -311,7 +317,8 @@ pub fn evaluate_sweep(
 ) -> (Evaluation, Sweep) {
     let nd = m.nondimensional();
     let law = deployer.law(m);
-    let sw = sweep(&law, nd.nd_speed, &opts.grid, &opts.sweep);
+    let so = crate::study::brake_for(m, opts.static_friction_n, &opts.sweep);
+    let sw = sweep(&law, nd.nd_speed, &opts.grid, &so);
     let e = Evaluation {
         mission: m.clone(),
         nd_tension: nd.nd_tension,

@@ -12,12 +12,12 @@
 //! long deployments) evenly over the shards.
 
 use crate::sweep::{
-    deploy_scalar, lane_jobs_for, run_lane_jobs, summarize, DeployEnd, IpGrid, Summary, SweepError,
-    SweepOptions,
+    deploy_scalar, lane_jobs_for, lanes_apply, run_lane_jobs, summarize_weighted, DeployEnd, IpGrid, Summary,
+    SweepError, SweepOptions,
 };
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-use tetherdyn_models::short::{Formulation, InitialPosition, TensionLaw};
+use tetherdyn_models::short::{InitialPosition, TensionLaw};
 
 /// Largest number of points on one axis.
 pub const MAX_AXIS_POINTS: usize = 2001;
@@ -257,7 +257,7 @@ impl GridSpec {
     /// Trajectories actually integrated per grid point (fewer than the IPs when the phi0 mirror
     /// symmetry is used; all IPs with the spherical form).
     pub fn trajectories_per_point(&self) -> usize {
-        if self.options.formulation != Formulation::Cartesian {
+        if !lanes_apply(&self.law(self.nd_tension.min), &self.options) {
             return self.ips_per_point();
         }
         let mut jobs = Vec::new();
@@ -284,7 +284,9 @@ pub fn compute_points(spec: &GridSpec, indices: &[usize], progress: &(dyn Fn(usi
     let ns = vs.len();
     let at = |i: usize| (ts[i / ns], vs[i % ns]);
     let opts = &spec.options;
-    if opts.formulation == Formulation::Cartesian {
+    let weights = spec.ip_grid.solid_angle_weights();
+    let summarize = |e: &[DeployEnd]| summarize_weighted(e, Some(&weights));
+    if lanes_apply(&spec.law(ts[0]), opts) {
         let mut jobs = Vec::new();
         let maps: Vec<Vec<usize>> = indices
             .iter()
@@ -301,7 +303,8 @@ pub fn compute_points(spec: &GridSpec, indices: &[usize], progress: &(dyn Fn(usi
             })
             .collect()
     } else {
-        // The spherical form has no lane kernel: scalar integrations, in parallel, by index.
+        // The spherical form and the stick-slip brake have no lane kernel: scalar integrations,
+        // in parallel, by index.
         let ips = spec.ip_grid.points();
         let nip = ips.len();
         let ends: Vec<DeployEnd> = (0..indices.len() * nip)

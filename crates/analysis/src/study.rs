@@ -2,7 +2,7 @@
 
 use crate::sweep::{sweep, IpGrid, Summary, SweepOptions};
 use serde::{Deserialize, Serialize};
-use tetherdyn_models::short::{DimMission, TensionLaw};
+use tetherdyn_models::short::{Brake, DimMission, TensionLaw};
 
 /// A deployer friction law in dimensional units, so it can follow a mission as parameters vary.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -41,6 +41,9 @@ pub struct StudyRow {
     pub nd_speed: f64,
     pub ad: f64,
     pub pfd: f64,
+    /// AD and PFD weighted by the solid angle of each IP's initial directions.
+    pub ad_solid_angle: f64,
+    pub pfd_solid_angle: f64,
     pub did_not_finish: usize,
     pub summary: Summary,
 }
@@ -52,11 +55,39 @@ pub fn run_study(
     grid: &IpGrid,
     opts: &SweepOptions,
 ) -> Vec<StudyRow> {
+    run_study_braked(missions, friction, None, grid, opts)
+}
+
+/// The brake of `opts` for mission `m`, with a stick-slip brake's static friction given in N
+/// (`static_friction_n`) made nondimensional with that mission's scale mbar Lf Omega^2; `None`
+/// leaves `opts.brake` as it is (a stick-slip default follows T~0 of each mission).
+pub fn brake_for(m: &DimMission, static_friction_n: Option<f64>, opts: &SweepOptions) -> SweepOptions {
+    match (opts.brake, static_friction_n) {
+        (Brake::StickSlip { .. }, Some(f)) => SweepOptions {
+            brake: Brake::StickSlip {
+                nd_static_friction: Some(f / (m.mass_kg * m.length_m * m.orbital_rate().powi(2))),
+            },
+            ..*opts
+        },
+        _ => *opts,
+    }
+}
+
+/// [`run_study`] with a stick-slip brake's static friction in N that stays fixed while the
+/// missions vary (see [`brake_for`]).
+pub fn run_study_braked(
+    missions: &[DimMission],
+    friction: DimFriction,
+    static_friction_n: Option<f64>,
+    grid: &IpGrid,
+    opts: &SweepOptions,
+) -> Vec<StudyRow> {
     missions
         .iter()
         .map(|m| {
             let nd = m.nondimensional();
-            let s = sweep(&friction.law_for(m), nd.nd_speed, grid, opts).summary;
+            let o = brake_for(m, static_friction_n, opts);
+            let s = sweep(&friction.law_for(m), nd.nd_speed, grid, &o).summary;
             StudyRow {
                 tension_mn: m.tension_n * 1e3,
                 mass_kg: m.mass_kg,
@@ -67,6 +98,8 @@ pub fn run_study(
                 nd_speed: nd.nd_speed,
                 ad: s.ad,
                 pfd: s.pfd,
+                ad_solid_angle: s.ad_solid_angle,
+                pfd_solid_angle: s.pfd_solid_angle,
                 did_not_finish: s.did_not_finish,
                 summary: s,
             }

@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 use tetherdyn_models::short::cartesian::Cartesian;
 use tetherdyn_models::short::lanes::{CartesianLanes, LaneJob, EVENT_FULL, EVENT_STOPPED};
 use tetherdyn_models::short::spherical::Spherical;
-use tetherdyn_models::short::{Formulation, InitialPosition, TensionLaw};
+use tetherdyn_models::short::{Brake, Formulation, InitialPosition, TensionLaw};
 use tetherdyn_numerics::batch::{run_batch, BatchEnd, BatchOptions, LaneOutcome};
 use tetherdyn_numerics::{solve, Direction, Event, Method, Options, Termination};
 
@@ -157,6 +157,45 @@ impl IpGrid {
             .collect()
     }
 
+    /// The solid angle (steradians) of the initial directions each IP represents, theta-major like
+    /// [`IpGrid::points`]. The direction is e = (cos phi cos theta, cos phi sin theta, sin phi) and
+    /// the solid-angle element is cos(phi) dphi dtheta; the cell of an IP spans half a step each
+    /// side of it on both axes, clipped to the grid's range, so IP (theta_i, phi_j) weighs
+    /// dtheta_i (sin phi_hi - sin phi_lo) (radians). An IP at phi = ±90° gets the small polar cap
+    /// next to the pole. On a one-point axis (MIN = MAX) the cells have no width; that axis then
+    /// weighs every IP alike (factor 1), so the weights stay finite and positive.
+    pub fn solid_angle_weights(&self) -> Vec<f64> {
+        let h = self.step_deg / 2.0;
+        let cells = |values: &[f64], min: f64, max: f64| -> Vec<(f64, f64)> {
+            values
+                .iter()
+                .map(|&v| ((v - h).max(min).to_radians(), (v + h).min(max).to_radians()))
+                .collect()
+        };
+        let thetas = self.thetas();
+        let phis = self.phis();
+        let dtheta: Vec<f64> = if self.theta_max_deg > self.theta_min_deg {
+            cells(&thetas, self.theta_min_deg, self.theta_max_deg)
+                .iter()
+                .map(|(lo, hi)| hi - lo)
+                .collect()
+        } else {
+            vec![1.0; thetas.len()]
+        };
+        let dsin: Vec<f64> = if self.phi_max_deg > self.phi_min_deg {
+            cells(&phis, self.phi_min_deg, self.phi_max_deg)
+                .iter()
+                .map(|(lo, hi)| hi.sin() - lo.sin())
+                .collect()
+        } else {
+            vec![1.0; phis.len()]
+        };
+        dtheta
+            .iter()
+            .flat_map(|&dt| dsin.iter().map(move |&ds| dt * ds))
+            .collect()
+    }
+
     /// True when the phi axis is symmetric about 0 (then phi0 and -phi0 give identical results).
     pub fn phi_symmetric(&self) -> bool {
         let p = self.phis();
@@ -181,6 +220,10 @@ pub struct SweepOptions {
     pub method: MethodName,
     /// Use the phi0 -> -phi0 mirror symmetry of the Cartesian form (bitwise exact).
     pub symmetry: bool,
+    /// The brake at L~' = 0 (friction laws): locking (the dissertation's rule, default) or
+    /// stick-slip ([`crate::brake`]; scalar path, Cartesian form).
+    #[serde(default)]
+    pub brake: Brake,
 }
 
 /// Serializable name of a scalar method.
@@ -211,6 +254,7 @@ impl Default for SweepOptions {
             t_max: 100.0,
             method: MethodName::Dopri5,
             symmetry: true,
+            brake: Brake::Locking,
         }
     }
 }
@@ -227,6 +271,12 @@ impl SweepOptions {
             "in (0, 1e6] nondimensional units",
             self.t_max,
         )?;
+        if let Brake::StickSlip {
+            nd_static_friction: Some(ts),
+        } = self.brake
+        {
+            check(ts >= 0.0 && ts <= 1e6, "nd-static-friction", "in [0, 1e6]", ts)?;
+        }
         Ok(())
     }
 }
@@ -241,6 +291,9 @@ pub enum Outcome {
     Full,
     /// Neither within the time limit (or the integrator failed); never mixed with the others.
     DidNotFinish,
+    /// Stick-slip brake: the tether was held by the brake (or slack behind it) at the time limit;
+    /// its length counts in AD and in its band.
+    Held,
 }
 
 impl Outcome {
@@ -250,6 +303,7 @@ impl Outcome {
             Outcome::Stopped => "stopped",
             Outcome::Full => "full",
             Outcome::DidNotFinish => "did_not_finish",
+            Outcome::Held => "held",
         }
     }
 }
@@ -342,8 +396,11 @@ pub fn deploy_scalar_sampled(
     observer: &mut dyn FnMut(f64, &[f64; 6]),
 ) -> (DeployEnd, tetherdyn_numerics::Stats) {
     if !law.is_friction() {
-        // Feedback laws end at length_reached, not at L' = 0 (crate::control).
+        // Feedback laws end at length_reached, not at L' = 0 (crate::control); no brake applies.
         return crate::control::deploy_feedback_scalar(law, nd_speed, ip, opts, observer);
+    }
+    if let Some(ts) = opts.brake.static_friction(law.tension(opts.eps, 0.0)) {
+        return crate::brake::deploy_stick_slip(law, ts, nd_speed, ip, opts, sample_interval, observer);
     }
     let so = Options {
         rtol: opts.rtol,
@@ -427,6 +484,19 @@ pub struct Summary {
     /// Runs that reached neither event within the time limit.
     pub did_not_finish: usize,
     pub n_ips: usize,
+    /// Stick-slip brake: runs held by the brake at the time limit (counted in their length band).
+    #[serde(default)]
+    pub held: usize,
+    /// AD with each IP weighted by the solid angle of the initial directions it represents
+    /// ([`IpGrid::solid_angle_weights`]), percent: the expected min(L/Lf, 1) for a uniformly random
+    /// initial direction in the region the grid covers. Equal to `ad` when summarised without a
+    /// grid ([`summarize`]).
+    #[serde(default)]
+    pub ad_solid_angle: f64,
+    /// PFD weighted the same way, percent: the probability of full deployment for a uniformly
+    /// random initial direction in the covered region.
+    #[serde(default)]
+    pub pfd_solid_angle: f64,
 }
 
 /// Upper edges of the first four bands, as fractions.
@@ -443,8 +513,26 @@ pub fn band_of(end: &DeployEnd) -> usize {
     BAND_EDGES.iter().position(|&e| f < e).unwrap_or(3)
 }
 
-/// AD, PFD, bands and did-not-finish over a set of ends.
+/// AD, PFD, bands and did-not-finish over a set of ends, every end weighing the same (also in
+/// `ad_solid_angle` and `pfd_solid_angle`, which then equal AD and PFD; use [`summarize_on_grid`]
+/// for IP-grid sweeps).
 pub fn summarize(ends: &[DeployEnd]) -> Summary {
+    summarize_weighted(ends, None)
+}
+
+/// [`summarize`] for the ends of a sweep over `grid` (theta-major, as [`IpGrid::points`]), with
+/// the solid-angle weighted AD and PFD.
+///
+/// # Panics
+/// If `ends` does not have one end per IP of `grid`.
+pub fn summarize_on_grid(ends: &[DeployEnd], grid: &IpGrid) -> Summary {
+    let w = grid.solid_angle_weights();
+    assert_eq!(w.len(), ends.len(), "one end per IP of the grid");
+    summarize_weighted(ends, Some(&w))
+}
+
+/// [`summarize`] with per-end weights for the solid-angle metrics (`None`: equal weights).
+pub fn summarize_weighted(ends: &[DeployEnd], weights: Option<&[f64]>) -> Summary {
     let n = ends.len();
     let mut s = Summary {
         n_ips: n,
@@ -454,13 +542,23 @@ pub fn summarize(ends: &[DeployEnd]) -> Summary {
         return s;
     }
     let mut sum = 0.0;
-    for e in ends {
+    let (mut wsum, mut wad, mut wfull) = (0.0, 0.0, 0.0);
+    for (i, e) in ends.iter().enumerate() {
         let f = if e.outcome == Outcome::Full {
             1.0
         } else {
             e.final_fraction.min(1.0)
         };
         sum += f;
+        let w = weights.map_or(1.0, |w| w[i]);
+        wsum += w;
+        wad += w * f;
+        if e.outcome == Outcome::Full {
+            wfull += w;
+        }
+        if e.outcome == Outcome::Held {
+            s.held += 1;
+        }
         if e.outcome == Outcome::DidNotFinish {
             s.did_not_finish += 1;
         } else {
@@ -471,6 +569,12 @@ pub fn summarize(ends: &[DeployEnd]) -> Summary {
     s.pfd = 100.0 * s.band_counts[4] as f64 / n as f64;
     for b in 0..5 {
         s.bands[b] = 100.0 * s.band_counts[b] as f64 / n as f64;
+    }
+    if weights.is_none() {
+        (s.ad_solid_angle, s.pfd_solid_angle) = (s.ad, s.pfd);
+    } else if wsum > 0.0 {
+        s.ad_solid_angle = 100.0 * wad / wsum;
+        s.pfd_solid_angle = 100.0 * wfull / wsum;
     }
     s
 }
@@ -534,6 +638,12 @@ pub fn lane_jobs_for(
     index
 }
 
+/// True when a sweep of `law` under `opts` runs in the SIMD lanes: Cartesian form, a friction law
+/// and the locking brake (the stick-slip brake and feedback laws take the scalar path).
+pub fn lanes_apply(law: &TensionLaw, opts: &SweepOptions) -> bool {
+    opts.formulation == Formulation::Cartesian && law.is_friction() && !opts.brake.is_stick_slip()
+}
+
 /// Sweeps one mission over the IP grid.
 pub fn sweep(law: &TensionLaw, nd_speed: f64, grid: &IpGrid, opts: &SweepOptions) -> Sweep {
     sweep_with_progress(law, nd_speed, grid, opts, &|_| {})
@@ -548,7 +658,7 @@ pub fn sweep_with_progress(
     progress: &(dyn Fn(usize) + Sync),
 ) -> Sweep {
     let points = grid.points();
-    let batchable = opts.formulation == Formulation::Cartesian && law.is_friction();
+    let batchable = lanes_apply(law, opts);
     let (ends, trajectories): (Vec<DeployEnd>, usize) = if batchable {
         let mut jobs = Vec::new();
         let index = lane_jobs_for(law, nd_speed, grid, opts, &mut jobs);
@@ -579,7 +689,7 @@ pub fn sweep_with_progress(
             end,
         })
         .collect();
-    let summary = summarize(&ends);
+    let summary = summarize_on_grid(&ends, grid);
     Sweep {
         grid: *grid,
         ips,

@@ -22,6 +22,8 @@
 //! # rate = "2m/s" | exp_c = 0.3 (L' = c Omega L) | length_table = "profile.csv" (columns t_s,length_m
 //! # or t_nd,length_frac; a relative path is taken from the mission file's folder);
 //! # start_length = "20m" (rate and exp_c; default eps Lf)
+//! brake = "stick-slip"    # "locking" (default: the deployment ends at L' = 0) | "stick-slip"
+//! static_friction = "75mN" # stick-slip: static friction Ts >= T0 (default T0); or nd_static_friction
 //! ```
 //!
 //! Every law parameter has a flag of the same name (`--feedback-a`, `--feedback-lc 20km`,
@@ -40,7 +42,7 @@ use std::path::PathBuf;
 use tetherdyn_analysis::control::FeedbackSettings;
 use tetherdyn_models::body::Body;
 use tetherdyn_models::short::prescribed::LengthProfile;
-use tetherdyn_models::short::{DimMission, NdMission, TensionLaw};
+use tetherdyn_models::short::{Brake, DimMission, NdMission, TensionLaw};
 
 /// The built-in default mission: a row of Table 2.1 (h = 1200 km, Lf = 2.85 km, T0 = 75 mN,
 /// mbar = 17.5 kg, L'0 = 4 m/s).
@@ -152,6 +154,17 @@ pub struct DeployerArgs {
     /// Prescribed law (rate, exp-c): length at t = 0, e.g. 20m [default: eps Lf].
     #[arg(long, value_name = "LENGTH", allow_hyphen_values = true)]
     pub start_length: Option<String>,
+    /// Brake at L' = 0 (friction laws): locking (the dissertation's rule: the deployment ends,
+    /// default) or stick-slip (held while the tension the gravity gradient demands stays below
+    /// --static-friction, sliding out again beyond it).
+    #[arg(long, value_name = "BRAKE")]
+    pub brake: Option<String>,
+    /// Static friction of the stick-slip brake, e.g. 75mN (>= T0) [default: T0].
+    #[arg(long, value_name = "FORCE", allow_hyphen_values = true)]
+    pub static_friction: Option<String>,
+    /// Static friction of the stick-slip brake, nondimensional T~s = Ts/(mbar Lf Omega^2) (>= T~0).
+    #[arg(long, value_name = "X", allow_hyphen_values = true)]
+    pub nd_static_friction: Option<f64>,
 }
 
 /// A number or a string with a unit, as found in a TOML file.
@@ -189,6 +202,9 @@ struct DeployerFile {
     exp_c: Option<f64>,
     length_table: Option<PathBuf>,
     start_length: Option<Quantity>,
+    brake: Option<String>,
+    static_friction: Option<Quantity>,
+    nd_static_friction: Option<f64>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -220,6 +236,88 @@ pub struct Resolved {
     pub prescribed: Option<LengthProfile>,
     /// End conditions of feedback runs (defaults unless given).
     pub feedback: FeedbackSettings,
+    /// The brake at L' = 0 (nondimensional; set it into the sweep options).
+    pub brake: Brake,
+    /// A stick-slip brake's static friction as given in N (dimensional missions), for the commands
+    /// that vary the mission (study, design), which keep it fixed in N.
+    pub static_friction_n: Option<f64>,
+}
+
+/// The brake's inputs, flags over file.
+struct BrakeInput {
+    name: String,
+    force: Option<String>,
+    nd: Option<f64>,
+}
+
+impl BrakeInput {
+    /// The brake for a law with T~0 `nd_tension` (and, for a dimensional mission, T0 in N and
+    /// the force scale mbar Lf Omega^2).
+    fn resolve(
+        &self,
+        law: &TensionLaw,
+        nd_tension: f64,
+        dim: Option<(f64, f64)>,
+    ) -> Result<(Brake, Option<f64>)> {
+        match self.name.as_str() {
+            "locking" => {
+                if self.force.is_some() {
+                    input_bail!("static-friction: only used by brake stick-slip (the brake is locking)");
+                }
+                if self.nd.is_some() {
+                    input_bail!("nd-static-friction: only used by brake stick-slip (the brake is locking)");
+                }
+                Ok((Brake::Locking, None))
+            }
+            "stick-slip" => {
+                if !law.is_friction() {
+                    input_bail!(
+                        "brake: stick-slip applies to the friction laws (constant, quadratic), not law {}",
+                        law.name()
+                    );
+                }
+                if self.force.is_some() && self.nd.is_some() {
+                    input_bail!("static-friction: give static-friction or nd-static-friction, not both");
+                }
+                if let Some(t) = &self.force {
+                    let Some((t0_n, scale)) = dim else {
+                        input_bail!(
+                            "static-friction: a nondimensional mission takes nd-static-friction (a number >= T~0)"
+                        );
+                    };
+                    let v = q("static-friction", t, Dim::Force)?;
+                    if !(v.is_finite() && v >= t0_n) {
+                        input_bail!(
+                            "static-friction: must be >= tension T0 ({} mN; static friction is at least the                              sliding friction), got {} mN",
+                            fmt_num(t0_n * 1e3),
+                            fmt_num(v * 1e3)
+                        );
+                    }
+                    return Ok((
+                        Brake::StickSlip {
+                            nd_static_friction: Some(v / scale),
+                        },
+                        Some(v),
+                    ));
+                }
+                if let Some(v) = self.nd {
+                    if !(v.is_finite() && v >= nd_tension && v <= 1e6) {
+                        input_bail!(
+                            "nd-static-friction: must be in [T~0 = {}, 1e6] (static friction is at least the                              sliding friction), got {v}",
+                            fmt_num(nd_tension)
+                        );
+                    }
+                }
+                Ok((
+                    Brake::StickSlip {
+                        nd_static_friction: self.nd,
+                    },
+                    None,
+                ))
+            }
+            other => input_bail!("brake: unknown brake '{other}' (allowed: locking, stick-slip)"),
+        }
+    }
 }
 
 /// Parses a quantity for `field`, with the field named in the error; -0 becomes 0.
@@ -512,6 +610,16 @@ impl MissionArgs {
             })),
             start_length: pick(&d.start_length, &dep.start_length),
         };
+        let bi = BrakeInput {
+            name: d.brake.clone().or(dep.brake).unwrap_or_else(|| "locking".into()),
+            force: pick(&d.static_friction, &dep.static_friction),
+            nd: d.nd_static_friction.or(dep.nd_static_friction),
+        };
+        if prescribed_name(&li.name) && bi.name != "locking" {
+            input_bail!(
+                "brake: stick-slip applies to the friction laws (constant, quadratic), not law prescribed"
+            );
+        }
         let law_name = li.name.clone();
         if !["constant", "quadratic", "feedback", "prescribed"].contains(&law_name.as_str()) {
             input_bail!(
@@ -596,11 +704,13 @@ impl MissionArgs {
                 nd_tension: base_of(&law, nd.nd_tension),
                 ..nd
             };
+            let (brake, static_friction_n) = bi.resolve(&law, nd.nd_tension, None)?;
             let label = format!(
-                "T~0={:.4}, L~'0={:.4}{}",
+                "T~0={:.4}, L~'0={:.4}{}{}",
                 nd.nd_tension,
                 nd.nd_speed,
-                law_label(&law, None)
+                law_label(&law, None),
+                brake_label(&brake, None)
             );
             return Ok(Resolved {
                 dim: None,
@@ -609,6 +719,8 @@ impl MissionArgs {
                 label,
                 prescribed: None,
                 feedback: settings,
+                brake,
+                static_friction_n,
             });
         }
         let get = |v: Option<String>, i: usize| v.unwrap_or_else(|| DEFAULT_MISSION[i].1.to_string());
@@ -701,6 +813,12 @@ impl MissionArgs {
             dim.tension_n = nd_min * dim.mass_kg * dim.length_m * dim.orbital_rate().powi(2);
         }
         let nd = dim.nondimensional();
+        let (brake, static_friction_n) = if profile.is_some() {
+            (Brake::Locking, None)
+        } else {
+            let scale = dim.mass_kg * dim.length_m * dim.orbital_rate().powi(2);
+            bi.resolve(&law, nd.nd_tension, Some((dim.tension_n, scale)))?
+        };
         let mut label = if profile.is_some() {
             format!(
                 "mbar={} kg, h={} km, Lf={} km",
@@ -730,6 +848,7 @@ impl MissionArgs {
             Some(p) => label.push_str(&profile_label(p, &dim)),
             None => label.push_str(&law_label(&law, Some(&dim))),
         }
+        label.push_str(&brake_label(&brake, Some(&dim)));
         if let Some(n) = &file.name {
             label = format!("{n}: {label}");
         }
@@ -740,6 +859,8 @@ impl MissionArgs {
             label,
             prescribed: profile,
             feedback: settings,
+            brake,
+            static_friction_n,
         })
     }
 }
@@ -919,6 +1040,25 @@ fn law_label(law: &TensionLaw, dim: Option<&DimMission>) -> String {
                 fmt_num(nd_min),
                 fmt_num(nd_max)
             ),
+        },
+    }
+}
+
+fn prescribed_name(law: &str) -> bool {
+    law == "prescribed"
+}
+
+/// Suffix describing the brake for labels (nothing for the locking brake).
+fn brake_label(brake: &Brake, dim: Option<&DimMission>) -> String {
+    match *brake {
+        Brake::Locking => String::new(),
+        Brake::StickSlip { nd_static_friction } => match (nd_static_friction, dim) {
+            (None, _) => ", stick-slip brake (Ts = T0)".to_string(),
+            (Some(v), Some(d)) => format!(
+                ", stick-slip brake (Ts = {} mN)",
+                fmt_num(v * d.mass_kg * d.length_m * d.orbital_rate().powi(2) * 1e3)
+            ),
+            (Some(v), None) => format!(", stick-slip brake (T~s = {})", fmt_num(v)),
         },
     }
 }

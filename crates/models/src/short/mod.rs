@@ -7,6 +7,7 @@
 //! the default) and [`spherical::Spherical`] (the dissertation's own angles).
 //! Nondimensional time t~ = Omega·t and length L~ = L/Lf (eq. 2.10).
 
+pub mod brake;
 pub mod cartesian;
 pub mod dimensional;
 pub mod lanes;
@@ -15,6 +16,7 @@ pub mod prescribed;
 pub mod spherical;
 pub mod tension;
 
+pub use brake::Brake;
 pub use mission::{DimMission, MissionError, NdMission};
 pub use tension::TensionLaw;
 

@@ -15,8 +15,10 @@ use anyhow::Result;
 use plotters::prelude::*;
 use serde::Serialize;
 use std::path::Path;
+use tetherdyn_analysis::brake::{stick_slip_from, BrakePhase};
 use tetherdyn_analysis::control::{run_feedback, run_prescribed, ControlEvent, Libration, Sample};
-use tetherdyn_analysis::sweep::{deploy_scalar, deploy_scalar_sampled};
+use tetherdyn_analysis::sweep::{deploy_scalar, deploy_scalar_sampled, SweepOptions};
+use tetherdyn_models::short::brake::demanded_tension;
 use tetherdyn_models::short::cartesian::Cartesian;
 use tetherdyn_models::short::{Formulation, InitialPosition, TensionLaw};
 
@@ -137,7 +139,8 @@ pub fn run(args: Args) -> Result<()> {
     let m = args.mission.resolve_for_deploy()?;
     let theta = check_range("theta", args.theta, -90.0, 90.0)?;
     let phi = check_range("phi", args.phi, -90.0, 90.0)?;
-    let opts = args.num.options()?;
+    let mut opts = args.num.options()?;
+    opts.brake = m.brake;
     if m.prescribed.is_some() {
         if args.num.formulation.is_some() {
             input_bail!(
@@ -175,6 +178,78 @@ pub fn run(args: Args) -> Result<()> {
             libration: r.libration,
             steps: r.stats.accepted as u32,
             rejected: r.stats.rejected as u32,
+            rhs_evals: r.stats.rhs_evals,
+        }
+    } else if let Some(ts) = opts.brake.static_friction(m.law.tension(opts.eps, 0.0)) {
+        // Stick-slip brake: the phase log gives each sample its tension (sliding: the law; held:
+        // the demanded tension the brake supplies; slack: 0) and the report its events.
+        let law = m.law;
+        let ts = ts.max(law.tension(opts.eps, 0.0));
+        let y0 = Cartesian::initial_state(ip, opts.eps, m.nd.nd_speed);
+        let first = stick_slip_from(&law, ts, y0, BrakePhase::Sliding, &opts, None, &mut |_, _| {});
+        let dt = (first.end.stop_time / 500.0).max(1e-12);
+        let cart = SweepOptions {
+            formulation: Formulation::Cartesian,
+            ..opts
+        };
+        let mut raw: Vec<(f64, [f64; 6])> = Vec::new();
+        let r = stick_slip_from(&law, ts, y0, BrakePhase::Sliding, &cart, Some(dt), &mut |t, y| {
+            raw.push((t, *y))
+        });
+        let phase_at = |t: f64| {
+            // The phase of the segment holding t (a switch time belongs to the segment it ends).
+            let k = r.switches.partition_point(|s| s.0 < t).max(1) - 1;
+            r.switches[k].1
+        };
+        for (t, y) in &raw {
+            let s = Cartesian::to_spherical(y);
+            let tension = match phase_at(*t) {
+                BrakePhase::Sliding => law.tension(s[0], s[3]),
+                BrakePhase::Held => demanded_tension(y),
+                BrakePhase::Slack => 0.0,
+            };
+            samples.push(Sample {
+                t: *t,
+                length: s[0],
+                length_rate: s[3],
+                theta: s[1],
+                phi: s[2],
+                theta_rate: s[4],
+                phi_rate: s[5],
+                tension,
+            });
+        }
+        let events = r
+            .switches
+            .iter()
+            .skip(1)
+            .map(|&(t, p)| {
+                let k = raw.partition_point(|x| x.0 < t).min(raw.len() - 1);
+                let y = &raw[k].1;
+                ControlEvent {
+                    name: match p {
+                        BrakePhase::Sliding => "slides",
+                        BrakePhase::Held => "held",
+                        BrakePhase::Slack => "slack",
+                    },
+                    t,
+                    length: Cartesian::length(y),
+                    length_rate: Cartesian::length_rate(y),
+                }
+            })
+            .collect();
+        let last = *samples.last().expect("the observer sees the start");
+        RunOut {
+            outcome: r.end.outcome.as_str(),
+            end: Sample {
+                t: r.end.stop_time,
+                length: r.end.final_fraction,
+                ..last
+            },
+            events,
+            libration: None,
+            steps: r.end.steps,
+            rejected: r.end.rejected,
             rhs_evals: r.stats.rhs_evals,
         }
     } else {
@@ -267,7 +342,7 @@ pub fn run(args: Args) -> Result<()> {
     } else {
         m.law.name()
     };
-    let with_tension = law_name != "constant";
+    let with_tension = law_name != "constant" || m.brake.is_stick_slip();
     let marker = out.libration.map(|_| t_end);
 
     let mut files = OutputGuard::create(args.output.out.as_deref(), "deploy")?;

@@ -22,6 +22,7 @@ use tetherdyn_analysis::design::{
     design, evaluate_sweep, linspace, nd_ranges, subgrid, zoom_axis, Deployer, DesignOptions, Evaluation,
     IdentifyInput, OperatingRanges, Parameter, Range, Recommendation, SubGrid, Target,
 };
+use tetherdyn_analysis::sweep::SweepOptions;
 
 /// Points per axis of the operating-box grid.
 const SPACE_POINTS: usize = 13;
@@ -350,9 +351,24 @@ pub fn run(args: Args) -> Result<()> {
     if !(1..=41).contains(&n_sub) {
         input_bail!("subgrid-points: must be in [1, 41], got {n_sub}");
     }
+    if let Some(f) = m.static_friction_n {
+        // Design lowers T0 from the start (moved into the range first): the largest T0 it runs.
+        let t0 = dim.tension_n.clamp(ranges.tension_n.min, ranges.tension_n.max);
+        if f < t0 {
+            input_bail!(
+                "static-friction: must be >= the largest T0 design runs ({} mN, the start moved into                  tension-range), got {} mN",
+                fmt_num(t0 * 1e3),
+                fmt_num(f * 1e3)
+            );
+        }
+    }
     let opts = DesignOptions {
         grid: args.ips.grid()?,
-        sweep: args.num.options()?,
+        sweep: SweepOptions {
+            brake: m.brake,
+            ..args.num.options()?
+        },
+        static_friction_n: m.static_friction_n,
         ..DesignOptions::default()
     };
     args.num.install_threads()?;

@@ -29,6 +29,7 @@ use std::sync::Arc;
 use std::time::Instant;
 use tetherdyn_analysis::grid::{compute_points, Axis, GridResult, GridSpec, Shard};
 use tetherdyn_analysis::sweep::{IpGrid, Summary, SweepOptions};
+use tetherdyn_models::short::Brake;
 
 /// Name of the manifest file in a grid output folder.
 pub const MANIFEST: &str = "grid_manifest.json";
@@ -77,6 +78,14 @@ pub struct Args {
     /// [default: constant friction].
     #[arg(long, value_name = "X", help_heading = "Grid", allow_hyphen_values = true)]
     pub friction_k_nd: Option<f64>,
+    /// Brake at L' = 0: locking (default) or stick-slip (held while the demanded tension stays
+    /// below the static friction; scalar path, slower).
+    #[arg(long, value_name = "BRAKE", help_heading = "Grid")]
+    pub brake: Option<String>,
+    /// Static friction T~s of the stick-slip brake, the same at every point (>= the largest T~0)
+    /// [default: T~s = T~0 at each point].
+    #[arg(long, value_name = "X", help_heading = "Grid", allow_hyphen_values = true)]
+    pub nd_static_friction: Option<f64>,
     /// Compute only shard K of N (points with index % N == K-1); `--shard /N` takes K from
     /// SLURM_ARRAY_TASK_ID (minus SLURM_ARRAY_TASK_MIN, plus 1). Combine shards with `tetherdyn merge`.
     #[arg(long, value_name = "K/N", help_heading = "Grid")]
@@ -124,6 +133,28 @@ impl Args {
         s.nd_k = self.friction_k_nd;
         s.ip_grid = self.ips.grid()?;
         s.options = self.num.options()?;
+        s.options.brake = match self.brake.as_deref().unwrap_or("locking") {
+            "locking" => {
+                if self.nd_static_friction.is_some() {
+                    input_bail!("nd-static-friction: only used by brake stick-slip (the brake is locking)");
+                }
+                Brake::Locking
+            }
+            "stick-slip" => {
+                if let Some(v) = self.nd_static_friction {
+                    if !(v.is_finite() && v >= s.nd_tension.max && v <= 1e6) {
+                        input_bail!(
+                            "nd-static-friction: must be in [the largest T~0 = {}, 1e6] (static friction is                              at least the sliding friction), got {v}",
+                            s.nd_tension.max
+                        );
+                    }
+                }
+                Brake::StickSlip {
+                    nd_static_friction: self.nd_static_friction,
+                }
+            }
+            other => input_bail!("brake: unknown brake '{other}' (allowed: locking, stick-slip)"),
+        };
         s.validate().map_err(|e| input(e.to_string()))?;
         Ok(s)
     }
@@ -304,6 +335,15 @@ struct Record {
     /// Compute time of the point (its share of its chunk's), s, as bits; 0 in older checkpoints.
     #[serde(default)]
     t: u64,
+    /// Solid-angle weighted AD and PFD as bits. Checkpoints written before these existed lack
+    /// them; such lines are treated like damaged ones (dropped and the points recomputed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    ads: Option<u64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pfds: Option<u64>,
+    /// Stick-slip runs held at the time limit (0 in older checkpoints: no brake option then).
+    #[serde(default)]
+    held: usize,
 }
 
 /// A finished grid point as stored in the checkpoint.
@@ -336,6 +376,9 @@ pub fn encode_line(p: &Finished) -> String {
         band_counts: s.band_counts,
         did_not_finish: s.did_not_finish,
         n_ips: s.n_ips,
+        ads: Some(s.ad_solid_angle.to_bits()),
+        pfds: Some(s.pfd_solid_angle.to_bits()),
+        held: s.held,
     };
     let json = serde_json::to_string(&r).unwrap_or_default();
     format!("{json} {:016x}\n", fnv1a(json.as_bytes()))
@@ -357,6 +400,9 @@ fn decode_line(line: &str) -> Option<Finished> {
             bands: r.bands.map(f64::from_bits),
             did_not_finish: r.did_not_finish,
             n_ips: r.n_ips,
+            ad_solid_angle: f64::from_bits(r.ads?),
+            pfd_solid_angle: f64::from_bits(r.pfds?),
+            held: r.held,
         },
         runtime_s: if runtime_s.is_finite() && runtime_s >= 0.0 {
             runtime_s
@@ -454,6 +500,9 @@ pub struct PointOut {
     pub bands: [f64; 5],
     pub band_counts: [usize; 5],
     pub did_not_finish: usize,
+    pub ad_solid_angle: f64,
+    pub pfd_solid_angle: f64,
+    pub held: usize,
 }
 
 /// summary.json and (with `points`) the `--json` output.
@@ -524,9 +573,18 @@ fn rate(n: usize, s: f64) -> f64 {
 
 /// The figure title of a grid: the tension law.
 pub fn figure_title(spec: &GridSpec) -> String {
-    match spec.nd_k {
+    let law = match spec.nd_k {
         None => "constant friction".to_string(),
         Some(k) => format!("quadratic friction, k~ = {}", k),
+    };
+    match spec.options.brake {
+        Brake::Locking => law,
+        Brake::StickSlip {
+            nd_static_friction: None,
+        } => format!("{law}, stick-slip brake (T~s = T~0)"),
+        Brake::StickSlip {
+            nd_static_friction: Some(v),
+        } => format!("{law}, stick-slip brake (T~s = {v})"),
     }
 }
 
@@ -617,6 +675,9 @@ pub fn write_outputs(
                 bands: s.bands,
                 band_counts: s.band_counts,
                 did_not_finish: s.did_not_finish,
+                ad_solid_angle: s.ad_solid_angle,
+                pfd_solid_angle: s.pfd_solid_angle,
+                held: s.held,
             })
             .collect(),
     );

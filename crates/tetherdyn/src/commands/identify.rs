@@ -19,6 +19,7 @@ use std::path::PathBuf;
 use tetherdyn_analysis::design::{
     evaluate_sweep, identify, Deployer, DesignOptions, IdentifyInput, IdentifyOptions, Range, SubGrid, Target,
 };
+use tetherdyn_analysis::sweep::SweepOptions;
 
 /// Flags of `tetherdyn identify`.
 #[derive(clap::Args)]
@@ -173,6 +174,11 @@ pub fn run(args: Args) -> Result<()> {
         ..MissionArgs::default()
     }
     .resolve()?;
+    if resolved.static_friction_n.is_some() {
+        input_bail!(
+            "static-friction: identify maps nondimensional ranges, where a fixed force in N is no fixed              T~s; give nd-static-friction or leave it at the default (Ts = T0 at every point)"
+        );
+    }
     let Some(dim) = resolved.dim else {
         input_bail!("mission: identify needs a dimensional mission file (altitude and length)");
     };
@@ -213,7 +219,10 @@ pub fn run(args: Args) -> Result<()> {
         n_speed: n,
         max_designs: n_designs,
         grid: args.ips.grid()?,
-        sweep: args.num.options()?,
+        sweep: SweepOptions {
+            brake: resolved.brake,
+            ..args.num.options()?
+        },
     };
     args.num.install_threads()?;
     let input_ = IdentifyInput {
@@ -224,6 +233,18 @@ pub fn run(args: Args) -> Result<()> {
         ranges,
         target,
     };
+    if let tetherdyn_models::short::Brake::StickSlip {
+        nd_static_friction: Some(ts),
+    } = opts.sweep.brake
+    {
+        let top = tetherdyn_analysis::design::nd_ranges(&input_).nd_tension.max;
+        if ts < top {
+            input_bail!(
+                "nd-static-friction: must be >= the largest T~0 of the ranges ({}), got {ts}",
+                fmt_num(top)
+            );
+        }
+    }
     let rep = identify(&input_, &opts).map_err(|e| input(e.to_string()))?;
     let dopts = DesignOptions {
         grid: opts.grid,

@@ -48,10 +48,16 @@ pub struct MapSummary<'a> {
     pub nd_speed: f64,
     pub ad: f64,
     pub pfd: f64,
+    /// AD and PFD with each IP weighted by the solid angle of its initial directions.
+    pub ad_solid_angle: f64,
+    pub pfd_solid_angle: f64,
     /// Shares of the five bands in percent: [0,25), [25,50), [50,75), [75,100) %, full.
     pub bands: [f64; 5],
     pub band_counts: [usize; 5],
     pub did_not_finish: usize,
+    /// Stick-slip brake: IPs held by the brake at the time limit (in their length bands).
+    pub held: usize,
+    pub brake: &'static str,
     pub n_ips: usize,
     pub trajectories_integrated: usize,
     pub ip_grid: IpGrid,
@@ -65,11 +71,21 @@ pub fn print_summary(label: &str, nd_t: f64, nd_v: f64, s: &Summary) {
     println!("nondim    T~0 = {nd_t:.6}, L~'0 = {nd_v:.6}");
     println!("AD        {:.2} %", s.ad);
     println!("PFD       {:.2} %", s.pfd);
+    println!(
+        "solid angle  AD {:.2} %, PFD {:.2} % (each IP weighted by its share of the directions)",
+        s.ad_solid_angle, s.pfd_solid_angle
+    );
     println!("band        IPs   share");
     for ((label, count), share) in BAND_LABELS.iter().zip(s.band_counts).zip(s.bands) {
         println!("{label:<10} {count:>5} {share:>6.2} %");
     }
     println!("did not finish: {} of {} IPs", s.did_not_finish, s.n_ips);
+    if s.held > 0 {
+        println!(
+            "held by the brake at the time limit: {} of {} IPs (in their length bands)",
+            s.held, s.n_ips
+        );
+    }
 }
 
 /// Writes ips.csv for a sweep.
@@ -92,7 +108,8 @@ pub fn write_ips_csv(path: &std::path::Path, sw: &Sweep, dim: Option<&DimMission
 pub fn run(args: Args) -> Result<()> {
     let m = args.mission.resolve()?;
     let grid = args.ips.grid()?;
-    let opts = args.num.options()?;
+    let mut opts = args.num.options()?;
+    opts.brake = m.brake;
     args.num.install_threads()?;
 
     if !grid.ends_on_max() {
@@ -130,9 +147,13 @@ pub fn run(args: Args) -> Result<()> {
         nd_speed: m.nd.nd_speed,
         ad: s.ad,
         pfd: s.pfd,
+        ad_solid_angle: s.ad_solid_angle,
+        pfd_solid_angle: s.pfd_solid_angle,
         bands: s.bands,
         band_counts: s.band_counts,
         did_not_finish: s.did_not_finish,
+        held: s.held,
+        brake: opts.brake.name(),
         n_ips: s.n_ips,
         trajectories_integrated: sw.trajectories,
         ip_grid: grid,

@@ -10,7 +10,7 @@ use anyhow::Result;
 use serde::Serialize;
 use std::path::PathBuf;
 use tetherdyn_analysis::study::{
-    one_at_a_time, run_study, table_2_1_missions, DimFriction, Parameter, StudyRow, TABLE_2_1,
+    one_at_a_time, run_study_braked, table_2_1_missions, DimFriction, Parameter, StudyRow, TABLE_2_1,
 };
 use tetherdyn_models::short::TensionLaw;
 
@@ -63,7 +63,10 @@ struct Row {
     nd_speed: f64,
     ad: f64,
     pfd: f64,
+    ad_solid_angle: f64,
+    pfd_solid_angle: f64,
     did_not_finish: usize,
+    held: usize,
     published_ad: Option<f64>,
     published_pfd: Option<f64>,
     ad_diff: Option<f64>,
@@ -82,7 +85,10 @@ fn row(r: &StudyRow, varied: Option<Parameter>, published: Option<(f64, f64)>) -
         nd_speed: r.nd_speed,
         ad: r.ad,
         pfd: r.pfd,
+        ad_solid_angle: r.ad_solid_angle,
+        pfd_solid_angle: r.pfd_solid_angle,
         did_not_finish: r.did_not_finish,
+        held: r.summary.held,
         published_ad: published.map(|p| p.0),
         published_pfd: published.map(|p| p.1),
         ad_diff: published.map(|p| r.ad - p.0),
@@ -108,10 +114,29 @@ fn list(field: &str, text: &str, dim: Dim) -> Result<Vec<f64>> {
     Ok(v)
 }
 
+/// A fixed static friction must be at least every mission's sliding friction T0.
+fn check_static_friction<'a>(
+    static_friction_n: Option<f64>,
+    missions: impl Iterator<Item = &'a tetherdyn_models::short::DimMission>,
+) -> Result<()> {
+    if let Some(f) = static_friction_n {
+        for c in missions {
+            if c.tension_n > f {
+                input_bail!(
+                    "static-friction: must be >= every mission's T0 ({} mN), got {} mN",
+                    c.tension_n * 1e3,
+                    f * 1e3
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Runs the subcommand.
 pub fn run(args: Args) -> Result<()> {
     let grid = args.ips.grid()?;
-    let opts = args.num.options()?;
+    let mut opts = args.num.options()?;
     args.num.install_threads()?;
     let m = if args.table_2_1 {
         let mut margs = args.mission.clone();
@@ -122,6 +147,7 @@ pub fn run(args: Args) -> Result<()> {
     } else {
         args.mission.resolve()?
     };
+    opts.brake = m.brake;
     let base = m
         .dim
         .clone()
@@ -158,7 +184,8 @@ pub fn run(args: Args) -> Result<()> {
     let rows: Vec<Row> = if args.table_2_1 {
         let body = constants_body(args.mission.constants.as_deref().unwrap_or("mantri2007"))?;
         let missions = table_2_1_missions(&body);
-        let res = run_study(&missions, friction, &grid, &opts);
+        check_static_friction(m.static_friction_n, missions.iter())?;
+        let res = run_study_braked(&missions, friction, m.static_friction_n, &grid, &opts);
         res.iter()
             .zip(TABLE_2_1.iter())
             .map(|(r, p)| row(r, None, Some((p.ad, p.pfd))))
@@ -173,8 +200,9 @@ pub fn run(args: Args) -> Result<()> {
         for (_, c) in &cases {
             c.validate().map_err(|e| input(e.to_string()))?;
         }
+        check_static_friction(m.static_friction_n, cases.iter().map(|(_, c)| c))?;
         let missions: Vec<_> = cases.iter().map(|(_, c)| c.clone()).collect();
-        let res = run_study(&missions, friction, &grid, &opts);
+        let res = run_study_braked(&missions, friction, m.static_friction_n, &grid, &opts);
         res.iter()
             .zip(&cases)
             .map(|(r, (p, _))| row(r, Some(*p), None))
@@ -197,10 +225,10 @@ pub fn run(args: Args) -> Result<()> {
             opts.rtol,
             opts.atol
         );
-        println!("T0 mN  mbar kg  L'0 m/s |   AD %  publ.   diff |  PFD %  publ.   diff");
+        println!("T0 mN  mbar kg  L'0 m/s |   AD %  publ.   diff |  PFD %  publ.   diff | AD sa %  PFD sa %");
         for r in &rows {
             println!(
-                "{:>5} {:>8} {:>8} | {:>6.2} {:>6.2} {:>+6.2} | {:>6.2} {:>6.2} {:>+6.2}",
+                "{:>5} {:>8} {:>8} | {:>6.2} {:>6.2} {:>+6.2} | {:>6.2} {:>6.2} {:>+6.2} | {:>7.2} {:>8.2}",
                 r.tension_mn,
                 r.mass_kg,
                 r.speed_ms,
@@ -209,14 +237,19 @@ pub fn run(args: Args) -> Result<()> {
                 r.ad_diff.unwrap_or(0.0),
                 r.pfd,
                 r.published_pfd.unwrap_or(f64::NAN),
-                r.pfd_diff.unwrap_or(0.0)
+                r.pfd_diff.unwrap_or(0.0),
+                r.ad_solid_angle,
+                r.pfd_solid_angle
             );
         }
+        println!("AD sa, PFD sa: each IP weighted by the solid angle of its initial directions");
     } else {
-        println!("varied    T0 mN  mbar kg  L'0 m/s   h km  Lf km |    T~0   L~'0 |   AD %  PFD %  DNF");
+        println!(
+            "varied    T0 mN  mbar kg  L'0 m/s   h km  Lf km |    T~0   L~'0 |   AD %  PFD % | AD sa %  PFD sa %  DNF"
+        );
         for r in &rows {
             println!(
-                "{:<8} {:>6} {:>8} {:>8} {:>6} {:>6} | {:>6.3} {:>6.3} | {:>6.2} {:>6.2} {:>4}",
+                "{:<8} {:>6} {:>8} {:>8} {:>6} {:>6} | {:>6.3} {:>6.3} | {:>6.2} {:>6.2} | {:>7.2} {:>8.2} {:>4}",
                 r.varied
                     .map(|p| format!("{p:?}").to_lowercase())
                     .unwrap_or_default(),
@@ -229,9 +262,12 @@ pub fn run(args: Args) -> Result<()> {
                 r.nd_speed,
                 r.ad,
                 r.pfd,
+                r.ad_solid_angle,
+                r.pfd_solid_angle,
                 r.did_not_finish
             );
         }
+        println!("AD sa, PFD sa: each IP weighted by the solid angle of its initial directions");
     }
     println!("wrote {}/study.csv", dir.display());
     Ok(())

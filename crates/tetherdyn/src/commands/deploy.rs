@@ -92,6 +92,8 @@ struct LibrationOut {
 struct Report {
     outcome: &'static str,
     law: &'static str,
+    /// The brake at L' = 0: locking or stick-slip (events held / slides / slack).
+    brake: &'static str,
     final_length_m: Option<f64>,
     final_length_fraction: f64,
     final_speed_m_s: Option<f64>,
@@ -365,6 +367,7 @@ pub fn run(args: Args) -> Result<()> {
     let report = Report {
         outcome: out.outcome,
         law: law_name,
+        brake: m.brake.name(),
         final_length_m: lf.map(|l| out.end.length * l),
         final_length_fraction: out.end.length,
         final_speed_m_s: vscale.map(|v| out.end.length_rate * v),
@@ -421,6 +424,9 @@ pub fn run(args: Args) -> Result<()> {
 fn print_report(r: &Report, label: &str, theta: f64, phi: f64) {
     println!("mission      {label}");
     println!("law          {}", r.law);
+    if r.brake != "locking" {
+        println!("brake        {}", r.brake);
+    }
     if r.law != "prescribed" {
         println!("nondim       T~0 = {:.6}, L~'0 = {:.6}", r.nd_tension, r.nd_speed);
     }
@@ -476,7 +482,14 @@ fn print_report(r: &Report, label: &str, theta: f64, phi: f64) {
         _ if r.law == "prescribed" => println!("slack        none (the required tension stays >= 0)"),
         _ => {}
     }
-    for e in &r.events {
+    const SHOWN: usize = 20;
+    if r.events.len() > SHOWN {
+        println!(
+            "events       {} (the first {SHOWN} below; all in --json)",
+            r.events.len()
+        );
+    }
+    for e in r.events.iter().take(SHOWN) {
         let when = match e.t_s {
             Some(t) => format!("{t:.3} s"),
             None => format!("t~ = {:.6}", e.t_nd),

@@ -1,0 +1,282 @@
+//! End-to-end tests of the stick-slip brake and the solid-angle metrics through the CLI: the flag
+//! and the TOML key in every command, the `held` outcome, and one-line input errors (exit 2, no
+//! output folder).
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn tetherdyn(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_tetherdyn"))
+        .args(args)
+        .output()
+        .expect("run tetherdyn")
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let mut a = args.to_vec();
+    a.push("--json");
+    let out = tetherdyn(&a);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    serde_json::from_str(text.trim().lines().last().unwrap()).unwrap()
+}
+
+fn coarse() -> Vec<&'static str> {
+    vec!["--ip-step", "30"]
+}
+
+fn write_mission(dir: &Path, brake: &str) -> PathBuf {
+    let p = dir.join("m.toml");
+    std::fs::write(
+        &p,
+        format!(
+            "tension = \"75mN\"\nmass = \"17.5kg\"\nspeed = \"4m/s\"\naltitude = \"1200km\"\nlength = \"2.85km\"\n\
+             [deployer]\n{brake}\n"
+        ),
+    )
+    .unwrap();
+    p
+}
+
+#[test]
+fn map_reports_solid_angle_metrics_and_the_brake() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = |n: &str| dir.path().join(n).to_str().unwrap().to_string();
+    let lock = json(&["map", "--out", &o("a")]);
+    assert!((lock["pfd"].as_f64().unwrap() - 18.41).abs() < 0.01);
+    // The full region lies around phi0 = 0, which the IP count under-weights.
+    assert!(lock["pfd_solid_angle"].as_f64().unwrap() > lock["pfd"].as_f64().unwrap() + 5.0);
+    assert_eq!(lock["brake"], "locking");
+    assert_eq!(lock["held"], 0);
+    // A huge static friction holds every stopped IP: held, at the same lengths as locking.
+    let huge = json(&[
+        "map",
+        "--brake",
+        "stick-slip",
+        "--static-friction",
+        "1000N",
+        "--out",
+        &o("b"),
+    ]);
+    assert_eq!(huge["brake"], "stick-slip");
+    assert_eq!(huge["pfd"], lock["pfd"]);
+    assert_eq!(huge["band_counts"], lock["band_counts"]);
+    assert_eq!(huge["held"].as_u64().unwrap() as usize, 1369 - 252);
+    assert!((huge["ad"].as_f64().unwrap() - lock["ad"].as_f64().unwrap()).abs() < 1e-4);
+    let csv = std::fs::read_to_string(dir.path().join("b/ips.csv")).unwrap();
+    assert!(csv.contains(",held,") && !csv.contains("NaN"));
+    // The same from the mission file's [deployer] section.
+    let m = write_mission(dir.path(), "brake = \"stick-slip\"\nstatic_friction = \"1000N\"");
+    let file = json(&["map", "--mission", m.to_str().unwrap(), "--out", &o("c")]);
+    assert_eq!(file["ad"], huge["ad"]);
+}
+
+#[test]
+fn every_command_takes_the_brake() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = |n: &str| dir.path().join(n).to_str().unwrap().to_string();
+    let d = json(&[
+        "deploy",
+        "--brake",
+        "stick-slip",
+        "--theta",
+        "-60",
+        "--out",
+        &o("d"),
+    ]);
+    assert_eq!(d["brake"], "stick-slip");
+    let names: Vec<&str> = d["events"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names.first(), Some(&"held"), "{names:?}");
+    assert!(names.contains(&"slides"));
+    let held = json(&[
+        "deploy",
+        "--brake",
+        "stick-slip",
+        "--static-friction",
+        "1000N",
+        "--theta",
+        "-60",
+        "--out",
+        &o("e"),
+    ]);
+    assert_eq!(held["outcome"], "held");
+    let mut s = vec![
+        "study",
+        "--brake",
+        "stick-slip",
+        "--vary-speed",
+        "3m/s,5m/s",
+        "--out",
+    ];
+    let so = o("s");
+    s.push(&so);
+    s.extend(coarse());
+    let st = json(&s);
+    assert_eq!(st.as_array().unwrap().len(), 2);
+    assert!(st[0]["pfd_solid_angle"].is_number() && st[0]["held"].is_number());
+    let g = json(&[
+        "grid",
+        "--brake",
+        "stick-slip",
+        "--points",
+        "2",
+        "--nd-tension-range",
+        "1,2",
+        "--nd-speed-range",
+        "1,2",
+        "--ip-step",
+        "45",
+        "--out",
+        &o("g"),
+    ]);
+    assert_eq!(g["points"].as_array().unwrap().len(), 4);
+    assert!(g["points"][0]["pfd_solid_angle"].is_number());
+    // Few IPs: the stick-slip runs take the scalar path (this is a debug build).
+    for cmd in ["design", "identify"] {
+        let mut a = vec![
+            cmd,
+            "--brake",
+            "stick-slip",
+            "--ip-step",
+            "90",
+            "--subgrid-points",
+            "2",
+            "--out",
+        ];
+        let od = o(cmd);
+        a.push(&od);
+        let out = tetherdyn(&a);
+        assert!(
+            out.status.success(),
+            "{cmd}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+}
+
+#[test]
+fn bad_brake_input_is_one_line_exit_2_and_no_output() {
+    let dir = tempfile::tempdir().unwrap();
+    for (args, start) in [
+        (
+            vec!["map", "--brake", "sticky"],
+            "error: brake: unknown brake 'sticky'",
+        ),
+        (
+            vec!["map", "--static-friction", "80mN"],
+            "error: static-friction: only used by brake stick-slip",
+        ),
+        (
+            vec!["map", "--brake", "stick-slip", "--static-friction", "50mN"],
+            "error: static-friction: must be >= tension T0 (75 mN",
+        ),
+        (
+            vec!["map", "--brake", "stick-slip", "--static-friction", "-1N"],
+            "error: static-friction: must be >=",
+        ),
+        (
+            vec!["map", "--brake", "stick-slip", "--static-friction", "1e400N"],
+            "error: static-friction:",
+        ),
+        (
+            vec![
+                "map",
+                "--brake",
+                "stick-slip",
+                "--nd-tension",
+                "2",
+                "--nd-speed",
+                "1",
+                "--nd-static-friction",
+                "1",
+            ],
+            "error: nd-static-friction: must be in [T~0 = 2, 1e6]",
+        ),
+        (
+            vec![
+                "map",
+                "--brake",
+                "stick-slip",
+                "--nd-tension",
+                "2",
+                "--nd-speed",
+                "1",
+                "--static-friction",
+                "1N",
+            ],
+            "error: static-friction: a nondimensional mission takes nd-static-friction",
+        ),
+        (
+            vec![
+                "deploy",
+                "--brake",
+                "stick-slip",
+                "--law",
+                "feedback",
+                "--t-max",
+                "4N",
+                "--mass",
+                "17.5kg",
+                "--speed",
+                "4m/s",
+                "--altitude",
+                "1200km",
+                "--length",
+                "2.85km",
+            ],
+            "error: brake: stick-slip applies to the friction laws",
+        ),
+        (
+            vec!["grid", "--brake", "stick-slip", "--nd-static-friction", "5"],
+            "error: nd-static-friction: must be in [the largest T~0 = 220",
+        ),
+        (
+            vec![
+                "study",
+                "--brake",
+                "stick-slip",
+                "--static-friction",
+                "80mN",
+                "--table-2-1",
+            ],
+            "error: static-friction: must be >= every mission's T0 (100 mN)",
+        ),
+        (
+            vec!["identify", "--brake", "stick-slip", "--static-friction", "1N"],
+            "error: static-friction: identify maps nondimensional ranges",
+        ),
+        (
+            vec![
+                "design",
+                "--brake",
+                "stick-slip",
+                "--static-friction",
+                "80mN",
+                "--tension-range",
+                "90mN,200mN",
+            ],
+            "error: static-friction: must be >= the largest T0 design runs (90 mN",
+        ),
+    ] {
+        let out_dir = dir.path().join("never");
+        let mut a = args.clone();
+        let od = out_dir.to_str().unwrap().to_string();
+        a.push("--out");
+        a.push(&od);
+        let out = tetherdyn(&a);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{args:?}: {err}");
+        assert!(err.starts_with(start), "{args:?}: {err}");
+        assert!(!out_dir.exists(), "{args:?} wrote output");
+    }
+}

@@ -275,7 +275,7 @@ impl SweepOptions {
             nd_static_friction: Some(ts),
         } = self.brake
         {
-            check(ts >= 0.0 && ts <= 1e6, "nd-static-friction", "in [0, 1e6]", ts)?;
+            check((0.0..=1e6).contains(&ts), "nd-static-friction", "in [0, 1e6]", ts)?;
         }
         Ok(())
     }

@@ -280,3 +280,75 @@ fn bad_brake_input_is_one_line_exit_2_and_no_output() {
         assert!(!out_dir.exists(), "{args:?} wrote output");
     }
 }
+
+fn fnv1a(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in bytes {
+        h ^= b as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+#[test]
+fn a_grid_run_from_before_the_brake_and_solid_angle_fields_resumes() {
+    // Make a finished run look like one written before `options.brake` and the checkpoint's
+    // solid-angle fields existed: the manifest without the brake, half the checkpoint lines
+    // without ads/pfds/held (valid checksums), the other half removed. Resuming accepts the
+    // manifest, recomputes the old-format points and gives the fresh run's files.
+    let dir = tempfile::tempdir().unwrap();
+    let g = [
+        "grid",
+        "--points",
+        "3",
+        "--nd-tension-range",
+        "1,3",
+        "--nd-speed-range",
+        "1,2",
+        "--ip-step",
+        "30",
+    ];
+    let fresh = dir.path().join("fresh");
+    let old = dir.path().join("old");
+    for d in [&fresh, &old] {
+        let out = tetherdyn(&[&g[..], &["--out", d.to_str().unwrap()]].concat());
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    }
+    let mpath = old.join("grid_manifest.json");
+    let mut m: serde_json::Value = serde_json::from_slice(&std::fs::read(&mpath).unwrap()).unwrap();
+    for key in ["spec", "spec_exact"] {
+        assert!(m[key]["options"]["brake"].is_object());
+        m[key]["options"].as_object_mut().unwrap().remove("brake");
+    }
+    std::fs::write(&mpath, serde_json::to_vec_pretty(&m).unwrap()).unwrap();
+    let ck = std::fs::read_to_string(old.join("checkpoint.jsonl")).unwrap();
+    let mut lines = Vec::new();
+    for (i, line) in ck.lines().enumerate() {
+        if i % 2 == 1 {
+            continue;
+        }
+        let (json, _) = line.rsplit_once(' ').unwrap();
+        let mut r: serde_json::Value = serde_json::from_str(json).unwrap();
+        for k in ["ads", "pfds", "held"] {
+            assert!(r.as_object_mut().unwrap().remove(k).is_some(), "{k} in {json}");
+        }
+        let j = serde_json::to_string(&r).unwrap();
+        lines.push(format!("{j} {:016x}\n", fnv1a(j.as_bytes())));
+    }
+    std::fs::write(old.join("checkpoint.jsonl"), lines.concat()).unwrap();
+    let out = tetherdyn(&[&g[..], &["--out", old.to_str().unwrap(), "--resume"]].concat());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    for f in ["grid.csv"] {
+        assert_eq!(
+            std::fs::read(old.join(f)).unwrap(),
+            std::fs::read(fresh.join(f)).unwrap()
+        );
+    }
+    let pts = |d: &Path| -> serde_json::Value {
+        let o = tetherdyn(&[&g[..], &["--out", d.to_str().unwrap(), "--resume", "--json"]].concat());
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        v["points"].clone()
+    };
+    assert_eq!(pts(&old), pts(&fresh));
+}

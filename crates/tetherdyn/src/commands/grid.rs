@@ -226,6 +226,12 @@ impl Manifest {
     pub fn exact_spec(&self) -> Result<GridSpec> {
         Ok(serde_json::from_value(inexact(self.spec_exact.clone())?)?)
     }
+
+    /// The exact spec read back and written again, so that fields added since the manifest was
+    /// written (the brake) appear with their defaults and compare equal to a run that gives them so.
+    pub fn normalized_exact(&self) -> Result<Value> {
+        Ok(exact(serde_json::to_value(self.exact_spec()?)?))
+    }
 }
 
 /// Replaces every float of a JSON value by `"f64:<16 hex digits>"` of its bits.
@@ -823,7 +829,7 @@ pub fn run(args: Args) -> Result<()> {
             input_bail!("resume: needs --out DIR, the folder of the run to continue");
         };
         let old = read_manifest(d)?;
-        if let Some(diff) = spec_difference(&old.spec_exact, &manifest.spec_exact) {
+        if let Some(diff) = spec_difference(&old.normalized_exact()?, &manifest.spec_exact) {
             input_bail!(
                 "resume: the grid differs from the one in {} ({diff}; stored vs given); use the same flags or a new --out folder",
                 d.join(MANIFEST).display()

@@ -54,7 +54,7 @@ pub fn run(args: Args) -> Result<()> {
             }
         }
         let m = read_manifest(d)?;
-        if let Some(diff) = spec_difference(&m0.spec_exact, &m.spec_exact) {
+        if let Some(diff) = spec_difference(&m0.normalized_exact()?, &m.normalized_exact()?) {
             input_bail!(
                 "{}: a different grid from {} ({diff}); shards must come from the same grid flags",
                 d.display(),

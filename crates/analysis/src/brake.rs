@@ -1,4 +1,4 @@
-//! Deployment with a stick-slip friction brake ([`Brake::StickSlip`], docs/laws.md "The brake"):
+//! Deployment with a stick-slip friction brake ([`Brake::StickSlip`](tetherdyn_models::short::Brake::StickSlip), docs/laws.md "The brake"):
 //! a hybrid system integrated with the scalar driver, restarted at every switch.
 //!
 //! Phases and their terminal events:

@@ -338,12 +338,10 @@ fn a_grid_run_from_before_the_brake_and_solid_angle_fields_resumes() {
     std::fs::write(old.join("checkpoint.jsonl"), lines.concat()).unwrap();
     let out = tetherdyn(&[&g[..], &["--out", old.to_str().unwrap(), "--resume"]].concat());
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    for f in ["grid.csv"] {
-        assert_eq!(
-            std::fs::read(old.join(f)).unwrap(),
-            std::fs::read(fresh.join(f)).unwrap()
-        );
-    }
+    assert_eq!(
+        std::fs::read(old.join("grid.csv")).unwrap(),
+        std::fs::read(fresh.join("grid.csv")).unwrap()
+    );
     let pts = |d: &Path| -> serde_json::Value {
         let o = tetherdyn(&[&g[..], &["--out", d.to_str().unwrap(), "--resume", "--json"]].concat());
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));

@@ -262,9 +262,26 @@ impl Default for SweepOptions {
 impl SweepOptions {
     /// Checks tolerances, eps and the time limit.
     pub fn validate(&self) -> Result<(), SweepError> {
-        check(self.rtol > 0.0 && self.rtol < 1.0, "rtol", "in (0, 1)", self.rtol)?;
-        check(self.atol > 0.0 && self.atol < 1.0, "atol", "in (0, 1)", self.atol)?;
-        check(self.eps > 0.0 && self.eps < 0.1, "eps", "in (0, 0.1)", self.eps)?;
+        // Tolerances below these cannot be met in double precision (the step size underflows or
+        // the step budget is spent), and eps below 1e-12 overflows the first derivatives.
+        check(
+            (1e-14..0.1).contains(&self.rtol),
+            "rtol",
+            "in [1e-14, 0.1)",
+            self.rtol,
+        )?;
+        check(
+            (1e-16..0.1).contains(&self.atol),
+            "atol",
+            "in [1e-16, 0.1)",
+            self.atol,
+        )?;
+        check(
+            (1e-12..0.1).contains(&self.eps),
+            "eps",
+            "in [1e-12, 0.1)",
+            self.eps,
+        )?;
         check(
             self.t_max > 0.0 && self.t_max <= 1e6,
             "time-limit",

@@ -164,7 +164,11 @@ fn bad_input_is_one_line_exit_2_and_no_files() {
     }
     assert_input_error(&["deploy", "--theta", "91", "--out", o], "theta", &out);
     assert_input_error(&["deploy", "--phi", "-90.5", "--out", o], "phi", &out);
-    assert_input_error(&["deploy", "--tension", "75mN", "--out", o], "mass", &out);
+    assert_input_error(&["deploy", "--mass", "1e308", "--out", o], "mass", &out);
+    assert_input_error(&["deploy", "--tension", "1e308", "--out", o], "tension", &out);
+    assert_input_error(&["deploy", "--altitude", "1e308", "--out", o], "altitude", &out);
+    assert_input_error(&["deploy", "--length", "1e308", "--out", o], "length", &out);
+    assert_input_error(&["deploy", "--speed", "1e308", "--out", o], "speed", &out);
     assert_input_error(&["map", "--ip-step", "0", "--out", o], "ip-step", &out);
     assert_input_error(&["map", "--rtol", "2", "--out", o], "rtol", &out);
     assert_input_error(&["map", "--nd-tension", "1", "--out", o], "nd-speed", &out);
@@ -323,4 +327,25 @@ fn study_table_2_1_json() {
         rows[0]["ad"].as_f64().unwrap() > rows[1]["ad"].as_f64().unwrap(),
         "less friction deploys further"
     );
+}
+
+/// One flag changes one field of the default mission; the others keep their defaults.
+#[test]
+fn one_flag_changes_one_field_of_the_default_mission() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = dir.path().join("d");
+    let v = json(&run(&[
+        "deploy",
+        "--tension",
+        "50mN",
+        "--json",
+        "--out",
+        o.to_str().unwrap(),
+    ]));
+    let o2 = dir.path().join("e");
+    let d = json(&run(&["deploy", "--json", "--out", o2.to_str().unwrap()]));
+    // T~0 is proportional to T0 (eq. 2.10) with every other field the default's: 50/75.
+    let ratio = v["nd_tension"].as_f64().unwrap() / d["nd_tension"].as_f64().unwrap();
+    assert!((ratio - 2.0 / 3.0).abs() < 1e-12, "{ratio}");
+    assert_eq!(v["nd_speed"], d["nd_speed"]);
 }

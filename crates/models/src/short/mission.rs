@@ -81,7 +81,11 @@ fn bounded(ok: bool, field: &'static str, allowed: &'static str, value: f64) -> 
     if ok && value.is_finite() {
         Ok(())
     } else {
-        Err(MissionError::OutOfRange { field, allowed, value })
+        Err(MissionError::OutOfRange {
+            field,
+            allowed,
+            value,
+        })
     }
 }
 
@@ -97,7 +101,12 @@ impl DimMission {
         positive("speed", self.speed_m_s)?;
         positive("altitude", self.altitude_m)?;
         positive("length", self.length_m)?;
-        bounded(self.mass_kg <= MASS_MAX_KG, "mass", "in (0, 1e12] kg", self.mass_kg)?;
+        bounded(
+            self.mass_kg <= MASS_MAX_KG,
+            "mass",
+            "in (0, 1e12] kg",
+            self.mass_kg,
+        )?;
         bounded(
             self.altitude_m <= ALTITUDE_MAX_M,
             "altitude",
@@ -167,7 +176,12 @@ impl NdMission {
     pub fn validate(&self) -> Result<(), MissionError> {
         non_negative("nd-tension", self.nd_tension)?;
         positive("nd-speed", self.nd_speed)?;
-        bounded(self.nd_tension <= ND_MAX, "nd-tension", "in [0, 1e6]", self.nd_tension)?;
+        bounded(
+            self.nd_tension <= ND_MAX,
+            "nd-tension",
+            "in [0, 1e6]",
+            self.nd_tension,
+        )?;
         bounded(self.nd_speed <= ND_MAX, "nd-speed", "in (0, 1e6]", self.nd_speed)?;
         Ok(())
     }
@@ -234,16 +248,73 @@ mod tests {
             Err(MissionError::OutOfRange { field, .. }) => field,
             Ok(()) => "ok",
         };
-        assert_eq!(field(DimMission { mass_kg: 1e308, ..base.clone() }), "mass");
-        assert_eq!(field(DimMission { length_m: 1e308, ..base.clone() }), "length");
-        assert_eq!(field(DimMission { altitude_m: 1e308, ..base.clone() }), "altitude");
-        assert_eq!(field(DimMission { tension_n: 1e308, ..base.clone() }), "tension");
-        assert_eq!(field(DimMission { speed_m_s: 1e308, ..base.clone() }), "speed");
+        assert_eq!(
+            field(DimMission {
+                mass_kg: 1e308,
+                ..base.clone()
+            }),
+            "mass"
+        );
+        assert_eq!(
+            field(DimMission {
+                length_m: 1e308,
+                ..base.clone()
+            }),
+            "length"
+        );
+        assert_eq!(
+            field(DimMission {
+                altitude_m: 1e308,
+                ..base.clone()
+            }),
+            "altitude"
+        );
+        assert_eq!(
+            field(DimMission {
+                tension_n: 1e308,
+                ..base.clone()
+            }),
+            "tension"
+        );
+        assert_eq!(
+            field(DimMission {
+                speed_m_s: 1e308,
+                ..base.clone()
+            }),
+            "speed"
+        );
         // 5 % of R + h = 0.05 * 7578 km = 378.9 km.
-        assert_eq!(field(DimMission { length_m: 378e3, ..base.clone() }), "ok");
-        assert_eq!(field(DimMission { length_m: 380e3, ..base.clone() }), "length");
-        assert!(NdMission { nd_tension: 1e6, nd_speed: 1e6 }.validate().is_ok());
-        assert!(NdMission { nd_tension: 1.1e6, nd_speed: 1.0 }.validate().is_err());
-        assert!(NdMission { nd_tension: 1.0, nd_speed: f64::INFINITY }.validate().is_err());
+        assert_eq!(
+            field(DimMission {
+                length_m: 378e3,
+                ..base.clone()
+            }),
+            "ok"
+        );
+        assert_eq!(
+            field(DimMission {
+                length_m: 380e3,
+                ..base.clone()
+            }),
+            "length"
+        );
+        assert!(NdMission {
+            nd_tension: 1e6,
+            nd_speed: 1e6
+        }
+        .validate()
+        .is_ok());
+        assert!(NdMission {
+            nd_tension: 1.1e6,
+            nd_speed: 1.0
+        }
+        .validate()
+        .is_err());
+        assert!(NdMission {
+            nd_tension: 1.0,
+            nd_speed: f64::INFINITY
+        }
+        .validate()
+        .is_err());
     }
 }

@@ -74,7 +74,8 @@ pub fn print_summary(label: &str, nd_t: f64, nd_v: f64, s: &Summary) -> Result<(
     outln!("PFD       {:.2} %", s.pfd)?;
     outln!(
         "solid angle  AD {:.2} %, PFD {:.2} % (each IP weighted by its share of the directions)",
-        s.ad_solid_angle, s.pfd_solid_angle
+        s.ad_solid_angle,
+        s.pfd_solid_angle
     )?;
     outln!("band        IPs   share")?;
     for ((label, count), share) in BAND_LABELS.iter().zip(s.band_counts).zip(s.bands) {
@@ -84,7 +85,8 @@ pub fn print_summary(label: &str, nd_t: f64, nd_v: f64, s: &Summary) -> Result<(
     if s.held > 0 {
         outln!(
             "held by the brake at the time limit: {} of {} IPs (in their length bands)",
-            s.held, s.n_ips
+            s.held,
+            s.n_ips
         )?;
     }
     Ok(())

@@ -203,7 +203,7 @@ pub fn stick_slip_from(
                     Phase::Held | Phase::Slack => Outcome::Held,
                 }
             }
-            _ => break Outcome::DidNotFinish,
+            _ => break Outcome::Failed,
         };
         phase = match (phase, event) {
             (Phase::Sliding, 1) => break Outcome::Full,

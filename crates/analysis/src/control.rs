@@ -101,6 +101,8 @@ pub enum ControlEnd {
     Full,
     Collapsed,
     DidNotFinish,
+    /// The integration failed (see [`crate::sweep::Outcome::Failed`]).
+    Failed,
 }
 
 impl ControlEnd {
@@ -110,6 +112,7 @@ impl ControlEnd {
             ControlEnd::Full => "full",
             ControlEnd::Collapsed => "collapsed",
             ControlEnd::DidNotFinish => "did_not_finish",
+            ControlEnd::Failed => "integration_failed",
         }
     }
 }
@@ -353,7 +356,8 @@ pub fn feedback_raw(
         Termination::Event { index: EV_REACHED } => ControlEnd::LengthReached,
         Termination::Event { index: EV_FULL } => ControlEnd::Full,
         Termination::Event { index: EV_COLLAPSED } => ControlEnd::Collapsed,
-        _ => ControlEnd::DidNotFinish,
+        Termination::EndTime => ControlEnd::DidNotFinish,
+        _ => ControlEnd::Failed,
     };
     // A start already in saturation is an event at t~ = 0 (no sign change to detect).
     let (l0, ld0) = l_ld(f, &y0);
@@ -450,6 +454,7 @@ pub fn deploy_feedback_scalar(
         ControlEnd::LengthReached | ControlEnd::Full => Outcome::Full,
         ControlEnd::Collapsed => Outcome::Stopped,
         ControlEnd::DidNotFinish => Outcome::DidNotFinish,
+        ControlEnd::Failed => Outcome::Failed,
     };
     (
         DeployEnd {

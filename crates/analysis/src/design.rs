@@ -1037,6 +1037,41 @@ fn combined(ev: &mut Evaluator, start: &Evaluation, ranges: &OperatingRanges) ->
     rec
 }
 
+/// Every corner of the operating ranges must be a valid mission at this altitude and length
+/// (finite scales, T~0 and L~'0 in the engine's range): an error names the range flag.
+fn validate_corners(ranges: &OperatingRanges, base: &DimMission) -> Result<(), DesignError> {
+    for &t in &[ranges.tension_n.min, ranges.tension_n.max] {
+        for &m in &[ranges.mass_kg.min, ranges.mass_kg.max] {
+            for &v in &[ranges.speed_m_s.min, ranges.speed_m_s.max] {
+                let c = DimMission {
+                    tension_n: t,
+                    mass_kg: m,
+                    speed_m_s: v,
+                    ..base.clone()
+                };
+                if let Err(tetherdyn_models::short::MissionError::OutOfRange { field, allowed, .. }) =
+                    c.validate()
+                {
+                    let (flag, value) = match field {
+                        "tension" => ("tension-range", t),
+                        "mass" => ("mass-range", m),
+                        "speed" => ("speed-range", v),
+                        other => (other, f64::NAN),
+                    };
+                    let _ = allowed;
+                    return Err(DesignError::OutOfRange {
+                        field: flag,
+                        allowed: "ends that give valid missions (T~0 = T0/(mbar Lf Omega^2) in [0, 1e6], \
+                                  L~'0 = L'0/(Omega Lf) in (0, 1e6], mass <= 1e12 kg)",
+                        value,
+                    });
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
 /// §2.4.1: for a given mission, the smallest single-parameter changes (raise L'0, lower T0,
 /// raise mbar) inside the operating ranges that meet the target, and the best combined change.
 pub fn design(
@@ -1049,6 +1084,7 @@ pub fn design(
     validate_mission(mission)?;
     deployer.validate()?;
     ranges.validate()?;
+    validate_corners(ranges, mission)?;
     target.validate()?;
     opts.validate()?;
     let mut ev = Evaluator {
@@ -1299,6 +1335,17 @@ pub fn identify(input: &IdentifyInput, opts: &IdentifyOptions) -> Result<Identif
     )?;
     input.deployer.validate()?;
     input.ranges.validate()?;
+    validate_corners(
+        &input.ranges,
+        &DimMission {
+            tension_n: input.ranges.tension_n.min,
+            mass_kg: input.ranges.mass_kg.min,
+            speed_m_s: input.ranges.speed_m_s.min,
+            altitude_m: input.altitude_m,
+            length_m: input.length_m,
+            body: input.body.clone(),
+        },
+    )?;
     input.target.validate()?;
     check(
         (1..=200).contains(&opts.n_tension),

@@ -149,6 +149,8 @@ pub const MAX_MASS_KG: f64 = 1.0e12;
 pub const MAX_DISTANCE_M: f64 = 1.0e10;
 /// Largest thruster force accepted, N.
 pub const MAX_THRUST_N: f64 = 1.0e7;
+/// Largest thrust acceleration of an end body, m/s^2 (100 g).
+pub const MAX_THRUST_ACCEL_M_S2: f64 = 1.0e3;
 /// Longest run accepted, in periods of the initial orbit (the integrator takes at least 64 steps
 /// per initial orbit): about 270 years at GEO.
 pub const MAX_ORBITS: f64 = 1.0e5;
@@ -293,6 +295,22 @@ impl Case {
                 format!(
                     "{field}: must be in [-{MAX_THRUST_N:e}, {MAX_THRUST_N:e}] N, got {} N",
                     fmt_g(f)
+                )
+            })?;
+        }
+        // Derived scale: the thrust acceleration of the lighter end body (a 1e-300 kg body with a
+        // 1 mN thruster overflows the integration).
+        let m_light = 0.5 * self.mass_kg * (1.0 - self.mass_ratio.abs());
+        for (field, f) in [("thrust-a", self.thrust_a_n), ("thrust-b", self.thrust_b_n)] {
+            let acc = f.abs() / m_light;
+            need(acc.is_finite() && acc <= MAX_THRUST_ACCEL_M_S2, || {
+                format!(
+                    "{field}: must give the lighter end body ({} kg of mass {} kg, mass-ratio {}) an \
+                     acceleration of at most {MAX_THRUST_ACCEL_M_S2} m/s^2, got {} m/s^2",
+                    fmt_g(m_light),
+                    fmt_g(self.mass_kg),
+                    fmt_g(self.mass_ratio),
+                    fmt_g(acc)
                 )
             })?;
         }

@@ -125,7 +125,8 @@ pub fn deploy_reference(
     let outcome = match sol.termination {
         Termination::Event { index: 0 } => Outcome::Stopped,
         Termination::Event { index: 1 } => Outcome::Full,
-        _ => Outcome::DidNotFinish,
+        Termination::EndTime => Outcome::DidNotFinish,
+        _ => Outcome::Failed,
     };
     if outcome == Outcome::Stopped {
         // Continue through the stop (mathematically, not physically) to the first minimum of L~'

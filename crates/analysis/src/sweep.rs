@@ -306,8 +306,13 @@ pub enum Outcome {
     Stopped,
     /// The full tether length was reached.
     Full,
-    /// Neither within the time limit (or the integrator failed); never mixed with the others.
+    /// Neither within the time limit, with a healthy integration; never mixed with the others.
     DidNotFinish,
+    /// The integration itself failed (no accepted step, step budget spent, step-size underflow or
+    /// a non-finite state): an integration error, not an outcome of the physics. Commands refuse
+    /// such results unless asked to keep going; it is in no band and counts in AD at the last
+    /// finite length reached (0 when none).
+    Failed,
     /// Stick-slip brake: the tether was held by the brake (or slack behind it) at the time limit;
     /// its length counts in AD and in its band.
     Held,
@@ -321,6 +326,7 @@ impl Outcome {
             Outcome::Full => "full",
             Outcome::DidNotFinish => "did_not_finish",
             Outcome::Held => "held",
+            Outcome::Failed => "integration_failed",
         }
     }
 }
@@ -343,7 +349,10 @@ fn classify_batch(o: &LaneOutcome<6>) -> DeployEnd {
     let outcome = match o.end {
         BatchEnd::Event { index } if index == EVENT_FULL => Outcome::Full,
         BatchEnd::Event { index } if index == EVENT_STOPPED => Outcome::Stopped,
-        _ => Outcome::DidNotFinish,
+        BatchEnd::EndTime => Outcome::DidNotFinish,
+        BatchEnd::Event { .. } | BatchEnd::MaxSteps | BatchEnd::StepSizeUnderflow | BatchEnd::NonFinite => {
+            Outcome::Failed
+        }
     };
     DeployEnd {
         outcome,
@@ -351,7 +360,12 @@ fn classify_batch(o: &LaneOutcome<6>) -> DeployEnd {
         final_fraction: if outcome == Outcome::Full {
             1.0
         } else {
-            Cartesian::length(&o.y)
+            let l = Cartesian::length(&o.y);
+            if l.is_finite() {
+                l
+            } else {
+                0.0
+            }
         },
         stop_time: o.t,
         steps: o.accepted,
@@ -473,11 +487,18 @@ pub fn deploy_scalar_sampled(
     let outcome = match sol.termination {
         Termination::Event { index: 0 } => Outcome::Stopped,
         Termination::Event { index: 1 } => Outcome::Full,
-        _ => Outcome::DidNotFinish,
+        Termination::EndTime => Outcome::DidNotFinish,
+        _ => Outcome::Failed,
     };
     let end = DeployEnd {
         outcome,
-        final_fraction: if outcome == Outcome::Full { 1.0 } else { length },
+        final_fraction: if outcome == Outcome::Full {
+            1.0
+        } else if length.is_finite() {
+            length
+        } else {
+            0.0
+        },
         stop_time: sol.t,
         steps: sol.stats.accepted as u32,
         rejected: sol.stats.rejected as u32,
@@ -500,6 +521,9 @@ pub struct Summary {
     pub bands: [f64; 5],
     /// Runs that reached neither event within the time limit.
     pub did_not_finish: usize,
+    /// Runs whose integration failed ([`Outcome::Failed`]); in no band.
+    #[serde(default)]
+    pub failed: usize,
     pub n_ips: usize,
     /// Stick-slip brake: runs held by the brake at the time limit (counted in their length band).
     #[serde(default)]
@@ -563,8 +587,10 @@ pub fn summarize_weighted(ends: &[DeployEnd], weights: Option<&[f64]>) -> Summar
     for (i, e) in ends.iter().enumerate() {
         let f = if e.outcome == Outcome::Full {
             1.0
-        } else {
+        } else if e.final_fraction.is_finite() {
             e.final_fraction.min(1.0)
+        } else {
+            0.0
         };
         sum += f;
         let w = weights.map_or(1.0, |w| w[i]);
@@ -578,6 +604,8 @@ pub fn summarize_weighted(ends: &[DeployEnd], weights: Option<&[f64]>) -> Summar
         }
         if e.outcome == Outcome::DidNotFinish {
             s.did_not_finish += 1;
+        } else if e.outcome == Outcome::Failed {
+            s.failed += 1;
         } else {
             s.band_counts[band_of(e)] += 1;
         }

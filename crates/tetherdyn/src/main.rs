@@ -106,7 +106,7 @@ fn main() {
         // One line: the outermost context and its causes joined.
         let msg = e.chain().map(|c| c.to_string()).collect::<Vec<_>>().join(": ");
         // Nothing is left to report to when stderr itself fails.
-        let _ = errln!("error: {}", msg.replace('\n', " "));
+        let _ = errln!("error: {}", error::compact_numbers(&msg.replace('\n', " ")));
         std::process::exit(code);
     }
 }

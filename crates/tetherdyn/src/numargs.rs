@@ -31,9 +31,34 @@ pub struct NumArgs {
     /// Worker threads (default: all cores). Results do not depend on it.
     #[arg(long, allow_hyphen_values = true)]
     pub threads: Option<usize>,
+    /// Write the results even when some IPs' integration failed (counted as `failed`, outcome
+    /// `integration_failed`); by default such a run is an error (exit 1) naming the first one.
+    #[arg(long)]
+    pub keep_going: bool,
 }
 
 impl NumArgs {
+    /// Refuses results that hold failed integrations (exit 1, naming the first one and the cause)
+    /// unless `--keep-going`; with it, prints one warning. `first` describes the first failure.
+    pub fn check_failures(&self, failed: usize, total: usize, first: &str) -> Result<()> {
+        if failed == 0 {
+            return Ok(());
+        }
+        let what = format!(
+            "{failed} of {total} IP runs failed to integrate (step-size underflow, a non-finite state or \
+             the step budget spent; first: {first})"
+        );
+        if self.keep_going {
+            crate::errln!("warning: integration: {what}; written as integration_failed (--keep-going)")?;
+            Ok(())
+        } else {
+            anyhow::bail!(
+                "integration: {what}; the mission or the tolerances are outside what the integrator \
+                 resolves: check them, or pass --keep-going to write the results anyway"
+            )
+        }
+    }
+
     /// Builds validated sweep options.
     pub fn options(&self) -> Result<SweepOptions> {
         let mut o = SweepOptions::default();

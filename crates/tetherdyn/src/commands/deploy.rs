@@ -294,6 +294,15 @@ pub fn run(args: Args) -> Result<()> {
             rhs_evals: stats.rhs_evals,
         }
     };
+    if out.outcome == "integration_failed" {
+        anyhow::bail!(
+            "integration: the integration failed at theta0 = {theta} deg, phi0 = {phi} deg after {} accepted \
+             and {} rejected steps (step-size underflow, a non-finite state or the step budget spent); \
+             the mission or the tolerances are outside what the integrator resolves",
+            out.steps,
+            out.rejected
+        );
+    }
     let omega = m.dim.as_ref().map(|d| d.orbital_rate());
     let lf = m.dim.as_ref().map(|d| d.length_m);
     let vscale = omega.zip(lf).map(|(w, l)| w * l);

@@ -351,6 +351,13 @@ struct Record {
     /// Stick-slip runs held at the time limit (0 in older checkpoints: no brake option then).
     #[serde(default)]
     held: usize,
+    /// IP runs whose integration failed (absent when 0).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    failed: usize,
+}
+
+fn is_zero(n: &usize) -> bool {
+    *n == 0
 }
 
 /// A finished grid point as stored in the checkpoint.
@@ -386,6 +393,7 @@ pub fn encode_line(p: &Finished) -> String {
         ads: Some(s.ad_solid_angle.to_bits()),
         pfds: Some(s.pfd_solid_angle.to_bits()),
         held: s.held,
+        failed: s.failed,
     };
     let json = serde_json::to_string(&r).unwrap_or_default();
     format!("{json} {:016x}\n", fnv1a(json.as_bytes()))
@@ -410,6 +418,7 @@ fn decode_line(line: &str) -> Option<Finished> {
             ad_solid_angle: f64::from_bits(r.ads?),
             pfd_solid_angle: f64::from_bits(r.pfds?),
             held: r.held,
+            failed: r.failed,
         },
         runtime_s: if runtime_s.is_finite() && runtime_s >= 0.0 {
             runtime_s
@@ -950,6 +959,16 @@ pub fn run(args: Args) -> Result<()> {
         merged_from: None,
     };
     let points: Vec<(usize, Summary)> = done.iter().map(|f| (f.index, f.summary)).collect();
+    let failed: usize = points.iter().map(|(_, s)| s.failed).sum();
+    if failed > 0 {
+        let ts = spec.nd_tension.values();
+        let vs = spec.nd_speed.values();
+        let (i, _) = points.iter().find(|(_, s)| s.failed > 0).expect("a failed point");
+        let (t, v) = (ts[i / vs.len()], vs[i % vs.len()]);
+        let first = format!("at the grid point T~0 = {t}, L~'0 = {v}");
+        let total = points.len() * spec.ips_per_point();
+        args.num.check_failures(failed, total, &first)?;
+    }
     let summary = write_outputs(&dir, &spec, shard, &points, info, args.svg)?;
     warn_did_not_finish(&spec, &summary, &points)?;
     if args.json {

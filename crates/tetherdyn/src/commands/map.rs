@@ -133,6 +133,14 @@ pub fn run(args: Args) -> Result<()> {
     let runtime = start.elapsed().as_secs_f64();
     pb.finish_and_clear();
 
+    let first = sw
+        .ips
+        .iter()
+        .find(|r| r.end.outcome == tetherdyn_analysis::sweep::Outcome::Failed)
+        .map(|r| format!("theta0 = {} deg, phi0 = {} deg", r.theta0_deg, r.phi0_deg))
+        .unwrap_or_default();
+    args.num
+        .check_failures(sw.summary.failed, sw.summary.n_ips, &first)?;
     if sw.summary.did_not_finish > 0 {
         errln!(
             "warning: {} of {} IPs did not finish within the time limit t~ = {}: they are in no band, \

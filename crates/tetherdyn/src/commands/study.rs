@@ -68,6 +68,8 @@ struct Row {
     pfd_solid_angle: f64,
     did_not_finish: usize,
     held: usize,
+    #[serde(skip)]
+    failed: usize,
     published_ad: Option<f64>,
     published_pfd: Option<f64>,
     ad_diff: Option<f64>,
@@ -90,6 +92,7 @@ fn row(r: &StudyRow, varied: Option<Parameter>, published: Option<(f64, f64)>) -
         pfd_solid_angle: r.pfd_solid_angle,
         did_not_finish: r.did_not_finish,
         held: r.summary.held,
+        failed: r.summary.failed,
         published_ad: published.map(|p| p.0),
         published_pfd: published.map(|p| p.1),
         ad_diff: published.map(|p| r.ad - p.0),
@@ -215,6 +218,19 @@ pub fn run(args: Args) -> Result<()> {
     let dir = out.dir().to_path_buf();
     out.write("study.csv", &csv_bytes(&rows)?)?;
     out.commit();
+    let failed: usize = rows.iter().map(|r| r.failed).sum();
+    let first = rows
+        .iter()
+        .find(|r| r.failed > 0)
+        .map(|r| {
+            format!(
+                "the mission T0 = {} mN, mbar = {} kg, L'0 = {} m/s",
+                r.tension_mn, r.mass_kg, r.speed_ms
+            )
+        })
+        .unwrap_or_default();
+    args.num
+        .check_failures(failed, rows.len() * grid.points().len(), &first)?;
     if args.json {
         outln!("{}", serde_json::to_string(&rows)?)?;
         return Ok(());

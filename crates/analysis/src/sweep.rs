@@ -283,9 +283,9 @@ impl SweepOptions {
             self.eps,
         )?;
         check(
-            self.t_max > 0.0 && self.t_max <= 1e6,
+            self.t_max >= 1e-6 && self.t_max <= 1e6,
             "time-limit",
-            "in (0, 1e6] nondimensional units",
+            "in [1e-6, 1e6] nondimensional units",
             self.t_max,
         )?;
         if let Brake::StickSlip {
@@ -740,5 +740,57 @@ pub fn sweep_with_progress(
         ips,
         summary,
         trajectories,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lane(end: BatchEnd, y: [f64; 6]) -> LaneOutcome<6> {
+        LaneOutcome {
+            t: 1.0,
+            y,
+            end,
+            accepted: 3,
+            rejected: 9,
+        }
+    }
+
+    /// A failed integration is never an outcome of the physics: not did-not-finish (which means a
+    /// healthy run reached the time limit), and never a non-finite length.
+    #[test]
+    fn failed_integrations_are_their_own_outcome_with_finite_lengths() {
+        let y = [0.3, 0.4, 0.0, 0.1, 0.0, 0.0];
+        assert_eq!(
+            classify_batch(&lane(BatchEnd::EndTime, y)).outcome,
+            Outcome::DidNotFinish
+        );
+        for end in [
+            BatchEnd::MaxSteps,
+            BatchEnd::StepSizeUnderflow,
+            BatchEnd::NonFinite,
+        ] {
+            let e = classify_batch(&lane(end, y));
+            assert_eq!(e.outcome, Outcome::Failed, "{end:?}");
+            assert!((e.final_fraction - 0.5).abs() < 1e-15);
+            let e = classify_batch(&lane(end, [f64::NAN; 6]));
+            assert_eq!(e.outcome, Outcome::Failed);
+            assert_eq!(e.final_fraction, 0.0);
+        }
+        let ends = [
+            classify_batch(&lane(BatchEnd::NonFinite, [f64::NAN; 6])),
+            classify_batch(&lane(BatchEnd::Event { index: EVENT_FULL }, y)),
+            classify_batch(&lane(BatchEnd::EndTime, y)),
+        ];
+        let s = summarize(&ends);
+        assert_eq!((s.failed, s.did_not_finish, s.band_counts[4]), (1, 1, 1));
+        assert_eq!(
+            s.band_counts.iter().sum::<usize>(),
+            1,
+            "failed and DNF are in no band"
+        );
+        assert!(s.ad.is_finite() && (s.ad - 50.0).abs() < 1e-12, "{}", s.ad);
+        assert_eq!(Outcome::Failed.as_str(), "integration_failed");
     }
 }

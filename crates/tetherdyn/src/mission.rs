@@ -688,8 +688,8 @@ impl MissionArgs {
                             .map_err(|_| {
                                 input("friction-k: a nondimensional mission takes a bare number k~ >= 0")
                             })?;
-                    if !(k.is_finite() && k >= 0.0) {
-                        input_bail!("friction-k: must be a finite number >= 0, got {k}");
+                    if !(k.is_finite() && (0.0..=1e6).contains(&k)) {
+                        input_bail!("friction-k: must be in [0, 1e6] (nondimensional k~), got {k}");
                     }
                     (
                         TensionLaw::Quadratic {
@@ -785,6 +785,10 @@ impl MissionArgs {
                 (TensionLaw::Constant { nd_tension: 0.0 }, settings)
             }
         };
+        // Derived: k~ = k Lf / mbar (and the law's other nondimensional values) in range.
+        if matches!(law, TensionLaw::Quadratic { .. }) {
+            law.validate().map_err(|e| input(e.to_string()))?;
+        }
         if let TensionLaw::Feedback { nd_min, .. } = law {
             // The fixed part of a feedback deployer is its minimum tension.
             dim.tension_n = nd_min * dim.mass_kg * dim.length_m * dim.orbital_rate().powi(2);

@@ -289,6 +289,16 @@ fn check_run(args: &[String]) -> Result<(), TestCaseError> {
     let stderr = String::from_utf8_lossy(&o.stderr);
     let stdout = String::from_utf8_lossy(&o.stdout);
     let code = status.code().unwrap_or(-1);
+    if let Ok(log) = std::env::var("TETHERDYN_FUZZ_LOG") {
+        use std::io::Write;
+        let mut f = std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(log)
+            .unwrap();
+        let first = stderr.lines().next().unwrap_or("");
+        let _ = writeln!(f, "{code} {args:?} {first}");
+    }
     prop_assert!(!stderr.contains("panicked"), "panic: {args:?}\n{stderr}");
     prop_assert!([0, 1, 2].contains(&code), "exit {code}: {args:?}\n{stderr}");
     if code == 0 {
@@ -318,6 +328,90 @@ fn check_run(args: &[String]) -> Result<(), TestCaseError> {
     Ok(())
 }
 
+/// One flag with a well-formed value of the right unit at an extreme magnitude, on top of a valid
+/// command: these reach the computation, where non-finite results would appear.
+fn extreme_one() -> impl Strategy<Value = Vec<String>> {
+    let cmds: Vec<(&str, Vec<(&str, &str)>)> = vec![
+        (
+            "deploy",
+            vec![
+                ("--tension", "N"),
+                ("--mass", "kg"),
+                ("--speed", "m/s"),
+                ("--altitude", "m"),
+                ("--length", "m"),
+                ("--nd-tension", ""),
+                ("--nd-speed", ""),
+                ("--eps", ""),
+                ("--rtol", ""),
+                ("--atol", ""),
+                ("--time-limit", ""),
+                ("--friction-k", ""),
+            ],
+        ),
+        (
+            "map",
+            vec![
+                ("--tension", "N"),
+                ("--mass", "kg"),
+                ("--speed", "m/s"),
+                ("--altitude", "m"),
+                ("--length", "m"),
+                ("--eps", ""),
+                ("--time-limit", ""),
+                ("--friction-k", ""),
+            ],
+        ),
+        (
+            "long",
+            vec![
+                ("--mass", "kg"),
+                ("--speed", "m/s"),
+                ("--initial-length", "m"),
+                ("--final-length", "m"),
+                ("--altitude", "m"),
+                ("--thrust-a", "N"),
+                ("--thrust-b", "N"),
+                ("--linear-density", "kg/m"),
+            ],
+        ),
+        (
+            "elevator",
+            vec![
+                ("--strength", ""),
+                ("--density", ""),
+                ("--safety-factor", ""),
+                ("--payload", ""),
+            ],
+        ),
+        (
+            "grid",
+            vec![("--friction-k-nd", ""), ("--time-limit", ""), ("--eps", "")],
+        ),
+    ];
+    let nums = prop::sample::select(vec![
+        "1e308", "1e-308", "1e-300", "1e-12", "1e12", "1e6", "0", "1e-6", "3.5", "1e30", "1e-30",
+    ]);
+    (prop::sample::select(cmds), nums, any::<prop::sample::Index>()).prop_map(|((cmd, flags), num, ix)| {
+        let (flag, unit) = flags[ix.index(flags.len())];
+        let mut args: Vec<String> = vec![cmd.to_string()];
+        args.extend(bounded(cmd).into_iter().map(String::from));
+        if flag == "--friction-k" {
+            args.push("--law=quadratic".into());
+        }
+        if flag.starts_with("--nd-") && cmd == "deploy" {
+            let other = if flag == "--nd-tension" {
+                "--nd-speed=1.5"
+            } else {
+                "--nd-tension=1.5"
+            };
+            args.push(other.into());
+        }
+        args.push(format!("{flag}={num}{unit}"));
+        args
+    })
+}
+
 fn cases() -> u32 {
     std::env::var("TETHERDYN_FUZZ_CASES")
         .ok()
@@ -340,6 +434,11 @@ proptest! {
         for (f, v) in flags {
             args.push(format!("{f}={v}"));
         }
+        check_run(&args)?;
+    }
+
+    #[test]
+    fn one_extreme_value_keeps_the_contract(args in extreme_one()) {
         check_run(&args)?;
     }
 

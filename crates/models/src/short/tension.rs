@@ -116,10 +116,25 @@ impl TensionLaw {
     /// 0 <= T~min <= T~max.
     pub fn validate(&self) -> Result<(), LawError> {
         match *self {
-            TensionLaw::Constant { nd_tension } => ok(nd_tension >= 0.0, "nd-tension", ">= 0", nd_tension),
+            TensionLaw::Constant { nd_tension } => ok(
+                (0.0..=1e6).contains(&nd_tension),
+                "nd-tension",
+                "in [0, 1e6]",
+                nd_tension,
+            ),
             TensionLaw::Quadratic { nd_tension, nd_k } => {
-                ok(nd_tension >= 0.0, "nd-tension", ">= 0", nd_tension)?;
-                ok(nd_k >= 0.0, "friction-k", ">= 0", nd_k)
+                ok(
+                    (0.0..=1e6).contains(&nd_tension),
+                    "nd-tension",
+                    "in [0, 1e6]",
+                    nd_tension,
+                )?;
+                ok(
+                    (0.0..=1e6).contains(&nd_k),
+                    "friction-k",
+                    "such that k~ = k Lf / mbar is in [0, 1e6]",
+                    nd_k,
+                )
             }
             TensionLaw::Feedback {
                 a,

@@ -238,6 +238,7 @@ pub fn stick_slip_from(
         stop_time: t,
         steps: stats.accepted as u32,
         rejected: stats.rejected as u32,
+        closest_rate: f64::INFINITY,
     };
     StickSlipRun {
         end,

@@ -463,6 +463,7 @@ pub fn deploy_feedback_scalar(
             stop_time: r.t_end,
             steps: r.stats.accepted as u32,
             rejected: r.stats.rejected as u32,
+            closest_rate: f64::INFINITY,
         },
         r.stats,
     )

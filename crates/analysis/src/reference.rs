@@ -13,7 +13,7 @@ use tetherdyn_numerics::{solve, Direction, Event, Method, OdeSystem, Options, Te
 use crate::sweep::{DeployEnd, Outcome};
 
 /// |L~'| below which a local minimum of L~' counts as a graze (see the module docs).
-pub const GRAZE_TOLERANCE: f64 = 1e-6;
+pub use crate::sweep::GRAZE_TOLERANCE;
 
 /// Settings of the reference integration.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -159,6 +159,7 @@ pub fn deploy_reference(
             stop_time: sol.t,
             steps: sol.stats.accepted as u32,
             rejected: sol.stats.rejected as u32,
+            closest_rate: closest,
         },
         closest_graze: closest,
     }

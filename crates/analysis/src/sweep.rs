@@ -343,6 +343,30 @@ pub struct DeployEnd {
     pub steps: u32,
     /// Rejected steps.
     pub rejected: u32,
+    /// Closest approach of L~' to zero at a local minimum the event search refined (before the
+    /// end, or the dip of a crossing found through its minimum); infinite when none was refined.
+    /// Below [`GRAZE_TOLERANCE`] the run *grazes* L~' = 0 and no finite tolerance settles its
+    /// outcome. Only the friction-law paths measure it.
+    #[serde(default = "infinite", skip_serializing_if = "is_infinite")]
+    pub closest_rate: f64,
+}
+
+/// |L~'| below which a run's closest approach to L~' = 0 counts as a graze.
+pub const GRAZE_TOLERANCE: f64 = 1e-6;
+
+fn infinite() -> f64 {
+    f64::INFINITY
+}
+
+fn is_infinite(x: &f64) -> bool {
+    x.is_infinite()
+}
+
+impl DeployEnd {
+    /// Whether the run grazes L~' = 0 (see [`DeployEnd::closest_rate`]).
+    pub fn is_grazing(&self) -> bool {
+        self.closest_rate < GRAZE_TOLERANCE
+    }
 }
 
 fn classify_batch(o: &LaneOutcome<6>) -> DeployEnd {
@@ -370,6 +394,9 @@ fn classify_batch(o: &LaneOutcome<6>) -> DeployEnd {
         stop_time: o.t,
         steps: o.accepted,
         rejected: o.rejected,
+        // Event 0 is r~·r~' = L~ L~'; L~ at the graze is at most the largest length, which the
+        // final length bounds while paying out, so this never understates a graze.
+        closest_rate: o.closest / Cartesian::length(&o.y).max(f64::MIN_POSITIVE),
     }
 }
 
@@ -440,7 +467,7 @@ pub fn deploy_scalar_sampled(
         ..Options::default()
     };
     let method: Method = opts.method.into();
-    let (sol, length) = match opts.formulation {
+    let (sol, length, closest_rate) = match opts.formulation {
         Formulation::Cartesian => {
             let sys = Cartesian { law: *law };
             let stop = |_t: f64, y: &[f64; 6]| y[0] * y[3] + y[1] * y[4] + y[2] * y[5];
@@ -460,7 +487,8 @@ pub fn deploy_scalar_sampled(
             let y0 = Cartesian::initial_state(ip, opts.eps, nd_speed);
             let sol = solve(method, &sys, 0.0, y0, opts.t_max, &so, &events, observer);
             let l = Cartesian::length(&sol.y);
-            (sol, l)
+            let c = sol.closest[0] / l.max(f64::MIN_POSITIVE);
+            (sol, l, c)
         }
         Formulation::Spherical => {
             let sys = Spherical { law: *law };
@@ -481,7 +509,8 @@ pub fn deploy_scalar_sampled(
             let y0 = Spherical::initial_state(ip, opts.eps, nd_speed);
             let sol = solve(method, &sys, 0.0, y0, opts.t_max, &so, &events, observer);
             let l = sol.y[0];
-            (sol, l)
+            let c = sol.closest[0];
+            (sol, l, c)
         }
     };
     let outcome = match sol.termination {
@@ -502,6 +531,7 @@ pub fn deploy_scalar_sampled(
         stop_time: sol.t,
         steps: sol.stats.accepted as u32,
         rejected: sol.stats.rejected as u32,
+        closest_rate: if closest_rate.is_nan() { 0.0 } else { closest_rate },
     };
     (end, sol.stats)
 }
@@ -524,6 +554,10 @@ pub struct Summary {
     /// Runs whose integration failed ([`Outcome::Failed`]); in no band.
     #[serde(default)]
     pub failed: usize,
+    /// Runs that graze L~' = 0 ([`DeployEnd::is_grazing`]): their outcome is not settled by any
+    /// finite tolerance. Counted, and in their bands as computed.
+    #[serde(default)]
+    pub grazing: usize,
     pub n_ips: usize,
     /// Stick-slip brake: runs held by the brake at the time limit (counted in their length band).
     #[serde(default)]
@@ -601,6 +635,9 @@ pub fn summarize_weighted(ends: &[DeployEnd], weights: Option<&[f64]>) -> Summar
         }
         if e.outcome == Outcome::Held {
             s.held += 1;
+        }
+        if e.is_grazing() {
+            s.grazing += 1;
         }
         if e.outcome == Outcome::DidNotFinish {
             s.did_not_finish += 1;
@@ -754,6 +791,7 @@ mod tests {
             end,
             accepted: 3,
             rejected: 9,
+            closest: f64::INFINITY,
         }
     }
 

@@ -25,6 +25,7 @@ fn end(outcome: Outcome, f: f64) -> DeployEnd {
         stop_time: 1.0,
         steps: 1,
         rejected: 0,
+        closest_rate: f64::INFINITY,
     }
 }
 

@@ -124,6 +124,7 @@ fn outcomes_near_the_full_deployment_boundary_match_the_reference() {
     let ro = ReferenceOptions::default();
     let opts = SweepOptions::default();
     let (mut compared, mut grazing) = (0, 0);
+    let (mut flagged_lanes, mut flagged_scalar, mut false_lanes) = (0, 0, 0);
     for case in 0..24 {
         // T~0 log-uniform in [0.1, 220]; IP on the 5-degree grid.
         let t0 = (0.1f64.ln() + rng.next() * (220.0f64.ln() - 0.1f64.ln())).exp();
@@ -148,10 +149,6 @@ fn outcomes_near_the_full_deployment_boundary_match_the_reference() {
         for rel in [-1e-3, -1e-5, -1e-7, -1e-9, 1e-9, 1e-7, 1e-5, 1e-3] {
             let v = v_star * (1.0 + rel);
             let reference = deploy_reference(&law(t0), v, ip, &ro);
-            if reference.is_grazing() {
-                grazing += 1;
-                continue;
-            }
             let grid = IpGrid {
                 theta_min_deg: th,
                 theta_max_deg: th,
@@ -161,6 +158,13 @@ fn outcomes_near_the_full_deployment_boundary_match_the_reference() {
             };
             let lanes = sweep(&law(t0), v, &grid, &opts).ips[0].end;
             let (scalar, _) = deploy_scalar(&law(t0), v, ip, &opts, &mut |_, _| {});
+            if reference.is_grazing() {
+                grazing += 1;
+                flagged_lanes += usize::from(lanes.is_grazing());
+                flagged_scalar += usize::from(scalar.is_grazing());
+                continue;
+            }
+            false_lanes += usize::from(lanes.is_grazing());
             for (name, e) in [("lanes", lanes), ("scalar", scalar)] {
                 let d = (e.final_fraction - reference.end.final_fraction).abs();
                 assert!(
@@ -177,8 +181,27 @@ fn outcomes_near_the_full_deployment_boundary_match_the_reference() {
             compared += 1;
         }
     }
-    eprintln!("compared {compared} boundary IPs, {grazing} grazing excluded");
+    eprintln!(
+        "compared {compared} boundary IPs, {grazing} grazing excluded; the default-tolerance runs \
+         flag {flagged_lanes} (lanes) and {flagged_scalar} (scalar) of them as grazing, and \
+         {false_lanes} of the others"
+    );
     assert!(compared >= 80, "too few boundary cases: {compared}");
+    // The default-tolerance runs count grazing IPs in their outputs (Summary::grazing): they must
+    // find (nearly) all of the reference's, and flag few others.
+    assert!(grazing >= 10, "too few grazing cases to judge: {grazing}");
+    assert!(
+        10 * flagged_lanes >= 9 * grazing,
+        "lanes flag {flagged_lanes} of {grazing}"
+    );
+    assert!(
+        10 * flagged_scalar >= 9 * grazing,
+        "scalar flags {flagged_scalar} of {grazing}"
+    );
+    assert!(
+        10 * false_lanes <= compared,
+        "lanes flag {false_lanes} of {compared} non-grazing IPs"
+    );
 }
 
 /// The default 30 x 30 grid point by point against the same grid at rtol 1e-12, atol 1e-14:

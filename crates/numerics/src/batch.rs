@@ -117,6 +117,9 @@ pub struct LaneOutcome<const N: usize> {
     pub end: BatchEnd,
     pub accepted: u32,
     pub rejected: u32,
+    /// Closest approach to zero of event 0 at an extremum the in-step search refined (infinite
+    /// when none): how near the trajectory came to grazing that event.
+    pub closest: f64,
 }
 
 impl<const N: usize> Default for LaneOutcome<N> {
@@ -127,6 +130,7 @@ impl<const N: usize> Default for LaneOutcome<N> {
             end: BatchEnd::EndTime,
             accepted: 0,
             rejected: 0,
+            closest: f64::INFINITY,
         }
     }
 }
@@ -231,6 +235,7 @@ fn run_impl<P, const N: usize, const W: usize, const E: usize>(
         rejected: 0,
     }; W];
     let mut next_job = 0usize;
+    let mut closest = [f64::INFINITY; W];
     let mut need_k1 = [false; W];
     let tiny32 = (1e-4f64).sqrt().sqrt().sqrt().sqrt().sqrt();
 
@@ -257,6 +262,7 @@ fn run_impl<P, const N: usize, const W: usize, const E: usize>(
                 t[l] = 0.0;
                 h[l] = opts.h_init.min(opts.t_end);
                 prev32[l] = 1.0;
+                closest[l] = f64::INFINITY;
                 need_k1[l] = true;
                 next_job += 1;
             } else {
@@ -425,6 +431,7 @@ fn run_impl<P, const N: usize, const W: usize, const E: usize>(
                     end: BatchEnd::EndTime,
                     accepted: i0.accepted,
                     rejected: i0.rejected,
+                    closest: closest[l],
                 };
                 for i in 0..N {
                     oc.y[i] = y[i][l];
@@ -456,6 +463,8 @@ fn run_impl<P, const N: usize, const W: usize, const E: usize>(
                     let mut ys = [0.0; N];
                     let mut gs = [0.0; E];
                     let mut roots: [Option<f64>; E] = [None; E];
+                    let mut c0 = closest[l];
+                    let mut other = f64::INFINITY;
                     for e in 0..E {
                         let (g0, g1) = (g_old[e][l], g_new[e][l]);
                         let (r0, r1) = (gd_old[e][l] * hl, gd_new[e][l] * hl);
@@ -464,7 +473,8 @@ fn run_impl<P, const N: usize, const W: usize, const E: usize>(
                             pb.events_lane(l, &ys, &mut gs);
                             gs[e]
                         };
-                        roots[e] = step_crossing(&mut gf, g0, g1, r0, r1, dirs[e], tol);
+                        let c = if e == 0 { &mut c0 } else { &mut other };
+                        roots[e] = step_crossing(&mut gf, g0, g1, r0, r1, dirs[e], tol, c);
                     }
                     // No event may cross unseen before the earliest crossing: check each other
                     // event's sign there, and locate a crossing on [0, s] where it has changed.
@@ -496,6 +506,8 @@ fn run_impl<P, const N: usize, const W: usize, const E: usize>(
                             break;
                         }
                     }
+                    closest[l] = c0;
+                    oc.closest = c0;
                     let mut best: Option<(usize, f64)> = None;
                     for (e, r) in roots.iter().enumerate() {
                         if let Some(sr) = *r {

@@ -55,7 +55,8 @@ pub fn may_cross_inside(g0: f64, g1: f64, gd0: f64, gd1: f64, h: f64) -> bool {
 /// The earliest crossing in `dir` inside one step, in s in (0, 1], from the end values `g0`, `g1`
 /// and the end slopes `sd0`, `sd1` = dg/ds: a sign change with g monotone at both ends (slopes of
 /// the sign of g1 − g0) is solved directly; a sign change otherwise, or a step that
-/// [`may_cross_inside`] flags, is searched by [`earliest_crossing`].
+/// [`may_cross_inside`] flags, is searched by [`earliest_crossing`] (which lowers `closest`).
+#[allow(clippy::too_many_arguments)]
 pub fn step_crossing(
     g: &mut dyn FnMut(f64) -> f64,
     g0: f64,
@@ -64,13 +65,14 @@ pub fn step_crossing(
     sd1: f64,
     dir: Direction,
     tol: f64,
+    closest: &mut f64,
 ) -> Option<f64> {
     let cross = crosses(dir, g0, g1);
     if cross && sd0 * sd1 > 0.0 && (g1 - g0) * sd0 > 0.0 {
         return Some(brent(g, 0.0, 1.0, g0, g1, tol));
     }
     if cross || may_cross_inside(g0, g1, sd0, sd1, 1.0) {
-        return earliest_crossing(g, g0, g1, sd0, sd1, dir, tol);
+        return earliest_crossing(g, g0, g1, sd0, sd1, dir, tol, closest);
     }
     None
 }
@@ -191,7 +193,10 @@ fn golden_toward_zero(g: &mut dyn FnMut(f64) -> f64, a: f64, b: f64, sign: f64) 
 
 /// The earliest crossing in `dir` of `g(s)` on (0, 1], where g(0) = `g0`, g(1) = `g1`, and
 /// `gd0`, `gd1` are dg/ds at the ends (used to look for an extremum right at an end). `tol` is the
-/// tolerance in s. Returns s on the already-crossed side of the root, or `None`.
+/// tolerance in s. Returns s on the already-crossed side of the root, or `None`. `closest` is
+/// lowered to the |g| of every extremum refined toward zero (the closest approach of a graze; for
+/// a pair found through its extremum, the |g| of the first crossed point found).
+#[allow(clippy::too_many_arguments)]
 pub fn earliest_crossing(
     g: &mut dyn FnMut(f64) -> f64,
     g0: f64,
@@ -200,6 +205,7 @@ pub fn earliest_crossing(
     gd1: f64,
     dir: Direction,
     tol: f64,
+    closest: &mut f64,
 ) -> Option<f64> {
     const M: usize = SAMPLES;
     let s: [f64; M + 1] = std::array::from_fn(|j| j as f64 / M as f64);
@@ -256,6 +262,7 @@ pub fn earliest_crossing(
         }
         if let Some((a, b, ga)) = bracket {
             let (sm, gm) = golden_toward_zero(g, a, b, sign);
+            *closest = closest.min(gm.abs());
             if crosses(dir, ga, gm) {
                 return Some(brent(g, a, sm, ga, gm, tol));
             }
@@ -307,14 +314,32 @@ mod tests {
                     "filter, c={c} depth={depth}"
                 );
                 let mut gm = g;
-                let r = earliest_crossing(&mut gm, g0, g1, gd0, gd1, Direction::Falling, 1e-14)
-                    .unwrap_or_else(|| panic!("missed c={c} depth={depth}"));
+                let r = earliest_crossing(
+                    &mut gm,
+                    g0,
+                    g1,
+                    gd0,
+                    gd1,
+                    Direction::Falling,
+                    1e-14,
+                    &mut f64::INFINITY,
+                )
+                .unwrap_or_else(|| panic!("missed c={c} depth={depth}"));
                 let exact = c - (depth / a).sqrt();
                 assert!((r - exact).abs() < 1e-9, "c={c} depth={depth}: {r} vs {exact}");
                 assert!(g(r) <= 0.0);
                 // The same pair is not a rising crossing's business... but its second root is.
                 let mut gm = g;
-                let r2 = earliest_crossing(&mut gm, g0, g1, gd0, gd1, Direction::Rising, 1e-14);
+                let r2 = earliest_crossing(
+                    &mut gm,
+                    g0,
+                    g1,
+                    gd0,
+                    gd1,
+                    Direction::Rising,
+                    1e-14,
+                    &mut f64::INFINITY,
+                );
                 if let Some(r2) = r2 {
                     assert!((r2 - (c + (depth / a).sqrt())).abs() < 1e-9);
                 }
@@ -337,6 +362,7 @@ mod tests {
                 2.0 * (1.0 - c),
                 Direction::Falling,
                 1e-14,
+                &mut f64::INFINITY,
             );
             assert_eq!(r, None, "c={c}");
         }
@@ -363,7 +389,17 @@ mod tests {
         let g = |s: f64| (s - 0.2) * (s - 0.2) - 1e-4 - 0.7 * s * s * s;
         assert!(g(0.0) > 0.0 && g(1.0) < 0.0 && g(0.6) > 0.0);
         let mut gm = g;
-        let r = earliest_crossing(&mut gm, g(0.0), g(1.0), -0.4, -0.5, Direction::Falling, 1e-14).unwrap();
+        let r = earliest_crossing(
+            &mut gm,
+            g(0.0),
+            g(1.0),
+            -0.4,
+            -0.5,
+            Direction::Falling,
+            1e-14,
+            &mut f64::INFINITY,
+        )
+        .unwrap();
         // The first root is the dip's, below s = 0.2 (the vertex of the square).
         assert!(r < 0.2, "{r}");
         assert!(g(r) <= 0.0 && g(r - 1e-9) > 0.0 && (0..100).all(|k| g(r * k as f64 / 100.0) > 0.0));

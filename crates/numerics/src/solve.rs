@@ -29,6 +29,9 @@ pub struct Solution<const N: usize> {
     /// Every event crossing found, in time order: (event index, time, interpolated state),
     /// the terminal one included.
     pub events: Vec<(usize, f64, [f64; N])>,
+    /// Per event, the closest approach of g to zero at an extremum the in-step search refined
+    /// (infinite when none): how near the trajectory came to grazing it.
+    pub closest: Vec<f64>,
 }
 
 /// Integrates `sys` from `(t0, y0)` to `t_end` (> t0) or until a terminal event. `observer` is
@@ -60,6 +63,7 @@ pub fn solve<S: OdeSystem<N> + ?Sized, const N: usize>(
     let mut g_new = vec![0.0; events.len()];
     let mut gd_new = vec![0.0; events.len()];
     let mut roots: Vec<Option<f64>> = vec![None; events.len()];
+    let mut closest = vec![f64::INFINITY; events.len()];
     let mut found = Vec::with_capacity(events.len());
     let sample = opts.sample_interval.filter(|d| d.is_finite() && *d > 0.0);
     let mut k_sample = 1u64;
@@ -127,6 +131,7 @@ pub fn solve<S: OdeSystem<N> + ?Sized, const N: usize>(
                             gd_new[i] * h,
                             ev.direction,
                             tol,
+                            &mut closest[i],
                         );
                         roots[i] = r.map(|s| if s >= 1.0 { tn } else { tp + s * h });
                         any |= r.is_some();
@@ -191,6 +196,7 @@ pub fn solve<S: OdeSystem<N> + ?Sized, const N: usize>(
                                 termination: Termination::Event { index: i },
                                 stats: st.stats(),
                                 events: found,
+                                closest,
                             };
                         }
                     }
@@ -218,5 +224,6 @@ pub fn solve<S: OdeSystem<N> + ?Sized, const N: usize>(
         termination,
         stats: st.stats(),
         events: found,
+        closest,
     }
 }

@@ -354,6 +354,9 @@ struct Record {
     /// IP runs whose integration failed (absent when 0).
     #[serde(default, skip_serializing_if = "is_zero")]
     failed: usize,
+    /// IP runs that graze L~' = 0 (absent when 0).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    grazing: usize,
 }
 
 fn is_zero(n: &usize) -> bool {
@@ -394,6 +397,7 @@ pub fn encode_line(p: &Finished) -> String {
         pfds: Some(s.pfd_solid_angle.to_bits()),
         held: s.held,
         failed: s.failed,
+        grazing: s.grazing,
     };
     let json = serde_json::to_string(&r).unwrap_or_default();
     format!("{json} {:016x}\n", fnv1a(json.as_bytes()))
@@ -419,6 +423,7 @@ fn decode_line(line: &str) -> Option<Finished> {
             pfd_solid_angle: f64::from_bits(r.pfds?),
             held: r.held,
             failed: r.failed,
+            grazing: r.grazing,
         },
         runtime_s: if runtime_s.is_finite() && runtime_s >= 0.0 {
             runtime_s

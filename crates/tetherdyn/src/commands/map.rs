@@ -58,6 +58,10 @@ pub struct MapSummary<'a> {
     pub did_not_finish: usize,
     /// Stick-slip brake: IPs held by the brake at the time limit (in their length bands).
     pub held: usize,
+    /// IPs whose integration failed (only with --keep-going; otherwise the run is an error).
+    pub failed: usize,
+    /// IPs that graze L~' = 0 (closest approach within 1e-6): no tolerance settles their outcome.
+    pub grazing: usize,
     pub brake: &'static str,
     pub n_ips: usize,
     pub trajectories_integrated: usize,
@@ -82,6 +86,20 @@ pub fn print_summary(label: &str, nd_t: f64, nd_v: f64, s: &Summary) -> Result<(
         outln!("{label:<10} {count:>5} {share:>6.2} %")?;
     }
     outln!("did not finish: {} of {} IPs", s.did_not_finish, s.n_ips)?;
+    if s.failed > 0 {
+        outln!(
+            "integration failed: {} of {} IPs (--keep-going)",
+            s.failed,
+            s.n_ips
+        )?;
+    }
+    if s.grazing > 0 {
+        outln!(
+            "grazing: {} of {} IPs come within 1e-6 of L~' = 0 (no tolerance settles their outcome)",
+            s.grazing,
+            s.n_ips
+        )?;
+    }
     if s.held > 0 {
         outln!(
             "held by the brake at the time limit: {} of {} IPs (in their length bands)",
@@ -168,6 +186,8 @@ pub fn run(args: Args) -> Result<()> {
         band_counts: s.band_counts,
         did_not_finish: s.did_not_finish,
         held: s.held,
+        failed: s.failed,
+        grazing: s.grazing,
         brake: opts.brake.name(),
         n_ips: s.n_ips,
         trajectories_integrated: sw.trajectories,

@@ -13,7 +13,7 @@
 
 #![allow(clippy::needless_range_loop)] // lane loops index several arrays by lane
 
-use crate::crossing::{brent, crosses, may_cross_inside, step_crossing};
+use crate::crossing::{brent, crosses, step_crossing, FILTER_SAFETY};
 use crate::tableau::{DP5_A, DP5_D, DP5_E};
 use crate::Direction;
 
@@ -382,12 +382,9 @@ fn run_impl<P, const N: usize, const W: usize, const E: usize>(
             let fac = if ok { (s3 * s4) / prev32[l] } else { s3 * s4 };
             // h_new = h * clamp(safety / fac, FAC_MIN, FAC_MAX); after a rejection never grow.
             // A non-finite error (overflow in a stage) shrinks the step hard and retries, as the
-            // scalar stepper does; repeated failure ends in step-size underflow (NonFinite).
-            let mut f = if err.is_finite() {
-                (SAFETY / fac).clamp(FAC_MIN, FAC_MAX)
-            } else {
-                FAC_MIN
-            };
+            // scalar stepper does; repeated failure ends in step-size underflow (NonFinite):
+            // SAFETY / fac is NaN or 0 then, and f64::max picks FAC_MIN (branch-free).
+            let mut f = (SAFETY / fac).max(FAC_MIN).min(FAC_MAX);
             if !ok {
                 f = f.min(1.0);
             }
@@ -398,7 +395,28 @@ fn run_impl<P, const N: usize, const W: usize, const E: usize>(
         problem.events(&ynew, &mut g_new);
         problem.event_rates(&ynew, &k7, &mut gd_new);
 
-        // Lanes that end in this step: an event, the end time, or a failure.
+        // Event flags per lane, branch-free so that the loops vectorise: a sign change in the
+        // event's direction, or a step the mean-value filter says may hide a pair of crossings
+        // (crossing::may_cross_inside, written out).
+        let mut flag = [false; W];
+        for e in 0..E {
+            let dir = dirs[e];
+            let (rise, fall) = match dir {
+                Direction::Rising => (true, false),
+                Direction::Falling => (false, true),
+                Direction::Either => (true, true),
+            };
+            for l in 0..W {
+                let (g0, g1) = (g_old[e][l], g_new[e][l]);
+                let (d0, d1) = (gd_old[e][l], gd_new[e][l]);
+                let cross = (rise & (g0 < 0.0) & (g1 >= 0.0)) | (fall & (g0 > 0.0) & (g1 <= 0.0));
+                let finite = (g0 + g1 + d0 + d1).abs() < f64::INFINITY;
+                let monotone = d0 * d1 > 0.0;
+                let far = g0.abs() + g1.abs() > FILTER_SAFETY * h[l] * d0.abs().max(d1.abs());
+                flag[l] |= cross | !finite | !(monotone | far);
+            }
+        }
+        // Lanes that may end in this step: an event, the end time, or a failure.
         let mut special = [false; W];
         let mut any_special = false;
         for l in 0..W {
@@ -406,10 +424,7 @@ fn run_impl<P, const N: usize, const W: usize, const E: usize>(
             let mut s = steps >= opts.max_steps || !hnew[l].is_finite() || hnew[l] <= 0.0;
             if accept[l] {
                 s |= t[l] + h[l] >= opts.t_end;
-                for e in 0..E {
-                    s |= crosses(dirs[e], g_old[e][l], g_new[e][l])
-                        || may_cross_inside(g_old[e][l], g_new[e][l], gd_old[e][l], gd_new[e][l], h[l]);
-                }
+                s |= flag[l];
             } else {
                 s |= h[l] <= f64::EPSILON * t[l].abs().max(1.0) * 4.0;
             }

@@ -87,7 +87,10 @@ impl FeedbackSettings {
             return Err(format!("reach-speed: must be > 0, got {}", self.speed_tol));
         }
         if !(self.settle_time.is_finite() && self.settle_time >= 0.0) {
-            return Err(format!("settle-time: must be >= 0, got {}", self.settle_time));
+            return Err(format!(
+                "settle-orbits: must give a finite settle time >= 0, got {}",
+                self.settle_time
+            ));
         }
         Ok(())
     }

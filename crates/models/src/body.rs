@@ -4,6 +4,7 @@ use serde::{Deserialize, Serialize};
 
 /// A central body; all values in SI units.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Body {
     /// Name used in output and on the command line.
     pub name: String,

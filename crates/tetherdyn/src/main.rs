@@ -65,10 +65,14 @@ fn main() {
                 _ => {
                     // The project's convention: one line naming what is wrong, exit code 2.
                     let text = e.render().to_string();
-                    let first = text
-                        .lines()
-                        .find(|l| !l.trim().is_empty())
-                        .unwrap_or("error: invalid arguments");
+                    let mut lines = text.lines().map(str::trim).filter(|l| !l.is_empty());
+                    let mut first = lines.next().unwrap_or("error: invalid arguments").to_string();
+                    // "the following required arguments were not provided:" lists them below.
+                    if first.ends_with(':') {
+                        if let Some(next) = lines.next().filter(|l| !l.starts_with("Usage")) {
+                            first = format!("{first} {next}");
+                        }
+                    }
                     let _ = errln!("{} (see --help)", first.trim_end());
                     std::process::exit(2);
                 }

@@ -22,7 +22,39 @@ pub enum Dim {
     GravitationalParameter,
 }
 
+/// Every dimension, to name the one a misplaced unit belongs to.
+const ALL_DIMS: [Dim; 11] = [
+    Dim::Force,
+    Dim::Mass,
+    Dim::Speed,
+    Dim::Length,
+    Dim::Duration,
+    Dim::Stress,
+    Dim::Density,
+    Dim::LinearDensity,
+    Dim::Area,
+    Dim::QuadraticDrag,
+    Dim::GravitationalParameter,
+];
+
 impl Dim {
+    /// What the dimension is, for messages ("a force").
+    fn what(self) -> &'static str {
+        match self {
+            Dim::Force => "a force",
+            Dim::Mass => "a mass",
+            Dim::Speed => "a speed",
+            Dim::Length => "a length",
+            Dim::Duration => "a duration",
+            Dim::Stress => "a stress",
+            Dim::Density => "a density",
+            Dim::LinearDensity => "a linear density",
+            Dim::Area => "an area",
+            Dim::QuadraticDrag => "a quadratic friction coefficient",
+            Dim::GravitationalParameter => "a gravitational parameter",
+        }
+    }
+
     /// (suffix, factor to SI) pairs; matched case-sensitively after trimming spaces.
     fn units(self) -> &'static [(&'static str, f64)] {
         match self {
@@ -117,8 +149,14 @@ pub fn parse(text: &str, dim: Dim) -> Result<f64, UnitError> {
         .find(|(u, _)| *u == unit)
         .map(|(_, f)| value * f)
         .ok_or_else(|| {
+            let other = ALL_DIMS
+                .iter()
+                .find(|d| d.units().iter().any(|(u, _)| *u == unit))
+                .map(|d| format!(", a unit of {}", d.what()))
+                .unwrap_or_default();
             UnitError(format!(
-                "unknown unit '{unit}' in '{text}' (allowed: {})",
+                "'{text}' has the unit '{unit}'{other}; expected {} (allowed: {})",
+                dim.what(),
                 dim.unit_list()
             ))
         })

@@ -158,7 +158,10 @@ fn bad_input_exits_2_with_one_line_and_no_files() {
             vec!["long", "--area", "0"],
             "area: must be a finite cross-section > 0",
         ),
-        (vec!["long", "--area", "0.5mm"], "area: unknown unit"),
+        (
+            vec!["long", "--area", "0.5mm"],
+            "area: '0.5mm' has the unit 'mm', a unit of a length; expected an area",
+        ),
         (vec!["long", "--area", "inf"], "area:"),
         (
             vec!["long", "--material", "kryptonite"],

@@ -308,17 +308,18 @@ pub fn spec_difference(a: &Value, b: &Value) -> Option<String> {
     walk(a, b, "")
 }
 
-/// Reads `DIR/grid_manifest.json`; an input error when missing or unreadable.
-pub fn read_manifest(dir: &Path) -> Result<Manifest> {
+/// Reads `DIR/grid_manifest.json`; an input error when missing or unreadable, naming `field`
+/// (the flag or argument that gave the folder: `resume`, `folders`).
+pub fn read_manifest_for(dir: &Path, field: &str) -> Result<Manifest> {
     let p = dir.join(MANIFEST);
     let text = std::fs::read_to_string(&p).map_err(|_| {
         input(format!(
-            "{}: not a grid output folder (no {MANIFEST})",
+            "{field}: {} is not a grid output folder (no {MANIFEST})",
             dir.display()
         ))
     })?;
     let m: Manifest = serde_json::from_str(&text)
-        .map_err(|e| input(format!("{}: unreadable manifest: {e}", p.display())))?;
+        .map_err(|e| input(format!("{field}: {}: unreadable manifest: {e}", p.display())))?;
     if m.format != FORMAT {
         input_bail!(
             "{}: manifest format '{}', expected '{FORMAT}'",
@@ -327,6 +328,11 @@ pub fn read_manifest(dir: &Path) -> Result<Manifest> {
         );
     }
     Ok(m)
+}
+
+/// [`read_manifest_for`] naming the `folders` argument of `merge`.
+pub fn read_manifest(dir: &Path) -> Result<Manifest> {
+    read_manifest_for(dir, "folders")
 }
 
 /// One checkpoint line: a grid point's summary with floats as bit patterns.
@@ -843,7 +849,7 @@ pub fn run(args: Args) -> Result<()> {
         let Some(d) = &args.out else {
             input_bail!("resume: needs --out DIR, the folder of the run to continue");
         };
-        let old = read_manifest(d)?;
+        let old = read_manifest_for(d, "resume")?;
         if let Some(diff) = spec_difference(&old.normalized_exact()?, &manifest.spec_exact) {
             input_bail!(
                 "resume: the grid differs from the one in {} ({diff}; stored vs given); use the same flags or a new --out folder",

@@ -33,7 +33,7 @@ use crate::output::OutputArgs;
 use crate::output::{csv_bytes, OutputGuard};
 use crate::plot::FONT;
 use crate::units::{parse, Dim};
-use anyhow::{Context, Result};
+use anyhow::Result;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use serde::{Deserialize, Deserializer, Serialize};
@@ -179,7 +179,8 @@ pub(crate) fn read_case_file(
     path: &Path,
     extra_keys: &[&str],
 ) -> Result<(CaseArgs, Option<Body>, toml::Table)> {
-    let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| input(format!("case: cannot read {}: {e}", path.display())))?;
     let table: toml::Table =
         toml::from_str(&text).map_err(|e| input(format!("case: {}: {}", path.display(), one_line(&e))))?;
     let mut flags = table.clone();

@@ -314,32 +314,18 @@ mod tests {
                     "filter, c={c} depth={depth}"
                 );
                 let mut gm = g;
-                let r = earliest_crossing(
-                    &mut gm,
-                    g0,
-                    g1,
-                    gd0,
-                    gd1,
-                    Direction::Falling,
-                    1e-14,
-                    &mut f64::INFINITY,
-                )
+                let r = earliest_crossing(&mut gm, g0, g1, gd0, gd1, Direction::Falling, 1e-14, &mut {
+                    f64::INFINITY
+                })
                 .unwrap_or_else(|| panic!("missed c={c} depth={depth}"));
                 let exact = c - (depth / a).sqrt();
                 assert!((r - exact).abs() < 1e-9, "c={c} depth={depth}: {r} vs {exact}");
                 assert!(g(r) <= 0.0);
                 // The same pair is not a rising crossing's business... but its second root is.
                 let mut gm = g;
-                let r2 = earliest_crossing(
-                    &mut gm,
-                    g0,
-                    g1,
-                    gd0,
-                    gd1,
-                    Direction::Rising,
-                    1e-14,
-                    &mut f64::INFINITY,
-                );
+                let r2 = earliest_crossing(&mut gm, g0, g1, gd0, gd1, Direction::Rising, 1e-14, &mut {
+                    f64::INFINITY
+                });
                 if let Some(r2) = r2 {
                     assert!((r2 - (c + (depth / a).sqrt())).abs() < 1e-9);
                 }
@@ -362,7 +348,7 @@ mod tests {
                 2.0 * (1.0 - c),
                 Direction::Falling,
                 1e-14,
-                &mut f64::INFINITY,
+                &mut { f64::INFINITY },
             );
             assert_eq!(r, None, "c={c}");
         }
@@ -397,7 +383,7 @@ mod tests {
             -0.5,
             Direction::Falling,
             1e-14,
-            &mut f64::INFINITY,
+            &mut { f64::INFINITY },
         )
         .unwrap();
         // The first root is the dip's, below s = 0.2 (the vertex of the square).

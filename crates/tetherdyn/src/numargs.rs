@@ -37,6 +37,31 @@ pub struct NumArgs {
     pub keep_going: bool,
 }
 
+/// Trajectories one thread integrates per second, conservatively (SIMD lanes; the scalar path
+/// used by the spherical form, feedback laws and the stick-slip brake is about 10x slower), for
+/// runtime estimates.
+pub const LANE_RATE_PER_THREAD: f64 = 2.5e5;
+
+/// Prints one note on stderr when `trajectories` will take more than a minute by a conservative
+/// estimate, before any work.
+pub fn warn_long_run(trajectories: usize, lanes: bool) -> Result<()> {
+    let threads = rayon::current_num_threads().max(1) as f64;
+    let rate = if lanes {
+        LANE_RATE_PER_THREAD
+    } else {
+        LANE_RATE_PER_THREAD / 10.0
+    };
+    let est = trajectories as f64 / (rate * threads);
+    if est > 60.0 {
+        crate::errln!(
+            "note: {trajectories} trajectories to integrate; estimated {:.0} min on {} thread(s)",
+            (est / 60.0).ceil(),
+            threads
+        )?;
+    }
+    Ok(())
+}
+
 impl NumArgs {
     /// Refuses results that hold failed integrations (exit 1, naming the first one and the cause)
     /// unless `--keep-going`; with it, prints one warning. `first` describes the first failure.

@@ -148,7 +148,10 @@ fn bad_input_exits_2_with_one_line_and_no_files() {
             "linear-density:",
         ),
         (vec!["long", "--speed", "0"], "duration:"),
-        (vec!["long", "--case", "/nonexistent/case.toml"], ""),
+        (
+            vec!["long", "--case", "/nonexistent/case.toml"],
+            "case: cannot read",
+        ),
         // Cross-section and material.
         (
             vec!["long", "--area", "-0.5mm2"],

@@ -915,6 +915,10 @@ pub fn run(args: Args) -> Result<()> {
         .unwrap_or_else(|| spec.default_chunk_points());
     let delay = env_usize("TETHERDYN_TEST_CHUNK_DELAY_MS").unwrap_or(0);
     let per = spec.trajectories_per_point();
+    crate::numargs::warn_long_run(
+        todo.len() * per,
+        spec.options.formulation == tetherdyn_models::short::Formulation::Cartesian,
+    )?;
     let pb = bar((todo.len() * per) as u64, args.json, "grid");
     let mut file = std::fs::OpenOptions::new()
         .append(true)

@@ -384,6 +384,8 @@ fn run_impl<P, const N: usize, const W: usize, const E: usize>(
             // A non-finite error (overflow in a stage) shrinks the step hard and retries, as the
             // scalar stepper does; repeated failure ends in step-size underflow (NonFinite):
             // SAFETY / fac is NaN or 0 then, and f64::max picks FAC_MIN (branch-free).
+            // Not `clamp`: it returns NaN for NaN, which must become FAC_MIN here.
+            #[allow(clippy::manual_clamp)]
             let mut f = (SAFETY / fac).max(FAC_MIN).min(FAC_MAX);
             if !ok {
                 f = f.min(1.0);

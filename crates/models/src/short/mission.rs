@@ -92,7 +92,7 @@ fn bounded(ok: bool, field: &'static str, allowed: &'static str, value: f64) -> 
 impl DimMission {
     /// Validates every field and what follows from them, before any work: mass in (0, 1e12] kg,
     /// speed > 0, altitude in (0, 1e10] m, length > 0 and at most 5 % of the orbit radius, tension
-    /// >= 0, all finite; then the derived orbital rate and scales must be finite and positive, and
+    /// at least 0, all finite; then the derived orbital rate and scales must be finite and positive, and
     /// T~0 and L~'0 (eq. 2.10) in the engine's range [0, 1e6] and (0, 1e6]. A derived quantity out
     /// of range is reported against the input that sets it (T~0: tension; L~'0: speed).
     pub fn validate(&self) -> Result<(), MissionError> {

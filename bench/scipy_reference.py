@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """SciPy reference for tetherdyn's short-tether engine, measured in one run.
 
-Integrates the same Cartesian equations (equations.md §2.4) with the same events (L' = 0 falling,
+Integrates the same Cartesian equations (docs/model.md §2.4) with the same events (L' = 0 falling,
 L = Lf rising; both terminal) with scipy.integrate.solve_ivp (RK45 and DOP853) on a seeded sample
 of the default mission's 1369 initial positions, then runs `tetherdyn map` on the same mission and
 reports trajectories per second for both, the speed ratio, and the largest difference in final

@@ -1,4 +1,4 @@
-//! Space elevator sizing (dissertation chapter 3, equations.md §3): synchronous radius, the
+//! Space elevator sizing (dissertation chapter 3, docs/model.md §3): synchronous radius, the
 //! characteristic length of a material, Pearson's constant-stress taper, and the tether and
 //! counterweight masses for a given anchor tension.
 //!
@@ -8,7 +8,7 @@
 //!
 //! ```text
 //!     sigma_w dA/dr = rho A (GM/r^2 - omega^2 r)                                  (force balance)
-//!     A(r)/A(R) = exp[ (rho/sigma_w) (GM (1/R - 1/r) - omega^2 (r^2 - R^2)/2) ]     (equations.md §3)
+//!     A(r)/A(R) = exp[ (rho/sigma_w) (GM (1/R - 1/r) - omega^2 (r^2 - R^2)/2) ]     (docs/model.md §3)
 //!     TR = A(r_s)/A(R) = exp[ (rho GM / (sigma_w R)) (1 + (R/r_s)^3/2 - 3R/(2 r_s)) ]  (eq. 3.1)
 //! ```
 //!
@@ -205,7 +205,7 @@ pub fn taper_bracket(radius_m: f64, synchronous_radius_m: f64) -> f64 {
     1.0 + 0.5 * x * x * x - 1.5 * x
 }
 
-/// ln A(r)/A(R) of the constant-stress tether (equations.md §3), for working strength
+/// ln A(r)/A(R) of the constant-stress tether (docs/model.md §3), for working strength
 /// `sigma_w_pa` and density `rho_kg_m3`; no validation (see [`size`]).
 pub fn ln_area_ratio(body: &Body, sigma_w_pa: f64, rho_kg_m3: f64, radius_m: f64) -> f64 {
     let w = body.rotation_rate();

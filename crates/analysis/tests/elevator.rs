@@ -1,4 +1,4 @@
-//! Checks of the elevator sizing against closed forms (equations.md §3, dissertation ch. 3).
+//! Checks of the elevator sizing against closed forms (docs/model.md §3, dissertation ch. 3).
 
 use tetherdyn_analysis::elevator::*;
 use tetherdyn_models::body::{Body, G_MANTRI_M_S2};
@@ -162,7 +162,7 @@ fn mars_graphite_whisker_mass_ratio() {
         (earth_weight_ratio / 42.0 - 1.0).abs() < 0.10,
         "{earth_weight_ratio}"
     );
-    // The 56.9 and 16.6 above are checked against a quadrature written here from equations.md §3
+    // The 56.9 and 16.6 above are checked against a quadrature written here from docs/model.md §3
     // alone (not copied from the program's output).
     let rs = mars.synchronous_radius_m();
     let full = independent_mass_ratio(&mars, &Material::graphite_whisker(), 1.0, top);
@@ -184,7 +184,7 @@ fn mars_graphite_whisker_mass_ratio() {
     );
 }
 
-/// Tether-to-payload mass ratio from the surface to `top`, from equations.md §3 only: A(R) = T0 /
+/// Tether-to-payload mass ratio from the surface to `top`, from docs/model.md §3 only: A(R) = T0 /
 /// sigma_w, payload = T0 / g_eff with g_eff = GM/R^2 - omega^2 R, so M / payload = (rho g_eff /
 /// sigma_w) * integral of A(r)/A(R) dr, by the trapezoid rule in u = ln r on 400 000 points.
 fn independent_mass_ratio(body: &Body, m: &Material, sf: f64, top: f64) -> f64 {
@@ -237,7 +237,7 @@ fn counterweight_balances_net_force() {
 fn balance_radius_returns_area_to_anchor() {
     let e = Body::earth();
     let rb = balance_radius_m(&e).unwrap();
-    // Independently: the root beyond rs of GM (1/R - 1/r) - omega^2 (r^2 - R^2)/2 (equations.md
+    // Independently: the root beyond rs of GM (1/R - 1/r) - omega^2 (r^2 - R^2)/2 (docs/model.md
     // §3, A(r) = A(R)), found here by bisection instead of the program's closed form.
     let w = std::f64::consts::TAU / e.rotation_period_s;
     let pot =

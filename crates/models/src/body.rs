@@ -105,7 +105,7 @@ mod tests {
 
     #[test]
     fn dissertation_check_values_of_eq_2_11() {
-        // Eq. 2.11 (equations.md §1): at h = 1200 km, Lf = 3 km, Lf·Omega^2 = 0.0027482 m/s^2 and
+        // Eq. 2.11 (docs/model.md §1): at h = 1200 km, Lf = 3 km, Lf·Omega^2 = 0.0027482 m/s^2 and
         // Omega·Lf = 2.8714 m/s. These correspond to GM ~ 3.9866e14, between the two sets: the
         // modern constants reproduce them to 2e-4, the dissertation's stated G·Me (3.9912e14) to 1.2e-3.
         for (b, tol) in [(Body::earth(), 2e-4), (Body::earth_mantri2007(), 1.2e-3)] {

@@ -3,7 +3,7 @@
 //! The built-in values are chosen to reproduce the order of magnitude of the dissertation's
 //! Table 3.1 (taper ratio of an Earth elevator at safety factor 1 / 2: Spectra 2e6 / 4.5e12,
 //! graphite 100 / 9000, fullerene 1.7 / 2.8) through TR = exp(0.776 R / Lc), Lc = sigma / (rho g)
-//! (equations.md §3, eq. 3.1). Lc below uses g = 9.8 m/s^2 and Earth's R = 6378 km.
+//! (docs/model.md §3, eq. 3.1). Lc below uses g = 9.8 m/s^2 and Earth's R = 6378 km.
 
 use serde::{Deserialize, Serialize};
 

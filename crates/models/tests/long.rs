@@ -311,7 +311,7 @@ mod long {
         );
     }
 
-    /// Linearised in-plane short-tether dynamics at constant orbital rate Omega = 1 (equations.md
+    /// Linearised in-plane short-tether dynamics at constant orbital rate Omega = 1 (docs/model.md
     /// §2, in-plane, phi = 0): theta'' = -2 (L'/L)(theta' + 1) - 3 sin theta cos theta.
     struct Linearised {
         law: ConstantRate,

@@ -1,4 +1,4 @@
-//! The massive long-tether model: the bead model (dissertation §4.5, eq. 4.30; equations.md §4.3,
+//! The massive long-tether model: the bead model (dissertation §4.5, eq. 4.30; docs/model.md §4.3,
 //! which completes the derivation where the dissertation's text is cut off).
 //!
 //! The tether (linear density lambda) is lumped into beads of mass mu_b = lambda d, d the bead

@@ -1,9 +1,9 @@
-//! The massless long-tether model (dissertation §4.4, eqs. 4.17 and 4.29; equations.md §4.2).
+//! The massless long-tether model (dissertation §4.4, eqs. 4.17 and 4.29; docs/model.md §4.2).
 //!
 //! Two end bodies, A (upper) and B (lower), of masses ma = mbar_a m and mb = mbar_b m joined by a
 //! straight massless tether of prescribed length L(t); m~ = mbar_a - mbar_b in (-1, 1), so
 //! mbar_a = (1 + m~)/2, mbar_b = (1 - m~)/2, and A, B sit at La = mbar_b L, Lb = mbar_a L from C
-//! (eqs. 4.25–4.28). With exact point-mass gravity (equations.md §4.1)
+//! (eqs. 4.25–4.28). With exact point-mass gravity (docs/model.md §4.1)
 //!
 //! ```text
 //! ka = -mu / (R^2 + La^2 + 2 R La cos theta)^(3/2),  kb = -mu / (R^2 + Lb^2 - 2 R Lb cos theta)^(3/2)

@@ -1,4 +1,4 @@
-//! Long tethers (chapter 4 of the dissertation; `equations.md` §4): planar motion of a tether of
+//! Long tethers (chapter 4 of the dissertation; `docs/model.md` §4): planar motion of a tether of
 //! prescribed length L(t) about a central body with exact point-mass gravity, the orbit of the
 //! centre of mass C free to change.
 //!
@@ -7,8 +7,8 @@
 //! measured from perigee), theta the tether's angle from the local vertical (end body A is the
 //! upper one when theta = 0, B the lower one), primes d/dt.
 //!
-//! * [`massless::Massless`]: all mass in the end bodies (eqs. 4.17, 4.29; equations.md §4.2);
-//! * [`bead::Bead`]: the tether's mass lumped into beads (eq. 4.30; equations.md §4.3).
+//! * [`massless::Massless`]: all mass in the end bodies (eqs. 4.17, 4.29; docs/model.md §4.2);
+//! * [`bead::Bead`]: the tether's mass lumped into beads (eq. 4.30; docs/model.md §4.3).
 //!
 //! Both are unit-agnostic: any consistent set of units works (GM as `mu`). The analysis layer
 //! runs them in nondimensional units (length: initial orbit radius, time: 1/mean motion,
@@ -222,7 +222,7 @@ pub(crate) fn split_segments(
 }
 
 /// Gravity factor k = -mu / |r|^3 of a body at signed distance `s` from C along
-/// e = (cos theta, sin theta), with C at distance `r` on the local vertical (equations.md §4.1).
+/// e = (cos theta, sin theta), with C at distance `r` on the local vertical (docs/model.md §4.1).
 #[inline]
 pub(crate) fn gravity_factor(mu: f64, r: f64, s: f64, cos_theta: f64) -> f64 {
     let d2 = r * r + s * s + 2.0 * r * s * cos_theta;

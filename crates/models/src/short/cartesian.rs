@@ -1,4 +1,4 @@
-//! Cartesian orbital-frame form of the short-tether equations (equations.md §2.4), equivalent to
+//! Cartesian orbital-frame form of the short-tether equations (docs/model.md §2.4), equivalent to
 //! the spherical eqs. 2.7–2.9 with r~ = L~ (cos phi cos theta, cos phi sin theta, sin phi):
 //!
 //! ```text

@@ -1,4 +1,4 @@
-//! The Cartesian short-tether model (equations.md §2.4) as a [`LaneProblem`]: `W` trajectories
+//! The Cartesian short-tether model (docs/model.md §2.4) as a [`LaneProblem`]: `W` trajectories
 //! integrated together in SIMD lanes by [`tetherdyn_numerics::batch`]. Supports the passive
 //! friction laws (constant and quadratic), whose deployments end at L~' = 0 or L~ = 1.
 //!

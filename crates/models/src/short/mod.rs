@@ -24,7 +24,7 @@ pub use tension::TensionLaw;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Formulation {
-    /// Cartesian orbital-frame form (equations.md §2.4).
+    /// Cartesian orbital-frame form (docs/model.md §2.4).
     #[default]
     Cartesian,
     /// Spherical-angle form, eqs. 2.7–2.9.

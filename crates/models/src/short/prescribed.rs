@@ -3,7 +3,7 @@
 //!
 //! With L~, L~', L~'' given functions of time, the length is not a state; the state is
 //! [theta, phi, theta', phi'] and the angular equations are eqs. 2.8 and 2.9 (nondimensional,
-//! ' = d/dt~, equations.md §2.2):
+//! ' = d/dt~, docs/model.md §2.2):
 //!
 //! ```text
 //! theta'' = 2 (theta' + 1) phi' tan phi - 2 (L~'/L~)(theta' + 1) - 3 sin theta cos theta   (2.8)

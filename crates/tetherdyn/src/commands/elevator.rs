@@ -1,4 +1,4 @@
-//! `tetherdyn elevator`: space elevator sizing (dissertation chapter 3, equations.md §3).
+//! `tetherdyn elevator`: space elevator sizing (dissertation chapter 3, docs/model.md §3).
 //! Synchronous radius, characteristic length, Pearson's constant-stress taper, tether and
 //! counterweight masses; a material comparison table, a taper-profile CSV and a figure.
 

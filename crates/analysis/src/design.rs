@@ -304,6 +304,9 @@ pub struct Evaluation {
     pub ad: f64,
     pub pfd: f64,
     pub did_not_finish: usize,
+    /// IP runs whose integration failed ([`crate::sweep::Outcome::Failed`]).
+    #[serde(default)]
+    pub failed: usize,
     /// Whether the target is met.
     pub meets: bool,
 }
@@ -327,6 +330,7 @@ pub fn evaluate_sweep(
         ad: sw.summary.ad,
         pfd: sw.summary.pfd,
         did_not_finish: sw.summary.did_not_finish,
+        failed: sw.summary.failed,
         meets: target.met(&sw.summary),
     };
     (e, sw)
@@ -1141,6 +1145,9 @@ pub struct SubGridPoint {
     pub ad: f64,
     pub pfd: f64,
     pub did_not_finish: usize,
+    /// IP runs whose integration failed.
+    #[serde(default)]
+    pub failed: usize,
     pub meets: bool,
 }
 
@@ -1178,6 +1185,7 @@ pub fn subgrid(
                 ad: s.ad,
                 pfd: s.pfd,
                 did_not_finish: s.did_not_finish,
+                failed: s.failed,
                 meets: target.met(&s),
             });
         }
@@ -1260,6 +1268,27 @@ pub struct BestPoint {
     pub grid: SubGridPoint,
     /// Direct run of the (rounded) dimensional design realising it.
     pub verified: Evaluation,
+}
+
+impl DesignReport {
+    /// IP runs whose integration failed, over every evaluation of the report.
+    pub fn failed_runs(&self) -> usize {
+        self.start.failed
+            + self
+                .recommendations
+                .iter()
+                .map(|r| r.result.failed + r.just_short.as_ref().map_or(0, |e| e.failed))
+                .sum::<usize>()
+    }
+}
+
+impl IdentifyReport {
+    /// IP runs whose integration failed, over the sub-grid and every direct run.
+    pub fn failed_runs(&self) -> usize {
+        self.subgrid.points.iter().map(|p| p.failed).sum::<usize>()
+            + self.designs.iter().map(|d| d.verified.failed).sum::<usize>()
+            + self.best.verified.failed
+    }
 }
 
 /// Everything [`identify`] found.

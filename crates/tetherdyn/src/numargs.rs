@@ -69,8 +69,14 @@ impl NumArgs {
         if failed == 0 {
             return Ok(());
         }
+        // total 0: not known (design and identify run many sweeps).
+        let of = if total > 0 {
+            format!(" of {total}")
+        } else {
+            String::new()
+        };
         let what = format!(
-            "{failed} of {total} IP runs failed to integrate (step-size underflow, a non-finite state or \
+            "{failed}{of} IP runs failed to integrate (step-size underflow, a non-finite state or \
              the step budget spent; first: {first})"
         );
         if self.keep_going {

@@ -377,6 +377,8 @@ pub fn run(args: Args) -> Result<()> {
     args.num.install_threads()?;
 
     let rep = design(&dim, &deployer, &ranges, &target, &opts).map_err(|e| input(e.to_string()))?;
+    args.num
+        .check_failures(rep.failed_runs(), 0, "in the design's direct runs")?;
     let s = &rep.start;
     let ts = zoom_axis(s.nd_tension, zoom, n_sub);
     let vs = zoom_axis(s.nd_speed, zoom, n_sub);

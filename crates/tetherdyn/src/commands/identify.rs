@@ -248,6 +248,8 @@ pub fn run(args: Args) -> Result<()> {
         }
     }
     let rep = identify(&input_, &opts).map_err(|e| input(e.to_string()))?;
+    args.num
+        .check_failures(rep.failed_runs(), 0, "in the sub-grid or the direct runs")?;
     let dopts = DesignOptions {
         grid: opts.grid,
         sweep: opts.sweep,

@@ -1,7 +1,10 @@
 //! Mission input shared by `deploy`, `map`, `study`, `grid` and the design tools: flags with units,
 //! or a TOML mission file (flags override the file), reduced to the nondimensional mission.
 //!
-//! Mission file format (every field optional; quantities are strings with units or bare SI numbers):
+//! Mission file format (every field optional; quantities are strings with units or bare SI numbers;
+//! keys are kebab-case, the flag names: `--nd-tension` is `nd-tension`, `--t-min` is `[deployer]
+//! t-min`; the first format's snake_case keys such as `nd_tension` are still read, with one
+//! deprecation note on stderr; an unknown key is an input error naming it):
 //!
 //! ```toml
 //! tension  = "75mN"      # deployer friction T0 (N)
@@ -10,20 +13,20 @@
 //! altitude = "1200km"    # circular orbit altitude h (m)
 //! length   = "2.85km"    # total tether length Lf (m)
 //! constants = "earth"    # or "mantri2007" (the dissertation's G, Me, Re)
-//! # or, instead of the five above: nd_tension = 2.0  and  nd_speed = 1.5
+//! # or, instead of the five above: nd-tension = 2.0  and  nd-speed = 1.5
 //! [deployer]
 //! law = "quadratic"      # "constant" (default) | "quadratic" | "feedback" | "prescribed"
 //! k = 0.02               # quadratic: T = T0 + k L'^2, k in N s^2/m^2
-//! # feedback (Rupp type): T = mbar Omega^2 [a (L - Lc) + b L'/Omega + c L], clamped to [t_min, t_max]
-//! # a = 1.0, b = 3.0, c = 3.0 (defaults), lc = "20km" (default Lf), t_min = "5mN" (default 0),
-//! # t_max = "4N" (required), reach_tol = 0.01 (|L - Lc| <= 1 % of Lc), reach_speed = "0.02m/s"
-//! # (default 1e-3 Omega Lf), settle_orbits = 1.0 (run on after length_reached to measure libration)
+//! # feedback (Rupp type): T = mbar Omega^2 [a (L - Lc) + b L'/Omega + c L], clamped to [t-min, t-max]
+//! # a = 1.0, b = 3.0, c = 3.0 (defaults), lc = "20km" (default Lf), t-min = "5mN" (default 0),
+//! # t-max = "4N" (required), reach-tol = 0.01 (|L - Lc| <= 1 % of Lc), reach-speed = "0.02m/s"
+//! # (default 1e-3 Omega Lf), settle-orbits = 1.0 (run on after length_reached to measure libration)
 //! # prescribed (deploy only; T is computed): exactly one of
-//! # rate = "2m/s" | exp_c = 0.3 (L' = c Omega L) | length_table = "profile.csv" (columns t_s,length_m
+//! # rate = "2m/s" | exp-c = 0.3 (L' = c Omega L) | length-table = "profile.csv" (columns t_s,length_m
 //! # or t_nd,length_frac; a relative path is taken from the mission file's folder);
-//! # start_length = "20m" (rate and exp_c; default eps Lf)
+//! # start-length = "20m" (rate and exp-c; default eps Lf)
 //! brake = "stick-slip"    # "locking" (default: the deployment ends at L' = 0) | "stick-slip"
-//! static_friction = "75mN" # stick-slip: static friction Ts >= T0 (default T0); or nd_static_friction
+//! static-friction = "75mN" # stick-slip: static friction Ts >= T0 (default T0); or nd-static-friction
 //! ```
 //!
 //! Every law parameter has a flag of the same name (`--feedback-a`, `--feedback-lc 20km`,
@@ -210,7 +213,7 @@ impl Quantity {
 }
 
 #[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(rename_all = "kebab-case", deny_unknown_fields)]
 struct DeployerFile {
     law: Option<String>,
     k: Option<Quantity>,
@@ -233,7 +236,7 @@ struct DeployerFile {
 }
 
 #[derive(Debug, Default, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(rename_all = "kebab-case", deny_unknown_fields)]
 struct MissionFile {
     name: Option<String>,
     tension: Option<Quantity>,
@@ -245,6 +248,90 @@ struct MissionFile {
     nd_speed: Option<f64>,
     constants: Option<String>,
     deployer: Option<DeployerFile>,
+}
+
+/// The snake_case keys of the mission file's first format, still read (with a deprecation note):
+/// top level and `[deployer]`. Every other key is kebab-case, like the flags.
+const OLD_TOP_KEYS: [&str; 2] = ["nd_tension", "nd_speed"];
+const OLD_DEPLOYER_KEYS: [&str; 10] = [
+    "t_min",
+    "t_max",
+    "reach_tol",
+    "reach_speed",
+    "settle_orbits",
+    "exp_c",
+    "length_table",
+    "start_length",
+    "static_friction",
+    "nd_static_friction",
+];
+
+/// Renames the deprecated snake_case keys `old` of `table` to kebab-case, recording each as
+/// `(old, new)`; a key given in both spellings is an error.
+pub(crate) fn kebab_keys(
+    table: &mut toml::Table,
+    old: &[&str],
+    prefix: &str,
+    renamed: &mut Vec<(String, String)>,
+) -> Result<()> {
+    for &k in old {
+        if let Some(v) = table.remove(k) {
+            let new = k.replace('_', "-");
+            if table.contains_key(&new) {
+                input_bail!("{prefix}key '{k}' and '{new}' both given (write only '{new}')");
+            }
+            table.insert(new.clone(), v);
+            renamed.push((k.to_string(), new));
+        }
+    }
+    Ok(())
+}
+
+/// The one deprecation note for a file whose keys `renamed` were in the old snake_case style.
+pub(crate) fn deprecation_note(
+    what: &str,
+    path: &std::path::Path,
+    renamed: &[(String, String)],
+) -> Option<String> {
+    let ((old, new), rest) = renamed.split_first()?;
+    let mut note = format!(
+        "note: {what}: {}: key '{old}' is deprecated, write '{new}'",
+        path.display()
+    );
+    if !rest.is_empty() {
+        let more: Vec<String> = rest.iter().map(|(o, n)| format!("'{o}' -> '{n}'")).collect();
+        note.push_str(&format!(" (also {})", more.join(", ")));
+    }
+    Some(note)
+}
+
+/// Reads a mission file: kebab-case keys (the deprecated snake_case ones renamed, see
+/// [`kebab_keys`]), unknown keys refused. Returns the file and its deprecation note, if any.
+fn read_mission_file(p: &std::path::Path) -> Result<(MissionFile, Option<String>)> {
+    let text = std::fs::read_to_string(p)
+        .map_err(|e| input(format!("mission: cannot read {}: {e}", p.display())))?;
+    let fail = |msg: String| input(format!("mission: {}: {}", p.display(), one_line(&msg)));
+    let mut table: toml::Table = toml::from_str(&text).map_err(|e| fail(e.message().to_string()))?;
+    let prefix = format!("mission: {}: ", p.display());
+    let mut renamed = Vec::new();
+    kebab_keys(&mut table, &OLD_TOP_KEYS, &prefix, &mut renamed)?;
+    if let Some(toml::Value::Table(d)) = table.get_mut("deployer") {
+        kebab_keys(
+            d,
+            &OLD_DEPLOYER_KEYS,
+            &format!("{prefix}[deployer] "),
+            &mut renamed,
+        )?;
+    }
+    let file: MissionFile = toml::Value::Table(table)
+        .try_into()
+        .map_err(|e: toml::de::Error| fail(e.message().to_string()))?;
+    Ok((file, deprecation_note("mission", p, &renamed)))
+}
+
+/// The text on one line (runs of whitespace, newlines included, become one space).
+pub(crate) fn one_line(s: &str) -> String {
+    s.split_whitespace().collect::<Vec<_>>().join(" ")
 }
 
 /// A mission ready to simulate: the nondimensional point, its law, and the dimensional mission
@@ -553,12 +640,16 @@ impl MissionArgs {
     /// Resolves flags (and file) into a mission; missing everything gives the default mission.
     /// Refuses the prescribed law, which only `deploy` runs (see [`MissionArgs::resolve_for_deploy`]).
     pub fn resolve(&self) -> Result<Resolved> {
-        let r = self.resolve_any()?;
+        let (r, note) = self.resolve_any()?;
         if r.prescribed.is_some() {
             input_bail!(
                 "law: prescribed is accepted only by `tetherdyn deploy` (the prescribed length does not \
                  depend on the initial position, so there is nothing to map, sweep or design)"
             );
+        }
+        // The deprecation note only once the mission is accepted (never before an error line).
+        if let Some(note) = note {
+            errln!("{note}")?;
         }
         Ok(r)
     }
@@ -567,28 +658,27 @@ impl MissionArgs {
     /// An exponential law with c > 3/4 is accepted (its tumbling is a valid result) with a note on
     /// stderr that it has no in-plane equilibrium ([`exponential_note`]).
     pub fn resolve_for_deploy(&self) -> Result<Resolved> {
-        let r = self.resolve_any()?;
+        let (r, note) = self.resolve_any()?;
+        if let Some(note) = note {
+            errln!("{note}")?;
+        }
         if let Some(note) = r.prescribed.as_ref().and_then(exponential_note) {
             errln!("{note}")?;
         }
         Ok(r)
     }
 
-    fn resolve_any(&self) -> Result<Resolved> {
-        let file: MissionFile = match &self.mission {
-            Some(p) => {
-                let text = std::fs::read_to_string(p)
-                    .map_err(|e| input(format!("mission: cannot read {}: {e}", p.display())))?;
-                toml::from_str(&text).map_err(|e| {
-                    input(format!(
-                        "mission: {}: {}",
-                        p.display(),
-                        e.message().replace('\n', " ")
-                    ))
-                })?
-            }
-            None => MissionFile::default(),
+    /// The mission and the mission file's deprecation note (printed by the caller once the
+    /// mission is accepted).
+    fn resolve_any(&self) -> Result<(Resolved, Option<String>)> {
+        let (file, note) = match &self.mission {
+            Some(p) => read_mission_file(p)?,
+            None => (MissionFile::default(), None),
         };
+        self.resolve_file(file).map(|r| (r, note))
+    }
+
+    fn resolve_file(&self, file: MissionFile) -> Result<Resolved> {
         let pick = |flag: &Option<String>, f: &Option<Quantity>| {
             flag.clone().or_else(|| f.as_ref().map(|x| x.text()))
         };

@@ -70,7 +70,7 @@ fn map_reports_solid_angle_metrics_and_the_brake() {
     let csv = std::fs::read_to_string(dir.path().join("b/ips.csv")).unwrap();
     assert!(csv.contains(",held,") && !csv.contains("NaN"));
     // The same from the mission file's [deployer] section.
-    let m = write_mission(dir.path(), "brake = \"stick-slip\"\nstatic_friction = \"1000N\"");
+    let m = write_mission(dir.path(), "brake = \"stick-slip\"\nstatic-friction = \"1000N\"");
     let file = json(&["map", "--mission", m.to_str().unwrap(), "--out", &o("c")]);
     assert_eq!(file["ad"], huge["ad"]);
 }

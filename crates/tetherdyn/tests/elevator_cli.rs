@@ -89,7 +89,7 @@ fn body_file_is_read() {
     let p = dir.path().join("body.toml");
     std::fs::write(
         &p,
-        "name = \"mars2\"\ngm_m3_s2 = 4.282837e13\nradius_m = 3396190.0\nrotation_period_s = 88642.663\n",
+        "name = \"mars2\"\ngm-m3-s2 = 4.282837e13\nradius-m = 3396190.0\nrotation-period-s = 88642.663\n",
     )
     .unwrap();
     let v = json(&["--body-file", p.to_str().unwrap()]);

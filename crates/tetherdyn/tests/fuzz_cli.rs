@@ -196,6 +196,8 @@ fn mission_file() -> impl Strategy<Value = String> {
         "length",
         "nd_tension",
         "nd_speed",
+        "nd-tension",
+        "nd-speed",
         "constants",
         "name",
         "bogus",

@@ -167,13 +167,13 @@ fn unknown_keys_are_refused_everywhere() {
         ("c1.toml", "mass-ratio = 0.2\nmass_ratio = 0.2\n", "mass_ratio"),
         (
             "c2.toml",
-            "[body]\nname = \"x\"\ngm_m3_s2 = 1e14\nradius_m = 6e6\nrotation_period_s = 86164\nmass = 1\n",
+            "[body]\nname = \"x\"\ngm-m3-s2 = 1e14\nradius-m = 6e6\nrotation-period-s = 86164\nmass = 1\n",
             "mass",
         ),
         // Elevator body file.
         (
             "b1.toml",
-            "gm_m3_s2 = 1e14\nradius_m = 6e6\nrotation_period_s = 86164\nradius = 1\n",
+            "gm-m3-s2 = 1e14\nradius-m = 6e6\nrotation-period-s = 86164\nradius = 1\n",
             "radius",
         ),
     ];
@@ -199,5 +199,56 @@ fn unknown_keys_are_refused_everywhere() {
         &["deploy", "--mission", p.to_str().unwrap()],
         "tension",
         &tmp.path().join("never-old"),
+    );
+}
+
+#[test]
+fn snake_case_body_keys_are_read_with_one_note() {
+    let tmp = tempfile::tempdir().unwrap();
+    let body = "gm_m3_s2 = 4.282837e13\nradius_m = 3396190.0\nrotation_period_s = 88642.663\n";
+    let kebab = "gm-m3-s2 = 4.282837e13\nradius-m = 3396190.0\nrotation-period-s = 88642.663\n";
+    let (old, new) = (tmp.path().join("old.toml"), tmp.path().join("new.toml"));
+    std::fs::write(&old, body).unwrap();
+    std::fs::write(&new, kebab).unwrap();
+    let elevator = |p: &Path| {
+        let o = tetherdyn(&["elevator", "--body-file", p.to_str().unwrap(), "--json"]);
+        let err = String::from_utf8_lossy(&o.stderr).to_string();
+        assert!(o.status.success(), "{err}");
+        (String::from_utf8(o.stdout).unwrap(), err)
+    };
+    let (a, err_old) = elevator(&old);
+    let (b, err_new) = elevator(&new);
+    assert_eq!(a, b);
+    assert!(err_new.trim().is_empty(), "{err_new}");
+    assert_eq!(
+        err_old.trim_end(),
+        format!(
+            "note: body-file: {}: key 'gm_m3_s2' is deprecated, write 'gm-m3-s2' \
+             (also 'radius_m' -> 'radius-m', 'rotation_period_s' -> 'rotation-period-s')",
+            old.display()
+        )
+    );
+    // A case file's [body] table: the same note, once.
+    let case = tmp.path().join("case.toml");
+    std::fs::write(
+        &case,
+        format!("final-length = \"2000km\"\n[body]\nname = \"m\"\n{body}"),
+    )
+    .unwrap();
+    let out = tmp.path().join("run");
+    let o = tetherdyn(&[
+        "long",
+        "--case",
+        case.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    let notes: Vec<&str> = err.lines().filter(|l| l.starts_with("note:")).collect();
+    assert_eq!(notes.len(), 1, "{err}");
+    assert!(
+        notes[0].starts_with(&format!("note: case: {}: key 'gm_m3_s2'", case.display())),
+        "{err}"
     );
 }

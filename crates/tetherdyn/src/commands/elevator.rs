@@ -24,7 +24,7 @@ pub struct Args {
     /// Central body: earth, mantri2007 (the dissertation's Earth constants), mars, moon.
     #[arg(long, default_value = "earth")]
     body: String,
-    /// TOML file with gm_m3_s2, radius_m, rotation_period_s (SI numbers) and optional name.
+    /// TOML file with gm-m3-s2, radius-m, rotation-period-s (SI numbers) and optional name.
     #[arg(long, value_name = "FILE")]
     body_file: Option<PathBuf>,
     /// Override the body's gravitational parameter (e.g. 4.2828e13m3/s2).
@@ -107,33 +107,25 @@ fn qty(flag: &str, text: &str, dim: Dim) -> Result<f64> {
     parse(text, dim).map_err(|e| input(format!("{flag}: {e}")))
 }
 
-#[derive(serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-struct BodyFile {
-    name: Option<String>,
-    gm_m3_s2: f64,
-    radius_m: f64,
-    rotation_period_s: f64,
-}
-
-fn resolve_body(a: &Args) -> Result<Body> {
+/// The body (and the body file's deprecation note, printed once the run goes on).
+fn resolve_body(a: &Args) -> Result<(Body, Option<String>)> {
+    let mut note = None;
     let mut body = match &a.body_file {
         Some(path) => {
             let text = std::fs::read_to_string(path)
                 .map_err(|e| input(format!("body-file: cannot read {}: {e}", path.display())))?;
-            let f: BodyFile = toml::from_str(&text).map_err(|e| {
+            let prefix = format!("body-file: {}: ", path.display());
+            let table: toml::Table = toml::from_str(&text).map_err(|e| {
                 input(format!(
-                    "body-file: {}: needs gm_m3_s2, radius_m, rotation_period_s (SI) and optional name: {}",
-                    path.display(),
-                    e.message()
+                    "{prefix}needs {} (SI numbers, name optional): {}",
+                    super::long::BODY_KEYS,
+                    e.message().replace('\n', " ")
                 ))
             })?;
-            Body {
-                name: f.name.unwrap_or_else(|| "custom".into()),
-                gm_m3_s2: f.gm_m3_s2,
-                radius_m: f.radius_m,
-                rotation_period_s: f.rotation_period_s,
-            }
+            let mut renamed = Vec::new();
+            let b = super::long::body_table(table, Some("custom"), &prefix, &mut renamed)?;
+            note = crate::mission::deprecation_note("body-file", path, &renamed);
+            b
         }
         None => Body::by_name(&a.body).ok_or_else(|| {
             input(format!(
@@ -178,7 +170,7 @@ fn resolve_body(a: &Args) -> Result<Body> {
         )));
     }
     el::validate_body(&body).map_err(|e| input(e.to_string()))?;
-    Ok(body)
+    Ok((body, note))
 }
 
 fn resolve_material(a: &Args) -> Result<Material> {
@@ -253,7 +245,7 @@ fn compare_row(body: &Body, m: &Material, sf: f64, top_radius_m: f64, anchor: An
 pub fn run(args: Args) -> Result<()> {
     crate::output::check_given(args.out.as_deref())?;
     // --- validate and compute everything before touching the file system ---
-    let body = resolve_body(&args)?;
+    let (body, note) = resolve_body(&args)?;
     let material = resolve_material(&args)?;
     let sf = args.safety_factor;
     if !(sf.is_finite() && sf >= 1.0) {
@@ -323,6 +315,10 @@ pub fn run(args: Args) -> Result<()> {
         None
     };
 
+    // The body file's deprecation note once everything is valid (never before an error line).
+    if let Some(n) = note {
+        crate::errln!("{n}")?;
+    }
     // Files are prepared in memory first; the folder is created only when everything is valid.
     let mut written: Vec<PathBuf> = Vec::new();
     if let Some(dir) = &args.out {

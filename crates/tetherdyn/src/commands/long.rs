@@ -22,12 +22,14 @@
 //! area = "0.5mm2"           # or a cross-section (with a material: linear-density = density x area)
 //! body = "earth"            # earth | mantri2007 | mars | moon, or a table:
 //! # [body]
-//! # name = "ceres"; gm_m3_s2 = 6.26e10; radius_m = 469.7e3; rotation_period_s = 32667
+//! # name = "ceres"; gm-m3-s2 = 6.26e10; radius-m = 469.7e3; rotation-period-s = 32667
+//! # (the first format's gm_m3_s2, radius_m, rotation_period_s are read with a deprecation note)
 //! ```
 
 use crate::error::input;
 use crate::figures::render;
 use crate::input_bail;
+use crate::mission::{deprecation_note, kebab_keys};
 use crate::outln;
 use crate::output::OutputArgs;
 use crate::output::{csv_bytes, OutputGuard};
@@ -173,12 +175,55 @@ pub struct CaseArgs {
     pub samples: Option<String>,
 }
 
+/// The body keys of the first format, still read with a deprecation note.
+const OLD_BODY_KEYS: [&str; 3] = ["gm_m3_s2", "radius_m", "rotation_period_s"];
+
+/// A body table (case file `[body]`, elevator `--body-file`): kebab-case keys, unknown ones refused.
+#[derive(Deserialize)]
+#[serde(rename_all = "kebab-case", deny_unknown_fields)]
+struct BodyTable {
+    name: Option<String>,
+    gm_m3_s2: f64,
+    radius_m: f64,
+    rotation_period_s: f64,
+}
+
+/// The keys of a body table, for error messages.
+pub(crate) const BODY_KEYS: &str = "name, gm-m3-s2, radius-m, rotation-period-s";
+
+/// Reads a body table (`name` defaults to `default_name`, required when `None`); the deprecated
+/// snake_case keys (`gm_m3_s2`, ...) are renamed and recorded in `renamed`. Errors are the bare
+/// message, on one line.
+pub(crate) fn body_table(
+    mut table: toml::Table,
+    default_name: Option<&str>,
+    prefix: &str,
+    renamed: &mut Vec<(String, String)>,
+) -> Result<Body> {
+    kebab_keys(&mut table, &OLD_BODY_KEYS, prefix, renamed)?;
+    let b: BodyTable = toml::Value::Table(table)
+        .try_into()
+        .map_err(|e: toml::de::Error| input(format!("{prefix}{}", one_line(&e.message()))))?;
+    let name = match (b.name, default_name) {
+        (Some(n), _) => n,
+        (None, Some(d)) => d.to_string(),
+        (None, None) => input_bail!("{prefix}missing field `name`"),
+    };
+    Ok(Body {
+        name,
+        gm_m3_s2: b.gm_m3_s2,
+        radius_m: b.radius_m,
+        rotation_period_s: b.rotation_period_s,
+    })
+}
+
 /// Reads a TOML case file: the flag-named keys, the body (a name or a table of [`Body`] data),
-/// and the whole table (for other keys such as the study's lists, removed via `extra_keys`).
+/// the whole table (for other keys such as the study's lists, removed via `extra_keys`), and the
+/// deprecation note of old-style body keys (to print once the run goes on).
 pub(crate) fn read_case_file(
     path: &Path,
     extra_keys: &[&str],
-) -> Result<(CaseArgs, Option<Body>, toml::Table)> {
+) -> Result<(CaseArgs, Option<Body>, toml::Table, Option<String>)> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| input(format!("case: cannot read {}: {e}", path.display())))?;
     let table: toml::Table =
@@ -191,18 +236,19 @@ pub(crate) fn read_case_file(
     let args: CaseArgs = toml::Value::Table(flags)
         .try_into()
         .map_err(|e| input(format!("case: {}: {}", path.display(), one_line(&e))))?;
+    let mut renamed = Vec::new();
     let body = match table.get("body") {
         None => None,
         Some(toml::Value::String(n)) => Some(body_by_name(n)?),
-        Some(v @ toml::Value::Table(_)) => Some(v.clone().try_into::<Body>().map_err(|e| {
-            input(format!(
-                "body: {} (keys: name, gm_m3_s2, radius_m, rotation_period_s)",
-                one_line(&e)
-            ))
-        })?),
-        Some(_) => input_bail!("body: must be a name or a table"),
+        Some(toml::Value::Table(t)) => Some(body_table(
+            t.clone(),
+            None,
+            &format!("body: {}: [body] ", path.display()),
+            &mut renamed,
+        )?),
+        Some(_) => input_bail!("body: must be a name or a table ({BODY_KEYS})"),
     };
-    Ok((args, body, table))
+    Ok((args, body, table, deprecation_note("case", path, &renamed)))
 }
 
 fn one_line(e: &impl std::fmt::Display) -> String {
@@ -511,9 +557,11 @@ fn models(name: Option<&str>) -> Result<Vec<ModelKind>> {
 /// Runs the subcommand.
 pub fn run(args: Args) -> Result<()> {
     crate::output::check_given(args.output.out.as_deref())?;
+    let mut note = None;
     let (file_args, file_body, file_model, file_material, file_area) = match &args.case_file {
         Some(p) => {
-            let (a, b, t) = read_case_file(p, &["model", "material", "area"])?;
+            let (a, b, t, n) = read_case_file(p, &["model", "material", "area"])?;
+            note = n;
             let m = match t.get("model") {
                 None => None,
                 Some(toml::Value::String(s)) => Some(s.clone()),
@@ -586,6 +634,10 @@ pub fn run(args: Args) -> Result<()> {
         input_bail!("case: the integration produced non-finite values; check the inputs");
     }
 
+    // The case file's deprecation note once the case is accepted (never before an error line).
+    if let Some(n) = note {
+        crate::errln!("{n}")?;
+    }
     // Every file goes through the guard: an error part-way removes what was written.
     let mut out = OutputGuard::create(args.output.out.as_deref(), "long")?;
     let dir = out.dir().to_path_buf();

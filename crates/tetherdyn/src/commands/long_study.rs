@@ -158,12 +158,12 @@ fn row(r: &StudyRow) -> Row {
 /// Runs the subcommand.
 pub fn run(args: Args) -> Result<()> {
     crate::output::check_given(args.out.as_deref())?;
-    let (file_args, file_body, table) = match &args.case_file {
+    let (file_args, file_body, table, note) = match &args.case_file {
         Some(p) => {
-            let (a, b, t) = read_case_file(p, &LIST_KEYS)?;
-            (a, b, Some(t))
+            let (a, b, t, n) = read_case_file(p, &LIST_KEYS)?;
+            (a, b, Some(t), n)
         }
-        None => (CaseArgs::default(), None, None),
+        None => (CaseArgs::default(), None, None, None),
     };
     let get = |k: &str| table.as_ref().and_then(|t| t.get(k));
     let mut base = args.case.clone().over(file_args).case(file_body)?;
@@ -242,6 +242,10 @@ pub fn run(args: Args) -> Result<()> {
         }
     })?;
 
+    // The case file's deprecation note once the study is accepted (never before an error line).
+    if let Some(n) = note {
+        crate::errln!("{n}")?;
+    }
     let mut out = OutputGuard::create(args.out.as_deref(), "long-study")?;
     let dir = out.dir().to_path_buf();
     let table_rows: Vec<Row> = rows.iter().map(row).collect();

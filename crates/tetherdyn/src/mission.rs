@@ -322,6 +322,10 @@ fn read_mission_file(p: &std::path::Path) -> Result<(MissionFile, Option<String>
             &format!("{prefix}[deployer] "),
             &mut renamed,
         )?;
+        // Read alone first, so that an error in it is named as in [deployer].
+        toml::Value::Table(d.clone())
+            .try_into::<DeployerFile>()
+            .map_err(|e| fail(format!("[deployer] {}", e.message())))?;
     }
     let file: MissionFile = toml::Value::Table(table)
         .try_into()

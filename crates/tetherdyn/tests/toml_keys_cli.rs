@@ -150,7 +150,7 @@ fn unknown_keys_are_refused_everywhere() {
         (
             "m2.toml",
             "nd-tension = 1.64\nnd-speed = 1.47\n[deployer]\nt-mn = \"5mN\"\n",
-            "t-mn",
+            "[deployer] unknown field `t-mn`",
         ),
         (
             "m3.toml",

@@ -133,15 +133,25 @@ impl NumArgs {
 #[derive(clap::Args, Debug, Clone, Default)]
 #[command(next_help_heading = "Initial positions")]
 pub struct IpArgs {
-    /// Step of theta0 and phi0 in degrees [default: 5, giving 37 x 37 = 1369 IPs].
-    #[arg(long, value_name = "DEG", allow_hyphen_values = true)]
+    /// Step of theta0 and phi0 in degrees (5 or 5deg) [default: 5, giving 37 x 37 = 1369 IPs].
+    #[arg(long, value_name = "ANGLE", allow_hyphen_values = true, value_parser = crate::units::angle_deg)]
     pub ip_step: Option<f64>,
-    /// theta0 range in degrees as MIN,MAX [default: -90,90].
+    /// theta0 range in degrees as MIN,MAX (-90,90 or -90deg,90deg) [default: -90,90].
     #[arg(long, value_name = "MIN,MAX", allow_hyphen_values = true)]
     pub theta_range: Option<String>,
-    /// phi0 range in degrees as MIN,MAX [default: -90,90].
+    /// phi0 range in degrees as MIN,MAX (-90,90 or -90deg,90deg) [default: -90,90].
     #[arg(long, value_name = "MIN,MAX", allow_hyphen_values = true)]
     pub phi_range: Option<String>,
+}
+
+/// Parses "A,B" into two angles in degrees, each a bare number or with `deg`/`°`.
+pub fn angle_pair(field: &str, s: &str) -> Result<(f64, f64)> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    if parts.len() != 2 {
+        input_bail!("{field}: expected MIN,MAX, got '{s}'");
+    }
+    let one = |t: &str| crate::units::angle_deg(t).map_err(|e| input(format!("{field}: {e}")));
+    Ok((one(parts[0])?, one(parts[1])?))
 }
 
 /// Parses "A,B" into two finite numbers.
@@ -170,10 +180,10 @@ impl IpArgs {
             g.step_deg = s;
         }
         if let Some(r) = &self.theta_range {
-            (g.theta_min_deg, g.theta_max_deg) = pair("theta-range", r)?;
+            (g.theta_min_deg, g.theta_max_deg) = angle_pair("theta-range", r)?;
         }
         if let Some(r) = &self.phi_range {
-            (g.phi_min_deg, g.phi_max_deg) = pair("phi-range", r)?;
+            (g.phi_min_deg, g.phi_max_deg) = angle_pair("phi-range", r)?;
         }
         g.validate().map_err(|e| input(e.to_string()))?;
         Ok(g)

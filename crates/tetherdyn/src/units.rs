@@ -20,10 +20,12 @@ pub enum Dim {
     QuadraticDrag,
     /// Gravitational parameter GM, m³/s².
     GravitationalParameter,
+    /// Angle, in degrees (the one dimension whose bare number is not SI).
+    Angle,
 }
 
 /// Every dimension, to name the one a misplaced unit belongs to.
-const ALL_DIMS: [Dim; 11] = [
+const ALL_DIMS: [Dim; 12] = [
     Dim::Force,
     Dim::Mass,
     Dim::Speed,
@@ -35,6 +37,7 @@ const ALL_DIMS: [Dim; 11] = [
     Dim::Area,
     Dim::QuadraticDrag,
     Dim::GravitationalParameter,
+    Dim::Angle,
 ];
 
 impl Dim {
@@ -52,6 +55,7 @@ impl Dim {
             Dim::Area => "an area",
             Dim::QuadraticDrag => "a quadratic friction coefficient",
             Dim::GravitationalParameter => "a gravitational parameter",
+            Dim::Angle => "an angle",
         }
     }
 
@@ -93,6 +97,7 @@ impl Dim {
                 ("km3/s2", 1e9),
                 ("km^3/s^2", 1e9),
             ],
+            Dim::Angle => &[("deg", 1.0), ("°", 1.0)],
         }
     }
 
@@ -162,6 +167,12 @@ pub fn parse(text: &str, dim: Dim) -> Result<f64, UnitError> {
         })
 }
 
+/// Parses an angle in degrees: a bare number or one with `deg` or `°` ("5deg", "-30°").
+/// Usable as a clap `value_parser`; clap names the flag in the message.
+pub fn angle_deg(text: &str) -> Result<f64, String> {
+    parse(text, Dim::Angle).map_err(|e| e.0)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -185,6 +196,12 @@ mod tests {
         assert_eq!(parse("2cm^2", Dim::Area).unwrap(), 2e-4);
         assert_eq!(parse("1e-6", Dim::Area).unwrap(), 1e-6);
         assert!(parse("1mm", Dim::Area).is_err());
+        assert_eq!(angle_deg("5deg").unwrap(), 5.0);
+        assert_eq!(angle_deg("-30°").unwrap(), -30.0);
+        assert_eq!(angle_deg(" -90 deg ").unwrap(), -90.0);
+        assert_eq!(angle_deg("12.5").unwrap(), 12.5);
+        assert!(angle_deg("1rad").is_err());
+        assert!(angle_deg("5m").is_err());
     }
 
     #[test]

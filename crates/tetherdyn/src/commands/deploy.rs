@@ -28,18 +28,22 @@ use tetherdyn_models::short::{Formulation, InitialPosition, TensionLaw};
 pub struct Args {
     #[command(flatten)]
     pub mission: MissionArgs,
-    /// Initial in-plane angle theta0 in degrees, in [-90, 90].
+    /// Initial in-plane angle theta0 in degrees (a bare number, or 5deg, 5°), in [-90, 90].
     #[arg(
         long,
-        default_value_t = 0.0,
+        value_name = "ANGLE",
+        default_value = "0",
+        value_parser = crate::units::angle_deg,
         allow_hyphen_values = true,
         help_heading = "Initial position"
     )]
     pub theta: f64,
-    /// Initial out-of-plane angle phi0 in degrees, in [-90, 90].
+    /// Initial out-of-plane angle phi0 in degrees (a bare number, or -30deg), in [-90, 90].
     #[arg(
         long,
-        default_value_t = 0.0,
+        value_name = "ANGLE",
+        default_value = "0",
+        value_parser = crate::units::angle_deg,
         allow_hyphen_values = true,
         help_heading = "Initial position"
     )]

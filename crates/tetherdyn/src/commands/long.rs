@@ -110,8 +110,8 @@ pub struct CaseArgs {
     /// Where C starts on an elliptical orbit: perigee or apogee [default: perigee].
     #[arg(long, value_name = "WHERE", help_heading = "Case")]
     pub start: Option<String>,
-    /// Initial tether angle theta(0) from the local vertical, deg, in (-90, 90) [default: 0].
-    #[arg(long, value_name = "DEG", allow_hyphen_values = true, help_heading = "Case")]
+    /// Initial tether angle theta(0) from the local vertical, deg (10 or 10deg), in (-90, 90) [default: 0].
+    #[arg(long, value_name = "ANGLE", allow_hyphen_values = true, help_heading = "Case")]
     #[serde(default, deserialize_with = "de_quantity")]
     pub theta: Option<String>,
     /// Time limit, e.g. 30d [default: stop when the full length is reached].
@@ -299,7 +299,8 @@ impl CaseArgs {
                 other => input_bail!("start: unknown '{other}' (allowed: perigee, apogee)"),
             };
         }
-        if let Some(v) = number("theta", &self.theta)? {
+        if let Some(t) = &self.theta {
+            let v = crate::units::angle_deg(t).map_err(|e| input(format!("theta: {e}")))?;
             c.theta0_rad = v.to_radians();
         }
         c.duration_s = quantity("duration", &self.duration, Dim::Duration)?;

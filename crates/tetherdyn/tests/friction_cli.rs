@@ -1,0 +1,135 @@
+//! Friction a user meets (issue 12): angles with units, the constants line in text reports,
+//! readable run-folder names, and `elevator` writing to ./runs/ like the other commands.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+/// Runs tetherdyn in `dir` (so that a default ./runs/ folder lands there).
+fn run_in(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_tetherdyn"))
+        .current_dir(dir)
+        .env_remove("SLURM_ARRAY_TASK_ID")
+        .env_remove("SLURM_ARRAY_TASK_MIN")
+        .args(args)
+        .output()
+        .expect("run tetherdyn")
+}
+
+fn ok(o: &Output) -> String {
+    assert!(
+        o.status.success(),
+        "status {:?}\nstderr {}",
+        o.status,
+        String::from_utf8_lossy(&o.stderr)
+    );
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn json(o: &Output) -> serde_json::Value {
+    serde_json::from_str(&ok(o)).expect("one JSON value on stdout")
+}
+
+/// Exit code 2, one line on stderr that contains `needle`.
+fn refused(o: &Output, needle: &str) {
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
+    assert!(err.contains(needle), "'{err}' should name {needle}");
+}
+
+#[test]
+fn angles_accept_deg_and_the_degree_sign() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let out = |n: &str| d.join(n).to_str().unwrap().to_string();
+    let (a, b, c) = (out("a"), out("b"), out("c"));
+    let bare = json(&run_in(
+        d,
+        &["deploy", "--theta", "5", "--phi", "-30", "--json", "--out", &a],
+    ));
+    let deg = json(&run_in(
+        d,
+        &[
+            "deploy", "--theta", "5deg", "--phi", "-30deg", "--json", "--out", &b,
+        ],
+    ));
+    let sign = json(&run_in(
+        d,
+        &[
+            "deploy", "--theta", "5°", "--phi", "-30 deg", "--json", "--out", &c,
+        ],
+    ));
+    for k in ["final_length_fraction", "stop_time_nd", "theta0_deg", "phi0_deg"] {
+        if bare.get(k).is_some() {
+            assert_eq!(bare[k], deg[k], "{k}");
+            assert_eq!(bare[k], sign[k], "{k}");
+        }
+    }
+    assert_eq!(bare["final_length_fraction"], deg["final_length_fraction"]);
+
+    let (m1, m2) = (out("m1"), out("m2"));
+    let grid_bare = json(&run_in(
+        d,
+        &[
+            "map",
+            "--ip-step",
+            "45",
+            "--theta-range",
+            "-90,90",
+            "--json",
+            "--out",
+            &m1,
+        ],
+    ));
+    let grid_deg = json(&run_in(
+        d,
+        &[
+            "map",
+            "--ip-step",
+            "45deg",
+            "--theta-range",
+            "-90deg,90deg",
+            "--phi-range",
+            "-90°,90°",
+            "--json",
+            "--out",
+            &m2,
+        ],
+    ));
+    for k in ["ad", "pfd", "ips"] {
+        if grid_bare.get(k).is_some() {
+            assert_eq!(grid_bare[k], grid_deg[k], "{k}");
+        }
+    }
+
+    let l = out("l");
+    ok(&run_in(
+        d,
+        &[
+            "long",
+            "--duration",
+            "1h",
+            "--theta",
+            "10deg",
+            "--json",
+            "--out",
+            &l,
+        ],
+    ));
+}
+
+#[test]
+fn a_bad_angle_unit_is_one_line_naming_the_flag() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    refused(&run_in(d, &["deploy", "--theta", "5rad"]), "--theta");
+    refused(&run_in(d, &["deploy", "--phi", "5m"]), "--phi");
+    refused(&run_in(d, &["map", "--ip-step", "5km"]), "--ip-step");
+    refused(
+        &run_in(d, &["map", "--theta-range", "-90deg,90rad"]),
+        "theta-range:",
+    );
+    refused(&run_in(d, &["map", "--phi-range", "-90,90kg"]), "phi-range:");
+    refused(&run_in(d, &["long", "--theta", "5N"]), "theta:");
+    assert!(!d.join("runs").exists(), "no run folder after bad input");
+}

@@ -1093,3 +1093,22 @@ pub fn check_range(field: &str, v: f64, lo: f64, hi: f64) -> Result<f64> {
         Err(input(format!("{field}: must be in [{lo}, {hi}], got {v}")))
     }
 }
+
+/// The constants set a resolved mission used, for the text reports: `earth (GM = …, R = … km)`,
+/// `mantri2007 (…)`, or `none (nondimensional mission)`.
+pub fn constants_line(r: &Resolved) -> String {
+    match &r.dim {
+        None => "none (nondimensional mission)".into(),
+        Some(d) => {
+            let name = match d.body.name.as_str() {
+                "earth-mantri2007" => "mantri2007",
+                n => n,
+            };
+            format!(
+                "{name} (GM = {:e} m^3/s^2, R = {} km)",
+                d.body.gm_m3_s2,
+                d.body.radius_m / 1e3
+            )
+        }
+    }
+}

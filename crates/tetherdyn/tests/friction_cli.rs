@@ -133,3 +133,48 @@ fn a_bad_angle_unit_is_one_line_naming_the_flag() {
     refused(&run_in(d, &["long", "--theta", "5N"]), "theta:");
     assert!(!d.join("runs").exists(), "no run folder after bad input");
 }
+
+#[test]
+fn text_reports_name_the_constants() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let out = |n: &str| d.join(n).to_str().unwrap().to_string();
+    let earth = "constants    earth (GM = 3.986004418e14 m^3/s^2, R = 6378.137 km)";
+    let s = ok(&run_in(d, &["deploy", "--out", &out("d1")]));
+    assert!(s.contains(earth), "{s}");
+    let s = ok(&run_in(
+        d,
+        &["deploy", "--constants", "mantri2007", "--out", &out("d2")],
+    ));
+    assert!(s.contains("constants    mantri2007 (GM = "), "{s}");
+    let s = ok(&run_in(
+        d,
+        &[
+            "deploy",
+            "--nd-tension",
+            "1.64",
+            "--nd-speed",
+            "1.47",
+            "--out",
+            &out("d3"),
+        ],
+    ));
+    assert!(s.contains("constants    none (nondimensional mission)"), "{s}");
+    let s = ok(&run_in(d, &["map", "--ip-step", "45", "--out", &out("m")]));
+    assert!(s.contains("constants earth (GM = 3.986004418e14"), "{s}");
+    let s = ok(&run_in(
+        d,
+        &[
+            "study",
+            "--ip-step",
+            "90",
+            "--vary-mass",
+            "17.5kg",
+            "--out",
+            &out("s"),
+        ],
+    ));
+    assert!(s.contains("constants earth (GM = "), "{s}");
+    let s = ok(&run_in(d, &["design", "--out", &out("g")]));
+    assert!(s.contains("constants earth (GM = "), "{s}");
+}

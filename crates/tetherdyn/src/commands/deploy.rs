@@ -6,7 +6,7 @@
 
 use crate::error::input;
 use crate::input_bail;
-use crate::mission::{check_range, MissionArgs};
+use crate::mission::{check_range, constants_line, MissionArgs};
 use crate::numargs::NumArgs;
 use crate::outln;
 use crate::output::OutputArgs;
@@ -431,13 +431,14 @@ pub fn run(args: Args) -> Result<()> {
     if args.output.json {
         outln!("{}", serde_json::to_string(&report)?)?;
     } else {
-        print_report(&report, &m.label, theta, phi)?;
+        print_report(&report, &m.label, &constants_line(&m), theta, phi)?;
     }
     Ok(())
 }
 
-fn print_report(r: &Report, label: &str, theta: f64, phi: f64) -> Result<()> {
+fn print_report(r: &Report, label: &str, constants: &str, theta: f64, phi: f64) -> Result<()> {
     outln!("mission      {label}")?;
+    outln!("constants    {constants}")?;
     outln!("law          {}", r.law)?;
     if r.brake != "locking" {
         outln!("brake        {}", r.brake)?;

@@ -11,7 +11,7 @@ use crate::error::input;
 use crate::figures::deployment_maps;
 use crate::heatmap::{subgrid_figures, Mark};
 use crate::input_bail;
-use crate::mission::{fmt_num, MissionArgs};
+use crate::mission::{constants_line, fmt_num, MissionArgs};
 use crate::numargs::{IpArgs, NumArgs};
 use crate::output::OutputArgs;
 use crate::output::{csv_bytes, out_dir, write_atomic};
@@ -513,6 +513,7 @@ pub fn run(args: Args) -> Result<()> {
         return Ok(());
     }
     outln!("mission   {}", m.label)?;
+    outln!("constants {}", constants_line(&m))?;
     outln!("point     (L~'0 = {:.4}, T~0 = {:.4})", s.nd_speed, s.nd_tension)?;
     outln!("AD        {:.2} %", s.ad)?;
     outln!("PFD       {:.2} %", s.pfd)?;

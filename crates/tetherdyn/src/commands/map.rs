@@ -1,7 +1,7 @@
 //! `tetherdyn map`: deploy one mission from every initial position; AD, PFD, bands and figures.
 
 use crate::figures::deployment_maps;
-use crate::mission::MissionArgs;
+use crate::mission::{constants_line, MissionArgs};
 use crate::numargs::{IpArgs, NumArgs};
 use crate::output::OutputArgs;
 use crate::output::{csv_bytes, write_atomic, OutputGuard};
@@ -211,6 +211,7 @@ pub fn run(args: Args) -> Result<()> {
     if args.output.json {
         outln!("{}", serde_json::to_string(&summary)?)?;
     } else {
+        outln!("constants {}", constants_line(&m))?;
         print_summary(&m.label, m.nd.nd_tension, m.nd.nd_speed, s)?;
         outln!(
             "runtime   {:.3} s for {} IPs ({} trajectories integrated)",

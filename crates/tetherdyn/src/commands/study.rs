@@ -2,7 +2,7 @@
 
 use crate::error::input;
 use crate::input_bail;
-use crate::mission::{constants_body, MissionArgs};
+use crate::mission::{constants_body, constants_line, MissionArgs};
 use crate::numargs::{IpArgs, NumArgs};
 use crate::outln;
 use crate::output::{csv_bytes, OutputGuard};
@@ -235,6 +235,7 @@ pub fn run(args: Args) -> Result<()> {
         outln!("{}", serde_json::to_string(&rows)?)?;
         return Ok(());
     }
+    outln!("constants {}", constants_line(&m))?;
     if args.table_2_1 {
         outln!(
             "Table 2.1 (h = 1200 km, Lf = 2.85 km, {} IPs, eps = {:e}, rtol = {:e}, atol = {:e})",

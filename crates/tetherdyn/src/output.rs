@@ -120,35 +120,84 @@ impl Drop for OutputGuard {
 }
 
 /// Resolves the output folder: the one given (refused unless new or empty, see [`check_out`]), or
-/// a new `./runs/<command>-<n>` folder; creates it and locks it for this run ([`RunDir`]).
+/// a new `./runs/<command>-<local time>` folder (`runs/map-2026-12-14T21-30-05`, then `-2`, `-3`…
+/// when that exists); creates it and locks it for this run ([`RunDir`]).
 pub fn out_dir(given: Option<&Path>, command: &str) -> Result<RunDir> {
-    if let Some(d) = given {
-        check_out(d)?;
-    }
     let dir = match given {
-        Some(d) => d.to_path_buf(),
+        Some(d) => {
+            check_out(d)?;
+            fs::create_dir_all(d).with_context(|| format!("cannot create output folder {}", d.display()))?;
+            d.to_path_buf()
+        }
         None => {
             let base = Path::new("runs");
-            let stamp = std::time::SystemTime::now()
-                .duration_since(std::time::UNIX_EPOCH)
-                .map(|d| d.as_secs())
-                .unwrap_or(0);
-            let mut n = 0;
+            fs::create_dir_all(base)
+                .with_context(|| format!("cannot create output folder {}", base.display()))?;
+            let stamp = local_stamp();
+            let mut n = 1;
             loop {
-                let cand = base.join(if n == 0 {
+                let cand = base.join(if n == 1 {
                     format!("{command}-{stamp}")
                 } else {
                     format!("{command}-{stamp}-{n}")
                 });
-                if !cand.exists() {
-                    break cand;
+                // create_dir, not exists + create: two runs started in the same second get two folders.
+                match fs::create_dir(&cand) {
+                    Ok(()) => break cand,
+                    Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => n += 1,
+                    Err(e) => {
+                        return Err(e)
+                            .with_context(|| format!("cannot create output folder {}", cand.display()))
+                    }
                 }
-                n += 1;
             }
         }
     };
-    fs::create_dir_all(&dir).with_context(|| format!("cannot create output folder {}", dir.display()))?;
     RunDir::lock(dir, true)
+}
+
+/// The local time now as `YYYY-MM-DDTHH-MM-SS` (no colons, so the name is valid everywhere); UTC
+/// where the local time offset is unknown.
+fn local_stamp() -> String {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_secs())
+        .unwrap_or(0);
+    #[cfg(unix)]
+    {
+        let t = secs as libc::time_t;
+        // SAFETY: localtime_r writes only into `tm`, a plain C struct we own; a null return is
+        // handled.
+        let mut tm: libc::tm = unsafe { std::mem::zeroed() };
+        if unsafe { !libc::localtime_r(&t, &mut tm).is_null() } {
+            return format!(
+                "{:04}-{:02}-{:02}T{:02}-{:02}-{:02}",
+                tm.tm_year + 1900,
+                tm.tm_mon + 1,
+                tm.tm_mday,
+                tm.tm_hour,
+                tm.tm_min,
+                tm.tm_sec
+            );
+        }
+    }
+    // UTC from the Unix time (days to civil date, Howard Hinnant's algorithm).
+    let (days, rem) = ((secs / 86_400) as i64, secs % 86_400);
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    format!(
+        "{y:04}-{m:02}-{d:02}T{:02}-{:02}-{:02}",
+        rem / 3600,
+        rem % 3600 / 60,
+        rem % 60
+    )
 }
 
 /// Serialises rows to CSV in memory (then written atomically by the caller).

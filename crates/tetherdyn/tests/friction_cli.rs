@@ -178,3 +178,61 @@ fn text_reports_name_the_constants() {
     let s = ok(&run_in(d, &["design", "--out", &out("g")]));
     assert!(s.contains("constants earth (GM = "), "{s}");
 }
+
+/// The folders under `d/runs`, sorted.
+fn runs(d: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(d.join("runs"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+/// `<command>-YYYY-MM-DDTHH-MM-SS`, optionally `-N`.
+fn is_stamped(name: &str, command: &str) -> bool {
+    let Some(rest) = name.strip_prefix(&format!("{command}-")) else {
+        return false;
+    };
+    let (stamp, tail) = rest.split_at(rest.len().min(19));
+    let shape = stamp.len() == 19
+        && stamp.char_indices().all(|(i, c)| match i {
+            4 | 7 | 13 | 16 => c == '-',
+            10 => c == 'T',
+            _ => c.is_ascii_digit(),
+        });
+    shape
+        && (tail.is_empty()
+            || tail
+                .strip_prefix('-')
+                .is_some_and(|n| n.parse::<u32>().is_ok_and(|n| n >= 2)))
+}
+
+#[test]
+fn default_run_folders_are_named_by_command_and_local_time() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    ok(&run_in(d, &["deploy"]));
+    let r = runs(d);
+    assert_eq!(r.len(), 1, "{r:?}");
+    assert!(is_stamped(&r[0], "deploy"), "{r:?}");
+    // Three runs started at once (mostly within one second) get three folders: -2, -3 on a clash.
+    let kids: Vec<_> = (0..3)
+        .map(|_| {
+            Command::new(env!("CARGO_BIN_EXE_tetherdyn"))
+                .current_dir(d)
+                .args(["map", "--ip-step", "90"])
+                .stdout(std::process::Stdio::null())
+                .spawn()
+                .unwrap()
+        })
+        .collect();
+    for mut k in kids {
+        assert!(k.wait().unwrap().success());
+    }
+    let maps: Vec<String> = runs(d).into_iter().filter(|n| n.starts_with("map-")).collect();
+    assert_eq!(maps.len(), 3, "{maps:?}");
+    assert!(maps.iter().all(|n| is_stamped(n, "map")), "{maps:?}");
+    assert!(!is_stamped("deploy-2026-12-14T21-30-05-1", "deploy"));
+    assert!(is_stamped("map-2026-12-14T21-30-05-2", "map"));
+}

@@ -3,8 +3,11 @@
 use std::path::Path;
 use std::process::{Command, Output};
 
+/// Runs `tetherdyn elevator` in a fresh temporary folder (without --out it writes into ./runs/).
 fn run(args: &[&str]) -> Output {
+    let cwd = tempfile::tempdir().unwrap();
     Command::new(env!("CARGO_BIN_EXE_tetherdyn"))
+        .current_dir(cwd.path())
         .arg("elevator")
         .args(args)
         .output()
@@ -243,4 +246,6 @@ fn svg_figure() {
     let svg = std::fs::read_to_string(out.join("taper_profile.svg")).unwrap();
     assert!(svg.contains("<svg") && svg.contains("altitude (km)"));
     assert!(out.join("taper_profile.csv").exists());
+    // --svg means "also SVG", as for the other commands.
+    assert_eq!(png_size(&out.join("taper_profile.png")), (1000, 650));
 }

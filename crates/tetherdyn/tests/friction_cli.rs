@@ -236,3 +236,38 @@ fn default_run_folders_are_named_by_command_and_local_time() {
     assert!(!is_stamped("deploy-2026-12-14T21-30-05-1", "deploy"));
     assert!(is_stamped("map-2026-12-14T21-30-05-2", "map"));
 }
+
+#[test]
+fn elevator_writes_to_runs_like_the_other_commands() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let s = ok(&run_in(d, &["elevator"]));
+    let r = runs(d);
+    assert_eq!(r.len(), 1, "{r:?}");
+    assert!(is_stamped(&r[0], "elevator"), "{r:?}");
+    let dir = d.join("runs").join(&r[0]);
+    assert!(dir.join("taper_profile.csv").exists());
+    assert!(dir.join("taper_profile.png").exists());
+    assert!(!dir.join("taper_profile.svg").exists());
+    assert!(s.contains("taper_profile.csv"), "{s}");
+    // --svg: the PNG and the SVG.
+    let o = d.join("svg");
+    let v = json(&run_in(
+        d,
+        &["elevator", "--svg", "--json", "--out", o.to_str().unwrap()],
+    ));
+    assert_eq!(v["files"].as_array().unwrap().len(), 3, "{v}");
+    assert!(o.join("taper_profile.png").exists() && o.join("taper_profile.svg").exists());
+    // --help shows what each quantity is.
+    let h = ok(&run_in(d, &["elevator", "--help"]));
+    for p in [
+        "--strength <STRESS>",
+        "--density <DENSITY>",
+        "--payload <MASS>",
+        "--anchor-tension <FORCE>",
+        "--top-radius <LENGTH>",
+        "--rotation-period <DURATION>",
+    ] {
+        assert!(h.contains(p), "{p} in {h}");
+    }
+}

@@ -296,7 +296,9 @@ fn a_full_stdout_is_an_error_line_and_exit_1_not_a_panic() {
 
 #[test]
 fn a_closed_pipe_ends_quietly() {
+    let tmp = tempfile::tempdir().unwrap();
     let mut child = bin()
+        .current_dir(tmp.path())
         .args(["elevator"])
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())

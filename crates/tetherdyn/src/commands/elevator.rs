@@ -22,54 +22,60 @@ const MAX_POINTS: usize = 100_000;
 #[derive(clap::Args)]
 pub struct Args {
     /// Central body: earth, mantri2007 (the dissertation's Earth constants), mars, moon.
-    #[arg(long, default_value = "earth")]
+    #[arg(long, value_name = "BODY", default_value = "earth")]
     body: String,
     /// TOML file with gm_m3_s2, radius_m, rotation_period_s (SI numbers) and optional name.
     #[arg(long, value_name = "FILE")]
     body_file: Option<PathBuf>,
     /// Override the body's gravitational parameter (e.g. 4.2828e13m3/s2).
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, value_name = "GM", allow_hyphen_values = true)]
     gm: Option<String>,
     /// Override the body's equatorial radius (e.g. 3396km).
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, value_name = "LENGTH", allow_hyphen_values = true)]
     radius: Option<String>,
     /// Override the body's sidereal rotation period (e.g. 24.6229h).
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, value_name = "DURATION", allow_hyphen_values = true)]
     rotation_period: Option<String>,
     /// Tether material: steel, kevlar, spectra, graphite, graphite-whisker, fullerene.
     /// Default fullerene, unless --strength and --density give a custom material.
-    #[arg(long)]
+    #[arg(long, value_name = "NAME")]
     material: Option<String>,
     /// Ultimate tensile strength of a custom material (e.g. 50GPa); overrides --material's.
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, value_name = "STRESS", allow_hyphen_values = true)]
     strength: Option<String>,
     /// Density of a custom material (e.g. 1300kg/m3); overrides --material's.
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, value_name = "DENSITY", allow_hyphen_values = true)]
     density: Option<String>,
     /// Safety factor (>= 1); the working stress is strength / safety factor.
-    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
+    #[arg(long, value_name = "X", default_value_t = 1.0, allow_hyphen_values = true)]
     safety_factor: f64,
     /// Radius of the tether top / counterweight (e.g. 100000km); default: Pearson's balance radius,
     /// where the cross-section returns to the anchor's (150 150 km for Earth, 69 174 km for Mars).
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, value_name = "LENGTH", allow_hyphen_values = true)]
     top_radius: Option<String>,
     /// Payload mass the anchor tension can hold at the surface (T0 = payload · g_eff); default 1t.
-    #[arg(long, conflicts_with = "anchor_tension", allow_hyphen_values = true)]
+    #[arg(
+        long,
+        value_name = "MASS",
+        conflicts_with = "anchor_tension",
+        allow_hyphen_values = true
+    )]
     payload: Option<String>,
     /// Anchor tension T0 (e.g. 10kN), instead of --payload.
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, value_name = "FORCE", allow_hyphen_values = true)]
     anchor_tension: Option<String>,
     /// Also print (or put in the JSON) the table of all built-in materials.
     #[arg(long)]
     compare: bool,
-    /// Output folder for taper_profile.csv, the figure (and material_comparison.csv with --compare).
+    /// Output folder for taper_profile.csv, the figure (and material_comparison.csv with --compare)
+    /// [default: a new folder runs/elevator-<local time>].
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
-    /// Write the figure as SVG instead of PNG.
+    /// Also write the figure as SVG (next to the PNG).
     #[arg(long)]
     svg: bool,
     /// Number of points of the taper profile, in [2, 100000].
-    #[arg(long, default_value_t = 501, allow_hyphen_values = true)]
+    #[arg(long, value_name = "N", default_value_t = 501, allow_hyphen_values = true)]
     points: usize,
     /// Print one JSON object on stdout instead of text.
     #[arg(long)]
@@ -249,7 +255,8 @@ fn compare_row(body: &Body, m: &Material, sf: f64, top_radius_m: f64, anchor: An
     })
 }
 
-/// Runs the subcommand: validates every input, computes, then writes files (if --out).
+/// Runs the subcommand: validates every input, computes, then writes the files (into --out or a
+/// new folder under ./runs/).
 pub fn run(args: Args) -> Result<()> {
     crate::output::check_given(args.out.as_deref())?;
     // --- validate and compute everything before touching the file system ---
@@ -325,7 +332,7 @@ pub fn run(args: Args) -> Result<()> {
 
     // Files are prepared in memory first; the folder is created only when everything is valid.
     let mut written: Vec<PathBuf> = Vec::new();
-    if let Some(dir) = &args.out {
+    {
         let profile = el::taper_profile(&body, &material, sf, top_radius_m, args.points)
             .map_err(|e| input(e.to_string()))?;
         let rows: Vec<ProfileRow> = profile
@@ -343,17 +350,18 @@ pub fn run(args: Args) -> Result<()> {
         let compare_csv = compare.as_ref().map(|c| csv_bytes(c.iter())).transpose()?;
         let curves = figure_curves(&body, &material, sf, top_radius_m, args.points.min(801))?;
 
-        let dir = out_dir(Some(dir), "elevator")?;
-        let fig = dir.join(if args.svg {
-            "taper_profile.svg"
-        } else {
-            "taper_profile.png"
-        });
+        let dir = out_dir(args.out.as_deref(), "elevator")?;
         let title = format!("Constant-stress taper, {}, safety factor {}", body.name, sf);
-        write_figure_atomic(&fig, |p| {
-            draw_figure(p, args.svg, &title, &curves, rs - body.radius_m)
-        })?;
-        written.push(fig);
+        let formats: &[(&str, bool)] = if args.svg {
+            &[("taper_profile.png", false), ("taper_profile.svg", true)]
+        } else {
+            &[("taper_profile.png", false)]
+        };
+        for &(name, svg) in formats {
+            let fig = dir.join(name);
+            write_figure_atomic(&fig, |p| draw_figure(p, svg, &title, &curves, rs - body.radius_m))?;
+            written.push(fig);
+        }
         let p = dir.join("taper_profile.csv");
         write_atomic(&p, &profile_csv)?;
         written.push(p);

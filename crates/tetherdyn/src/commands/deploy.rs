@@ -6,7 +6,7 @@
 
 use crate::error::input;
 use crate::input_bail;
-use crate::mission::{check_range, MissionArgs};
+use crate::mission::{check_range, constants_line, MissionArgs};
 use crate::numargs::NumArgs;
 use crate::outln;
 use crate::output::OutputArgs;
@@ -28,18 +28,22 @@ use tetherdyn_models::short::{Formulation, InitialPosition, TensionLaw};
 pub struct Args {
     #[command(flatten)]
     pub mission: MissionArgs,
-    /// Initial in-plane angle theta0 in degrees, in [-90, 90].
+    /// Initial in-plane angle theta0 in degrees (a bare number, or 5deg, 5°), in [-90, 90].
     #[arg(
         long,
-        default_value_t = 0.0,
+        value_name = "ANGLE",
+        default_value = "0",
+        value_parser = crate::units::angle_deg,
         allow_hyphen_values = true,
         help_heading = "Initial position"
     )]
     pub theta: f64,
-    /// Initial out-of-plane angle phi0 in degrees, in [-90, 90].
+    /// Initial out-of-plane angle phi0 in degrees (a bare number, or -30deg), in [-90, 90].
     #[arg(
         long,
-        default_value_t = 0.0,
+        value_name = "ANGLE",
+        default_value = "0",
+        value_parser = crate::units::angle_deg,
         allow_hyphen_values = true,
         help_heading = "Initial position"
     )]
@@ -427,13 +431,14 @@ pub fn run(args: Args) -> Result<()> {
     if args.output.json {
         outln!("{}", serde_json::to_string(&report)?)?;
     } else {
-        print_report(&report, &m.label, theta, phi)?;
+        print_report(&report, &m.label, &constants_line(&m), theta, phi)?;
     }
     Ok(())
 }
 
-fn print_report(r: &Report, label: &str, theta: f64, phi: f64) -> Result<()> {
+fn print_report(r: &Report, label: &str, constants: &str, theta: f64, phi: f64) -> Result<()> {
     outln!("mission      {label}")?;
+    outln!("constants    {constants}")?;
     outln!("law          {}", r.law)?;
     if r.brake != "locking" {
         outln!("brake        {}", r.brake)?;

@@ -211,10 +211,23 @@ fn snake_case_body_keys_are_read_with_one_note() {
     std::fs::write(&old, body).unwrap();
     std::fs::write(&new, kebab).unwrap();
     let elevator = |p: &Path| {
-        let o = tetherdyn(&["elevator", "--body-file", p.to_str().unwrap(), "--json"]);
+        // Each run in its own folder; the JSON minus the file list is compared.
+        let out = tmp
+            .path()
+            .join(format!("out-{}", p.file_stem().unwrap().to_str().unwrap()));
+        let o = tetherdyn(&[
+            "elevator",
+            "--body-file",
+            p.to_str().unwrap(),
+            "--json",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
         let err = String::from_utf8_lossy(&o.stderr).to_string();
         assert!(o.status.success(), "{err}");
-        (String::from_utf8(o.stdout).unwrap(), err)
+        let mut v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        v.as_object_mut().unwrap().remove("files");
+        (v.to_string(), err)
     };
     let (a, err_old) = elevator(&old);
     let (b, err_new) = elevator(&new);

@@ -104,8 +104,6 @@ pub fn stick_slip_from(
     let free = Cartesian {
         law: TensionLaw::Constant { nd_tension: 0.0 },
     };
-    let stop = |_t: f64, y: &[f64; 6]| y[0] * y[3] + y[1] * y[4] + y[2] * y[5];
-    let full = |_t: f64, y: &[f64; 6]| y[0] * y[0] + y[1] * y[1] + y[2] * y[2] - 1.0;
     let slide = move |_t: f64, y: &[f64; 6]| demanded_tension(y) - ts;
     let slack = |_t: f64, y: &[f64; 6]| demanded_tension(y);
     let mut stats = Stats::default();
@@ -149,18 +147,7 @@ pub fn stick_slip_from(
         };
         let sol = match phase {
             Phase::Sliding => {
-                let events = [
-                    Event {
-                        g: &stop,
-                        direction: Direction::Falling,
-                        terminal: true,
-                    },
-                    Event {
-                        g: &full,
-                        direction: Direction::Rising,
-                        terminal: true,
-                    },
-                ];
+                let events = crate::sweep::cartesian_end_events();
                 solve(method, &sliding, t, y, opts.t_max, &so, &events, &mut seg_obs)
             }
             Phase::Held => {

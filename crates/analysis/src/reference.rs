@@ -84,21 +84,12 @@ pub fn deploy_reference(
         max_steps: 50_000_000,
         ..Options::default()
     };
-    let stop = |_t: f64, y: &[f64; 6]| y[0] * y[3] + y[1] * y[4] + y[2] * y[5];
-    let full = |_t: f64, y: &[f64; 6]| y[0] * y[0] + y[1] * y[1] + y[2] * y[2] - 1.0;
     // L~'' rising through 0 = a local minimum of L~' (non-terminal).
     let accel = |_t: f64, y: &[f64; 6]| length_accel(&sys, y);
+    let [stop, full] = crate::sweep::cartesian_end_events();
     let events = [
-        Event {
-            g: &stop,
-            direction: Direction::Falling,
-            terminal: true,
-        },
-        Event {
-            g: &full,
-            direction: Direction::Rising,
-            terminal: true,
-        },
+        stop,
+        full,
         Event {
             g: &accel,
             direction: Direction::Rising,

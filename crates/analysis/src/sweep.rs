@@ -400,6 +400,33 @@ fn classify_batch(o: &LaneOutcome<6>) -> DeployEnd {
     }
 }
 
+/// r~·r~' = L~ L~': falls through 0 when a Cartesian-form deployment stops (L~' = 0).
+pub fn cartesian_stop(_t: f64, y: &[f64; 6]) -> f64 {
+    y[0] * y[3] + y[1] * y[4] + y[2] * y[5]
+}
+
+/// |r~|^2 - 1: rises through 0 when a Cartesian-form deployment reaches full length.
+pub fn cartesian_full(_t: f64, y: &[f64; 6]) -> f64 {
+    y[0] * y[0] + y[1] * y[1] + y[2] * y[2] - 1.0
+}
+
+/// The terminal end events of a friction-law deployment in the Cartesian form for the scalar
+/// driver: index 0 stopped (L~' = 0), index 1 full (L~ = 1), as in the lanes.
+pub fn cartesian_end_events() -> [Event<'static, 6>; 2] {
+    [
+        Event {
+            g: &cartesian_stop,
+            direction: Direction::Falling,
+            terminal: true,
+        },
+        Event {
+            g: &cartesian_full,
+            direction: Direction::Rising,
+            terminal: true,
+        },
+    ]
+}
+
 /// Batch options derived from sweep options.
 pub fn batch_options(opts: &SweepOptions) -> BatchOptions {
     BatchOptions {
@@ -470,20 +497,7 @@ pub fn deploy_scalar_sampled(
     let (sol, length, closest_rate) = match opts.formulation {
         Formulation::Cartesian => {
             let sys = Cartesian { law: *law };
-            let stop = |_t: f64, y: &[f64; 6]| y[0] * y[3] + y[1] * y[4] + y[2] * y[5];
-            let full = |_t: f64, y: &[f64; 6]| y[0] * y[0] + y[1] * y[1] + y[2] * y[2] - 1.0;
-            let events = [
-                Event {
-                    g: &stop,
-                    direction: Direction::Falling,
-                    terminal: true,
-                },
-                Event {
-                    g: &full,
-                    direction: Direction::Rising,
-                    terminal: true,
-                },
-            ];
+            let events = cartesian_end_events();
             let y0 = Cartesian::initial_state(ip, opts.eps, nd_speed);
             let sol = solve(method, &sys, 0.0, y0, opts.t_max, &so, &events, observer);
             let l = Cartesian::length(&sol.y);

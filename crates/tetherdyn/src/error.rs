@@ -43,9 +43,8 @@ pub fn compact_numbers(msg: &str) -> String {
             }
             let tok = &msg[i..j];
             let digits = tok.bytes().filter(u8::is_ascii_digit).count();
-            let follows_ok = j >= b.len() || !(b[j].is_ascii_alphabetic() && b[j] != b'k' && b[j] != b'm');
             match tok.parse::<f64>() {
-                Ok(v) if digits > 16 && follows_ok => out.push_str(&format!("{v:e}")),
+                Ok(v) if digits > 16 => out.push_str(&format!("{v:e}")),
                 _ => out.push_str(tok),
             }
             i = j;

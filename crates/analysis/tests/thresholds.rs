@@ -4,7 +4,7 @@
 
 use tetherdyn_analysis::grid::{run_grid, GridSpec};
 use tetherdyn_analysis::reference::{deploy_reference, ReferenceOptions};
-use tetherdyn_analysis::sweep::{deploy_scalar, sweep, IpGrid, Outcome, SweepOptions};
+use tetherdyn_analysis::sweep::{deploy_scalar, summarize, sweep, IpGrid, Outcome, Summary, SweepOptions};
 use tetherdyn_models::short::{Formulation, InitialPosition, TensionLaw};
 
 fn law(t: f64) -> TensionLaw {
@@ -57,11 +57,13 @@ fn orbit_normal_reproducer_deploys_fully_at_the_closed_form_time() {
 }
 
 /// Final lengths and outcomes of a map against the DOP853 reference, grazing IPs excluded;
-/// returns (largest |dL~|, outcome disagreements, grazing IPs).
-fn against_reference(t0: f64, v0: f64, grid: &IpGrid) -> (f64, usize, usize) {
+/// returns (largest |dL~|, outcome disagreements, grazing IPs, the map's summary, the reference's
+/// summary over every IP).
+fn against_reference(t0: f64, v0: f64, grid: &IpGrid) -> (f64, usize, usize, Summary, Summary) {
     let map = sweep(&law(t0), v0, grid, &SweepOptions::default());
     let ro = ReferenceOptions::default();
     let (mut worst, mut wrong, mut grazing) = (0.0f64, 0, 0);
+    let mut ends = Vec::with_capacity(map.ips.len());
     for r in &map.ips {
         let reference = deploy_reference(
             &law(t0),
@@ -69,6 +71,7 @@ fn against_reference(t0: f64, v0: f64, grid: &IpGrid) -> (f64, usize, usize) {
             InitialPosition::from_deg(r.theta0_deg, r.phi0_deg),
             &ro,
         );
+        ends.push(reference.end);
         if reference.is_grazing() {
             grazing += 1;
             continue;
@@ -79,27 +82,39 @@ fn against_reference(t0: f64, v0: f64, grid: &IpGrid) -> (f64, usize, usize) {
             wrong += 1;
         }
     }
-    (worst, wrong, grazing)
+    (worst, wrong, grazing, map.summary, summarize(&ends))
 }
 
 /// The map reproducers: (220, 20.990) gave PFD 37.1 % (reference 46.46 %), and (0.1, 0.2) AD
 /// 61.98 % (reference 61.86 %), at default tolerances.
 #[test]
 fn map_reproducers_match_the_reference_at_every_ip() {
-    for (t0, v0, pfd_ref) in [(220.0, 20.990, 46.46), (0.1, 0.2, 55.88)] {
-        let (worst, wrong, grazing) = against_reference(t0, v0, &IpGrid::default());
+    for (t0, v0) in [(220.0, 20.990), (0.1, 0.2)] {
+        let (worst, wrong, grazing, map, reference) = against_reference(t0, v0, &IpGrid::default());
         assert_eq!(wrong, 0, "T~0={t0} L~'0={v0}");
         assert!(worst < 1e-6, "T~0={t0} L~'0={v0}: |dL~| {worst:e}");
         eprintln!("T~0={t0} L~'0={v0}: worst |dL~| {worst:.2e}, {grazing} grazing IPs excluded");
-        let map = sweep(&law(t0), v0, &IpGrid::default(), &SweepOptions::default());
+        // The same map from the independent reference: PFD within one IP, AD within 0.01 pp.
+        let one_ip = 100.0 / map.n_ips as f64;
         assert!(
-            (map.summary.pfd - pfd_ref).abs() < 0.01,
-            "PFD {}",
-            map.summary.pfd
+            (map.pfd - reference.pfd).abs() <= one_ip + 1e-9,
+            "PFD {} vs {}",
+            map.pfd,
+            reference.pfd
         );
+        assert!(
+            (map.ad - reference.ad).abs() < 0.01,
+            "AD {} vs {}",
+            map.ad,
+            reference.ad
+        );
+        // The tight-run values: PFD 46.46 % at (220, 20.990), AD 61.86 % at (0.1, 0.2).
+        if t0 == 220.0 {
+            assert!((map.pfd - 46.46).abs() < 0.01, "PFD {}", map.pfd);
+        } else {
+            assert!((map.ad - 61.86).abs() < 0.01, "AD {}", map.ad);
+        }
     }
-    let map = sweep(&law(0.1), 0.2, &IpGrid::default(), &SweepOptions::default());
-    assert!((map.summary.ad - 61.86).abs() < 0.01, "AD {}", map.summary.ad);
 }
 
 /// A small deterministic generator (xorshift64*), so the test needs no crate and repeats exactly.

@@ -1,7 +1,8 @@
 //! `tetherdyn`: the command-line interface. The only layer that touches the terminal or files.
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
+mod accepts;
 mod commands;
 mod error;
 mod figures;
@@ -54,7 +55,14 @@ fn main() {
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
-    let cli = match Cli::try_parse() {
+    let parsed = accepts::command(Cli::command()).try_get_matches().and_then(|m| {
+        if let Some(msg) = accepts::refused(&m) {
+            let _ = errln!("error: {msg}");
+            std::process::exit(2);
+        }
+        Cli::from_arg_matches(&m)
+    });
+    let cli = match parsed {
         Ok(c) => c,
         Err(e) => {
             use clap::error::ErrorKind;

@@ -368,3 +368,62 @@ fn length_table_errors_quote_metres_and_fast_exponential_notes_no_equilibrium() 
     assert!(r.status.success());
     assert!(!String::from_utf8_lossy(&r.stderr).contains("equilibrium"));
 }
+
+/// Each command's `--help` lists only the laws and flags it accepts; giving one it does not take
+/// is a one-line error naming the flag (exit 2), not silently ignored.
+#[test]
+fn help_lists_only_what_each_command_accepts() {
+    let help = |cmd: &str| {
+        let o = tetherdyn(&[cmd, "--help"]);
+        assert!(o.status.success());
+        String::from_utf8(o.stdout).unwrap()
+    };
+    let law_line = |h: &str| h.lines().find(|l| l.contains("--law")).unwrap().to_string();
+    let deploy = help("deploy");
+    assert!(law_line(&deploy).contains("prescribed") && law_line(&deploy).contains("feedback"));
+    assert!(deploy.contains("--rate") && deploy.contains("--t-max"));
+    assert!(
+        !deploy.contains("--threads") && !deploy.contains("--keep-going"),
+        "{deploy}"
+    );
+    let map = help("map");
+    assert!(law_line(&map).contains("feedback") && map.contains("--t-max"));
+    assert!(!map.contains("--rate") && !map.contains("--exp-c") && !map.contains("--length-table"));
+    assert!(map.contains("--threads") && map.contains("--keep-going"));
+    for cmd in ["study", "design", "identify"] {
+        let h = help(cmd);
+        assert!(h.contains("--friction-k") && h.contains("--brake"), "{cmd}");
+        for flag in [
+            "--t-max",
+            "--feedback-a",
+            "--settle-orbits",
+            "--rate",
+            "--start-length",
+        ] {
+            assert!(!h.contains(flag), "{cmd} --help lists {flag}");
+        }
+    }
+    for (args, flag) in [
+        (&["study", "--table-2-1", "--feedback-a", "2"][..], "feedback-a"),
+        (&["design", "--t-max", "4N"][..], "t-max"),
+        (&["identify", "--rate", "2m/s"][..], "rate"),
+        (&["map", "--exp-c", "0.5"][..], "exp-c"),
+        (&["deploy", "--threads", "2"][..], "threads"),
+        (&["deploy", "--keep-going"][..], "keep-going"),
+    ] {
+        let d = tempfile::tempdir().unwrap();
+        let o = Command::new(env!("CARGO_BIN_EXE_tetherdyn"))
+            .args(args)
+            .current_dir(d.path())
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+        assert!(
+            err.starts_with(&format!("error: {flag}: not accepted by")),
+            "{err}"
+        );
+        assert!(!d.path().join("runs").exists(), "{args:?} left files");
+    }
+}

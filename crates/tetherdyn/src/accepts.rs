@@ -1,0 +1,102 @@
+//! What each subcommand accepts of the shared argument groups.
+//!
+//! The mission and numerics groups are shared by the short-tether commands, but not every
+//! command runs every deployer law: `study`, `design` and `identify` run the passive laws
+//! (constant and quadratic friction), `map` adds the feedback law, only `deploy` runs the
+//! prescribed law, and `deploy` integrates one trajectory (no threads, no failed IPs to keep).
+//! The flags a command does not take are hidden from its `--help`, its `--law` help lists only
+//! its laws, and giving such a flag is a one-line error (exit 2) naming it.
+
+use clap::parser::ValueSource;
+use clap::{ArgMatches, Command};
+
+/// Flags of the feedback law.
+const FEEDBACK: &[&str] = &[
+    "feedback_a",
+    "feedback_b",
+    "feedback_c",
+    "feedback_lc",
+    "t_min",
+    "t_max",
+    "reach_tol",
+    "reach_speed",
+    "settle_orbits",
+];
+/// Flags of the prescribed law.
+const PRESCRIBED: &[&str] = &["rate", "exp_c", "length_table", "start_length"];
+/// Flags of IP sweeps that one deployment does not use.
+const SWEEP_ONLY: &[&str] = &["threads", "keep_going"];
+
+const LAW_ALL: &str = "Tension law: constant (T = T0, default), quadratic (T = T0 + k L'^2), feedback \
+    (T = mbar Omega^2 [a (L - Lc) + b L'/Omega + c L] in [t-min, t-max]) or prescribed (L follows \
+    --rate, --exp-c or --length-table; T is computed)";
+const LAW_MAP: &str = "Tension law: constant (T = T0, default), quadratic (T = T0 + k L'^2) or feedback \
+    (T = mbar Omega^2 [a (L - Lc) + b L'/Omega + c L] in [t-min, t-max]); the prescribed law runs \
+    in `deploy` only";
+const LAW_PASSIVE: &str = "Tension law: constant (T = T0, default) or quadratic (T = T0 + k L'^2); \
+    feedback runs in `map` and `deploy`, prescribed in `deploy`";
+
+/// Per subcommand: the help of `--law` and the flags it does not accept.
+fn table() -> [(&'static str, &'static str, Vec<&'static str>); 5] {
+    let passive: Vec<&str> = FEEDBACK.iter().chain(PRESCRIBED).copied().collect();
+    [
+        ("deploy", LAW_ALL, SWEEP_ONLY.to_vec()),
+        ("map", LAW_MAP, PRESCRIBED.to_vec()),
+        ("study", LAW_PASSIVE, passive.clone()),
+        ("design", LAW_PASSIVE, passive.clone()),
+        ("identify", LAW_PASSIVE, passive),
+    ]
+}
+
+/// The CLI with each subcommand's unaccepted flags hidden and its `--law` help narrowed.
+pub fn command(mut cli: Command) -> Command {
+    for (name, law, hidden) in table() {
+        cli = cli.mut_subcommand(name, |mut sub| {
+            sub = sub.mut_arg("law", |a| a.help(law));
+            for id in hidden {
+                sub = sub.mut_arg(id, |a| a.hide(true));
+            }
+            sub
+        });
+    }
+    cli
+}
+
+/// The one-line refusal of a flag the chosen subcommand does not accept, if one was given.
+pub fn refused(m: &ArgMatches) -> Option<String> {
+    let (name, sub) = m.subcommand()?;
+    let (_, _, hidden) = table().into_iter().find(|(n, _, _)| *n == name)?;
+    hidden
+        .into_iter()
+        .find(|id| sub.value_source(id) == Some(ValueSource::CommandLine))
+        .map(|id| {
+            let flag = id.replace('_', "-");
+            let why = if FEEDBACK.contains(&id) {
+                "a feedback-law flag; that law runs in `map` and `deploy`"
+            } else if PRESCRIBED.contains(&id) {
+                "a prescribed-law flag; that law runs in `deploy` only"
+            } else {
+                "one deployment runs on one thread and has no IPs to keep going over"
+            };
+            format!("{flag}: not accepted by `tetherdyn {name}` ({why})")
+        })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    #[test]
+    fn every_listed_flag_exists_in_its_subcommand() {
+        let cli = command(crate::Cli::command());
+        for (name, _, hidden) in table() {
+            let sub = cli.find_subcommand(name).expect(name);
+            assert!(sub.get_arguments().any(|a| a.get_id() == "law"), "{name}");
+            for id in hidden {
+                let arg = sub.get_arguments().find(|a| a.get_id() == id);
+                assert!(arg.is_some_and(|a| a.is_hide_set()), "{name}: {id}");
+            }
+        }
+    }
+}

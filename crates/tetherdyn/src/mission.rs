@@ -404,7 +404,7 @@ impl BrakeInput {
                     let v = q("static-friction", t, Dim::Force)?;
                     if !(v.is_finite() && v >= t0_n) {
                         input_bail!(
-                            "static-friction: must be >= tension T0 ({} mN; static friction is at least the                              sliding friction), got {} mN",
+                            "static-friction: must be >= tension T0 ({} mN; static friction is at least the sliding friction), got {} mN",
                             fmt_num(t0_n * 1e3),
                             fmt_num(v * 1e3)
                         );
@@ -419,7 +419,7 @@ impl BrakeInput {
                 if let Some(v) = self.nd {
                     if !(v.is_finite() && v >= nd_tension && v <= 1e6) {
                         input_bail!(
-                            "nd-static-friction: must be in [T~0 = {}, 1e6] (static friction is at least the                              sliding friction), got {v}",
+                            "nd-static-friction: must be in [T~0 = {}, 1e6] (static friction is at least the sliding friction), got {v}",
                             fmt_num(nd_tension)
                         );
                     }

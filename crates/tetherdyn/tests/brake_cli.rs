@@ -277,6 +277,7 @@ fn bad_brake_input_is_one_line_exit_2_and_no_output() {
         assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
         assert_eq!(err.trim().lines().count(), 1, "{args:?}: {err}");
         assert!(err.starts_with(start), "{args:?}: {err}");
+        assert!(!err.contains("  "), "runs of spaces in the message: {err}");
         assert!(!out_dir.exists(), "{args:?} wrote output");
     }
 }

@@ -359,7 +359,7 @@ pub fn run(args: Args) -> Result<()> {
         let t0 = dim.tension_n.clamp(ranges.tension_n.min, ranges.tension_n.max);
         if f < t0 {
             input_bail!(
-                "static-friction: must be >= the largest T0 design runs ({} mN, the start moved into                  tension-range), got {} mN",
+                "static-friction: must be >= the largest T0 design runs ({} mN, the start moved into tension-range), got {} mN",
                 fmt_num(t0 * 1e3),
                 fmt_num(f * 1e3)
             );

@@ -145,7 +145,7 @@ impl Args {
                 if let Some(v) = self.nd_static_friction {
                     if !(v.is_finite() && v >= s.nd_tension.max && v <= 1e6) {
                         input_bail!(
-                            "nd-static-friction: must be in [the largest T~0 = {}, 1e6] (static friction is                              at least the sliding friction), got {v}",
+                            "nd-static-friction: must be in [the largest T~0 = {}, 1e6] (static friction is at least the sliding friction), got {v}",
                             s.nd_tension.max
                         );
                     }

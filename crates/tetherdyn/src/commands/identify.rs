@@ -178,7 +178,7 @@ pub fn run(args: Args) -> Result<()> {
     .resolve()?;
     if resolved.static_friction_n.is_some() {
         input_bail!(
-            "static-friction: identify maps nondimensional ranges, where a fixed force in N is no fixed              T~s; give nd-static-friction or leave it at the default (Ts = T0 at every point)"
+            "static-friction: identify maps nondimensional ranges, where a fixed force in N is no fixed T~s; give nd-static-friction or leave it at the default (Ts = T0 at every point)"
         );
     }
     let Some(dim) = resolved.dim else {

@@ -28,8 +28,13 @@ pub mod brake;
 pub mod control;
 pub mod design;
 pub mod elevator;
+pub mod error;
 pub mod grid;
 pub mod long;
+pub mod mission;
 pub mod reference;
 pub mod study;
 pub mod sweep;
+pub mod units;
+
+pub use error::InputError;

@@ -225,7 +225,9 @@ fn map_runs_a_feedback_law_and_refuses_prescribed() {
         out.to_str().unwrap(),
     ]);
     assert_eq!(r.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&r.stderr).contains("only by `tetherdyn deploy`"));
+    // The prescribed law's own flags are not map's (see help_lists_only_what_each_command_accepts).
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(err.contains("rate: not accepted by `tetherdyn map`"), "{err}");
     assert!(!out.exists());
 }
 

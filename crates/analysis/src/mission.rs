@@ -1,0 +1,1187 @@
+//! Short-tether missions from user input: quantities with units (or bare SI numbers), the
+//! deployer law and the brake, from keyword fields or a TOML mission file, resolved to the
+//! nondimensional mission that the models integrate (eq. 2.10 of docs/model.md). The CLI's flags,
+//! the Python package's keyword arguments and the mission files all map onto [`MissionInput`],
+//! so every front end validates the same way and reports the same one-line errors.
+//!
+//!
+//! Mission file format (every field optional; quantities are strings with units or bare SI numbers;
+//! keys are kebab-case, the flag names: `--nd-tension` is `nd-tension`, `--t-min` is `[deployer]
+//! t-min`; the first format's snake_case keys such as `nd_tension` are still read, with one
+//! deprecation note on stderr; an unknown key is an input error naming it):
+//!
+//! ```toml
+//! tension  = "75mN"      # deployer friction T0 (N)
+//! mass     = "17.5kg"    # effective mass mbar = ma mb / (ma + mb) (kg)
+//! speed    = "4m/s"      # initial separation velocity L'0 (m/s)
+//! altitude = "1200km"    # circular orbit altitude h (m)
+//! length   = "2.85km"    # total tether length Lf (m)
+//! constants = "earth"    # or "mantri2007" (the dissertation's G, Me, Re)
+//! # or, instead of the five above: nd-tension = 2.0  and  nd-speed = 1.5
+//! [deployer]
+//! law = "quadratic"      # "constant" (default) | "quadratic" | "feedback" | "prescribed"
+//! k = 0.02               # quadratic: T = T0 + k L'^2, k in N s^2/m^2
+//! # feedback (Rupp type): T = mbar Omega^2 [a (L - Lc) + b L'/Omega + c L], clamped to [t-min, t-max]
+//! # a = 1.0, b = 3.0, c = 3.0 (defaults), lc = "20km" (default Lf), t-min = "5mN" (default 0),
+//! # t-max = "4N" (required), reach-tol = 0.01 (|L - Lc| <= 1 % of Lc), reach-speed = "0.02m/s"
+//! # (default 1e-3 Omega Lf), settle-orbits = 1.0 (run on after length_reached to measure libration)
+//! # prescribed (deploy only; T is computed): exactly one of
+//! # rate = "2m/s" | exp-c = 0.3 (L' = c Omega L) | length-table = "profile.csv" (columns t_s,length_m
+//! # or t_nd,length_frac; a relative path is taken from the mission file's folder);
+//! # start-length = "20m" (rate and exp-c; default eps Lf)
+//! brake = "stick-slip"    # "locking" (default: the deployment ends at L' = 0) | "stick-slip"
+//! static-friction = "75mN" # stick-slip: static friction Ts >= T0 (default T0); or nd-static-friction
+//! ```
+//!
+//! Every law parameter has a flag of the same name (`--feedback-a`, `--feedback-lc 20km`,
+//! `--t-max 4N`, `--rate 2m/s`, `--exp-c 0.3`, `--length-table FILE.csv`, ...); with a
+//! nondimensional mission (nd-tension/nd-speed) the law's forces, lengths and speeds are bare
+//! nondimensional numbers (T~, L~, L~'). The prescribed law is accepted only by `deploy`
+//! ([`MissionInput::resolve`]): its length does not depend on the initial position, so the
+
+use crate::control::FeedbackSettings;
+use crate::error::{bail_input, input, InputError};
+use crate::units::{parse, Dim};
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+use tetherdyn_models::body::Body;
+use tetherdyn_models::short::prescribed::LengthProfile;
+use tetherdyn_models::short::{Brake, DimMission, NdMission, TensionLaw};
+
+type Result<T> = std::result::Result<T, InputError>;
+
+/// The built-in default mission: a row of Table 2.1 (h = 1200 km, Lf = 2.85 km, T0 = 75 mN,
+/// mbar = 17.5 kg, L'0 = 4 m/s).
+pub const DEFAULT_MISSION: [(&str, &str); 5] = [
+    ("tension", "75mN"),
+    ("mass", "17.5kg"),
+    ("speed", "4m/s"),
+    ("altitude", "1200km"),
+    ("length", "2.85km"),
+];
+
+/// A number or a string with a unit, as found in a TOML file.
+#[derive(Debug, Clone)]
+enum Quantity {
+    Num(f64),
+    Text(String),
+}
+
+impl<'de> Deserialize<'de> for Quantity {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        struct V;
+        impl serde::de::Visitor<'_> for V {
+            type Value = Quantity;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a number (SI) or a string with a unit such as \"75mN\"")
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> std::result::Result<Quantity, E> {
+                Ok(Quantity::Num(v))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> std::result::Result<Quantity, E> {
+                Ok(Quantity::Num(v as f64))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> std::result::Result<Quantity, E> {
+                Ok(Quantity::Num(v as f64))
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> std::result::Result<Quantity, E> {
+                Ok(Quantity::Text(v.to_string()))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+impl Quantity {
+    fn text(&self) -> String {
+        match self {
+            Quantity::Num(x) => format!("{x}"),
+            Quantity::Text(s) => s.clone(),
+        }
+    }
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(rename_all = "kebab-case", deny_unknown_fields)]
+struct DeployerFile {
+    law: Option<String>,
+    k: Option<Quantity>,
+    a: Option<f64>,
+    b: Option<f64>,
+    c: Option<f64>,
+    lc: Option<Quantity>,
+    t_min: Option<Quantity>,
+    t_max: Option<Quantity>,
+    reach_tol: Option<f64>,
+    reach_speed: Option<Quantity>,
+    settle_orbits: Option<f64>,
+    rate: Option<Quantity>,
+    exp_c: Option<f64>,
+    length_table: Option<PathBuf>,
+    start_length: Option<Quantity>,
+    brake: Option<String>,
+    static_friction: Option<Quantity>,
+    nd_static_friction: Option<f64>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(rename_all = "kebab-case", deny_unknown_fields)]
+struct MissionFile {
+    name: Option<String>,
+    tension: Option<Quantity>,
+    mass: Option<Quantity>,
+    speed: Option<Quantity>,
+    altitude: Option<Quantity>,
+    length: Option<Quantity>,
+    nd_tension: Option<f64>,
+    nd_speed: Option<f64>,
+    constants: Option<String>,
+    deployer: Option<DeployerFile>,
+}
+
+/// The snake_case keys of the mission file's first format, still read (with a deprecation note):
+/// top level and `[deployer]`. Every other key is kebab-case, like the flags.
+const OLD_TOP_KEYS: [&str; 2] = ["nd_tension", "nd_speed"];
+const OLD_DEPLOYER_KEYS: [&str; 10] = [
+    "t_min",
+    "t_max",
+    "reach_tol",
+    "reach_speed",
+    "settle_orbits",
+    "exp_c",
+    "length_table",
+    "start_length",
+    "static_friction",
+    "nd_static_friction",
+];
+
+/// Renames the deprecated snake_case keys `old` of `table` to kebab-case, recording each as
+/// `(old, new)`; a key given in both spellings is an error.
+pub fn kebab_keys(
+    table: &mut toml::Table,
+    old: &[&str],
+    prefix: &str,
+    renamed: &mut Vec<(String, String)>,
+) -> Result<()> {
+    for &k in old {
+        if let Some(v) = table.remove(k) {
+            let new = k.replace('_', "-");
+            if table.contains_key(&new) {
+                bail_input!("{prefix}key '{k}' and '{new}' both given (write only '{new}')");
+            }
+            table.insert(new.clone(), v);
+            renamed.push((k.to_string(), new));
+        }
+    }
+    Ok(())
+}
+
+/// The one deprecation note for a file whose keys `renamed` were in the old snake_case style.
+pub fn deprecation_note(what: &str, path: &std::path::Path, renamed: &[(String, String)]) -> Option<String> {
+    let ((old, new), rest) = renamed.split_first()?;
+    let mut note = format!(
+        "note: {what}: {}: key '{old}' is deprecated, write '{new}'",
+        path.display()
+    );
+    if !rest.is_empty() {
+        let more: Vec<String> = rest.iter().map(|(o, n)| format!("'{o}' -> '{n}'")).collect();
+        note.push_str(&format!(" (also {})", more.join(", ")));
+    }
+    Some(note)
+}
+
+/// Reads a mission file: kebab-case keys (the deprecated snake_case ones renamed, see
+/// [`kebab_keys`]), unknown keys refused. Returns the file and its deprecation note, if any.
+fn read_mission_file(p: &Path) -> Result<(MissionFile, Option<String>)> {
+    let text = std::fs::read_to_string(p)
+        .map_err(|e| input(format!("mission: cannot read {}: {e}", p.display())))?;
+    let fail = |msg: String| input(format!("mission: {}: {}", p.display(), one_line(&msg)));
+    let mut table: toml::Table = toml::from_str(&text).map_err(|e| fail(e.message().to_string()))?;
+    let prefix = format!("mission: {}: ", p.display());
+    let mut renamed = Vec::new();
+    kebab_keys(&mut table, &OLD_TOP_KEYS, &prefix, &mut renamed)?;
+    if let Some(toml::Value::Table(d)) = table.get_mut("deployer") {
+        kebab_keys(
+            d,
+            &OLD_DEPLOYER_KEYS,
+            &format!("{prefix}[deployer] "),
+            &mut renamed,
+        )?;
+        // Read alone first, so that an error in it is named as in [deployer].
+        toml::Value::Table(d.clone())
+            .try_into::<DeployerFile>()
+            .map_err(|e| fail(format!("[deployer] {}", e.message())))?;
+    }
+    let file: MissionFile = toml::Value::Table(table)
+        .try_into()
+        .map_err(|e: toml::de::Error| fail(e.message().to_string()))?;
+    Ok((file, deprecation_note("mission", p, &renamed)))
+}
+
+/// The text on one line (runs of whitespace, newlines included, become one space).
+pub fn one_line(s: &str) -> String {
+    s.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// A mission ready to simulate: the nondimensional point, its law, and the dimensional mission
+/// when one was given.
+#[derive(Debug, Clone)]
+pub struct Resolved {
+    pub dim: Option<DimMission>,
+    pub nd: NdMission,
+    pub law: TensionLaw,
+    /// Short human description for titles and tables.
+    pub label: String,
+    /// The prescribed length law (law prescribed; then `law` is unused). Only
+    /// [`MissionArgs::resolve_for_deploy`] returns one.
+    pub prescribed: Option<LengthProfile>,
+    /// End conditions of feedback runs (defaults unless given).
+    pub feedback: FeedbackSettings,
+    /// The brake at L' = 0 (nondimensional; set it into the sweep options).
+    pub brake: Brake,
+    /// A stick-slip brake's static friction as given in N (dimensional missions), for the commands
+    /// that vary the mission (study, design), which keep it fixed in N.
+    pub static_friction_n: Option<f64>,
+}
+
+/// The brake's inputs, flags over file.
+struct BrakeInput {
+    name: String,
+    force: Option<String>,
+    nd: Option<f64>,
+}
+
+impl BrakeInput {
+    /// The brake for a law with T~0 `nd_tension` (and, for a dimensional mission, T0 in N and
+    /// the force scale mbar Lf Omega^2).
+    fn resolve(
+        &self,
+        law: &TensionLaw,
+        nd_tension: f64,
+        dim: Option<(f64, f64)>,
+    ) -> Result<(Brake, Option<f64>)> {
+        match self.name.as_str() {
+            "locking" => {
+                if self.force.is_some() {
+                    bail_input!("static-friction: only used by brake stick-slip (the brake is locking)");
+                }
+                if self.nd.is_some() {
+                    bail_input!("nd-static-friction: only used by brake stick-slip (the brake is locking)");
+                }
+                Ok((Brake::Locking, None))
+            }
+            "stick-slip" => {
+                if !law.is_friction() {
+                    bail_input!(
+                        "brake: stick-slip applies to the friction laws (constant, quadratic), not law {}",
+                        law.name()
+                    );
+                }
+                if self.force.is_some() && self.nd.is_some() {
+                    bail_input!("static-friction: give static-friction or nd-static-friction, not both");
+                }
+                if let Some(t) = &self.force {
+                    let Some((t0_n, scale)) = dim else {
+                        bail_input!(
+                            "static-friction: a nondimensional mission takes nd-static-friction (a number >= T~0)"
+                        );
+                    };
+                    let v = q("static-friction", t, Dim::Force)?;
+                    if !(v.is_finite() && v >= t0_n) {
+                        bail_input!(
+                            "static-friction: must be >= tension T0 ({} mN; static friction is at least the sliding friction), got {} mN",
+                            fmt_num(t0_n * 1e3),
+                            fmt_num(v * 1e3)
+                        );
+                    }
+                    return Ok((
+                        Brake::StickSlip {
+                            nd_static_friction: Some(v / scale),
+                        },
+                        Some(v),
+                    ));
+                }
+                if let Some(v) = self.nd {
+                    if !(v.is_finite() && v >= nd_tension && v <= 1e6) {
+                        bail_input!(
+                            "nd-static-friction: must be in [T~0 = {}, 1e6] (static friction is at least the sliding friction), got {v}",
+                            fmt_num(nd_tension)
+                        );
+                    }
+                }
+                Ok((
+                    Brake::StickSlip {
+                        nd_static_friction: self.nd,
+                    },
+                    None,
+                ))
+            }
+            other => bail_input!("brake: unknown brake '{other}' (allowed: locking, stick-slip)"),
+        }
+    }
+}
+
+/// Parses a quantity for `field`, with the field named in the error; -0 becomes 0.
+pub fn q(field: &str, text: &str, dim: Dim) -> Result<f64> {
+    parse(text, dim)
+        .map(|v| v + 0.0)
+        .map_err(|e| input(format!("{field}: {e}")))
+}
+
+/// Reads the constants set by name.
+pub fn constants_body(name: &str) -> Result<Body> {
+    match name {
+        "earth" | "modern" => Ok(Body::earth()),
+        "mantri2007" => Ok(Body::earth_mantri2007()),
+        other => bail_input!("constants: unknown set '{other}' (allowed: earth, mantri2007)"),
+    }
+}
+
+/// The deployer law's parameters, flags over file.
+struct LawInput {
+    name: String,
+    k: Option<String>,
+    a: Option<f64>,
+    b: Option<f64>,
+    c: Option<f64>,
+    lc: Option<String>,
+    t_min: Option<String>,
+    t_max: Option<String>,
+    reach_tol: Option<f64>,
+    reach_speed: Option<String>,
+    settle_orbits: Option<f64>,
+    rate: Option<String>,
+    exp_c: Option<f64>,
+    length_table: Option<PathBuf>,
+    start_length: Option<String>,
+}
+
+impl LawInput {
+    /// Refuses parameters that belong to another law (they would be silently ignored).
+    fn check_applicable(&self) -> Result<()> {
+        let law = self.name.as_str();
+        let feedback = [
+            ("feedback-a", self.a.is_some()),
+            ("feedback-b", self.b.is_some()),
+            ("feedback-c", self.c.is_some()),
+            ("feedback-lc", self.lc.is_some()),
+            ("t-min", self.t_min.is_some()),
+            ("t-max", self.t_max.is_some()),
+            ("reach-tol", self.reach_tol.is_some()),
+            ("reach-speed", self.reach_speed.is_some()),
+            ("settle-orbits", self.settle_orbits.is_some()),
+        ];
+        let prescribed = [
+            ("rate", self.rate.is_some()),
+            ("exp-c", self.exp_c.is_some()),
+            ("length-table", self.length_table.is_some()),
+            ("start-length", self.start_length.is_some()),
+        ];
+        let groups: [(&str, &[(&str, bool)]); 3] = [
+            ("quadratic", &[("friction-k", self.k.is_some())]),
+            ("feedback", &feedback),
+            ("prescribed", &prescribed),
+        ];
+        for (owner, fields) in groups {
+            if owner != law {
+                if let Some((f, _)) = fields.iter().find(|(_, given)| *given) {
+                    bail_input!("{f}: only used by law {owner} (the law is {law})");
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Converts the law's quantities to nondimensional numbers: from SI with the mission's scales, or
+/// as bare nondimensional numbers for a nondimensional mission.
+enum Scale {
+    Dim { mass: f64, length: f64, omega: f64 },
+    Nd,
+}
+
+impl Scale {
+    /// Parses a law quantity: `(as given, nondimensional)`, where "as given" is SI for a
+    /// dimensional mission (so that range errors can quote it with its unit) and the bare number
+    /// for a nondimensional one.
+    fn get(
+        &self,
+        field: &'static str,
+        text: &str,
+        dim: Dim,
+        si_per_nd: impl Fn(f64, f64, f64) -> f64,
+    ) -> Result<(f64, f64)> {
+        match *self {
+            Scale::Dim { mass, length, omega } => {
+                let v = q(field, text, dim)?;
+                Ok((v, v / si_per_nd(mass, length, omega)))
+            }
+            Scale::Nd => text
+                .trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .map(|v| (v, v))
+                .ok_or_else(|| {
+                    input(format!(
+                        "{field}: a nondimensional mission takes a bare nondimensional number, got '{text}'"
+                    ))
+                }),
+        }
+    }
+    /// Force -> T~ = T / (mbar Lf Omega^2).
+    fn force(&self, field: &'static str, text: &str) -> Result<(f64, f64)> {
+        self.get(field, text, Dim::Force, |m, l, w| m * l * w * w)
+    }
+    /// Length -> L~ = L / Lf.
+    fn length(&self, field: &'static str, text: &str) -> Result<(f64, f64)> {
+        self.get(field, text, Dim::Length, |_, l, _| l)
+    }
+    /// Speed -> L~' = L' / (Omega Lf).
+    fn speed(&self, field: &'static str, text: &str) -> Result<(f64, f64)> {
+        self.get(field, text, Dim::Speed, |_, l, w| w * l)
+    }
+    /// A value "as given" for an error message: with its SI unit for a dimensional mission,
+    /// marked nondimensional otherwise.
+    fn show(&self, v: f64, si_unit: &str) -> String {
+        match self {
+            Scale::Dim { .. } => format!("{v} {si_unit}"),
+            Scale::Nd => format!("{v} (nondimensional)"),
+        }
+    }
+    /// Lf as given: in m, or 1 for a nondimensional mission.
+    fn full_length(&self) -> f64 {
+        match *self {
+            Scale::Dim { length, .. } => length,
+            Scale::Nd => 1.0,
+        }
+    }
+}
+
+/// Reads a length table: columns t_s,length_m (dimensional mission) or t_nd,length_frac.
+fn read_table(path: &std::path::Path, scale: &Scale) -> Result<LengthProfile> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| input(format!("length-table: cannot read {}: {e}", path.display())))?;
+    let mut rd = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_reader(text.as_bytes());
+    let headers: Vec<String> = rd
+        .headers()
+        .map_err(|e| input(format!("length-table: {}: {e}", path.display())))?
+        .iter()
+        .map(str::to_string)
+        .collect();
+    let (tf, lf, tunit, unit) = match (
+        scale,
+        headers.iter().map(String::as_str).collect::<Vec<_>>().as_slice(),
+    ) {
+        (Scale::Dim { length, omega, .. }, ["t_s", "length_m"]) => (*omega, 1.0 / length, "s", "m"),
+        (_, ["t_nd", "length_frac"]) => (1.0, 1.0, "(nondimensional)", "(fraction of Lf)"),
+        (Scale::Nd, ["t_s", "length_m"]) => bail_input!(
+            "length-table: a nondimensional mission needs the columns t_nd,length_frac, got t_s,length_m"
+        ),
+        _ => bail_input!(
+            "length-table: {}: the header must be t_s,length_m or t_nd,length_frac, got '{}'",
+            path.display(),
+            headers.join(",")
+        ),
+    };
+    let (mut t, mut l) = (Vec::new(), Vec::new());
+    for (i, rec) in rd.records().enumerate() {
+        let rec = rec.map_err(|e| input(format!("length-table: {}: {e}", path.display())))?;
+        let num = |j: usize| -> Result<f64> {
+            rec.get(j)
+                .and_then(|x| x.parse::<f64>().ok())
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| {
+                    input(format!(
+                        "length-table: row {}: expected two finite numbers",
+                        i + 1
+                    ))
+                })
+        };
+        let (ti, li) = (num(0)?, num(1)?);
+        // Checked as written in the file (with its unit); the model checks the scaled table again.
+        if li <= 0.0 {
+            bail_input!(
+                "length-table: row {}: length must be > 0 {unit}, got {li} {unit}",
+                i + 1
+            );
+        }
+        if let Some(&prev) = t.last() {
+            if ti * tf <= prev {
+                bail_input!(
+                    "length-table: row {}: times must increase strictly, got {ti} {tunit} after {} {tunit}",
+                    i + 1,
+                    prev / tf
+                );
+            }
+        }
+        t.push(ti * tf);
+        l.push(li * lf);
+    }
+    let p = LengthProfile::Table { t, l };
+    p.validate().map_err(|e| input(e.to_string()))?;
+    Ok(p)
+}
+
+/// A short-tether mission as the user gives it: every field optional, quantities as text with a
+/// unit (`"75mN"`) or a bare SI number (`"0.075"`); a field not given takes the default
+/// mission's value ([`DEFAULT_MISSION`]). Field names are the CLI's flags and the mission file's
+/// keys (`friction_k` is `--friction-k` and `[deployer] k`); errors name them in kebab-case.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct MissionInput {
+    /// Name shown before the label (mission files only).
+    pub name: Option<String>,
+    /// Deployer friction T0.
+    pub tension: Option<String>,
+    /// Effective mass mbar = ma mb / (ma + mb).
+    pub mass: Option<String>,
+    /// Initial separation velocity L'0.
+    pub speed: Option<String>,
+    /// Circular-orbit altitude h.
+    pub altitude: Option<String>,
+    /// Total tether length Lf.
+    pub length: Option<String>,
+    /// Nondimensional T~0 (instead of the dimensional mission).
+    pub nd_tension: Option<f64>,
+    /// Nondimensional L~'0 (instead of the dimensional mission).
+    pub nd_speed: Option<f64>,
+    /// Constants set: `earth` (default) or `mantri2007`.
+    pub constants: Option<String>,
+    /// Deployer law: `constant` (default), `quadratic`, `feedback` or `prescribed`.
+    pub law: Option<String>,
+    /// Quadratic friction coefficient k (N s^2/m^2; bare k~ for a nondimensional mission).
+    pub friction_k: Option<String>,
+    /// Feedback gain a on L - Lc.
+    pub feedback_a: Option<f64>,
+    /// Feedback gain b on L'/Omega.
+    pub feedback_b: Option<f64>,
+    /// Feedback gain c on L.
+    pub feedback_c: Option<f64>,
+    /// Commanded length Lc of the feedback law.
+    pub feedback_lc: Option<String>,
+    /// Smallest feedback tension.
+    pub t_min: Option<String>,
+    /// Largest feedback tension (required for the feedback law).
+    pub t_max: Option<String>,
+    /// length_reached: |L - Lc| within this fraction of Lc.
+    pub reach_tol: Option<f64>,
+    /// length_reached: |L'| below this speed.
+    pub reach_speed: Option<String>,
+    /// Orbits integrated after length_reached.
+    pub settle_orbits: Option<f64>,
+    /// Prescribed law: constant deployment rate L'.
+    pub rate: Option<String>,
+    /// Prescribed law: exponential deployment L' = c Omega L.
+    pub exp_c: Option<f64>,
+    /// Prescribed law: piecewise-linear length table (CSV t_s,length_m or t_nd,length_frac).
+    pub length_table: Option<PathBuf>,
+    /// Prescribed law (rate, exp-c): length at t = 0.
+    pub start_length: Option<String>,
+    /// Brake at L' = 0: `locking` (default) or `stick-slip`.
+    pub brake: Option<String>,
+    /// Static friction Ts of the stick-slip brake.
+    pub static_friction: Option<String>,
+    /// Static friction of the stick-slip brake, nondimensional.
+    pub nd_static_friction: Option<f64>,
+}
+
+/// A mission file read: its fields and the one deprecation note for old-style keys, if any
+/// (print it once the mission is accepted, never before an error line).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct MissionFileInput {
+    /// The file's fields (a relative length-table path already taken from the file's folder).
+    pub input: MissionInput,
+    /// The deprecation note for snake_case keys.
+    pub note: Option<String>,
+}
+
+impl MissionInput {
+    /// Reads a TOML mission file (format in the module documentation).
+    pub fn from_file(path: &Path) -> Result<MissionFileInput> {
+        let (file, note) = read_mission_file(path)?;
+        let base_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        let dep = file.deployer.unwrap_or_default();
+        let t = |q: Option<Quantity>| q.map(|x| x.text());
+        let input = MissionInput {
+            name: file.name,
+            tension: t(file.tension),
+            mass: t(file.mass),
+            speed: t(file.speed),
+            altitude: t(file.altitude),
+            length: t(file.length),
+            nd_tension: file.nd_tension,
+            nd_speed: file.nd_speed,
+            constants: file.constants,
+            law: dep.law,
+            friction_k: t(dep.k),
+            feedback_a: dep.a,
+            feedback_b: dep.b,
+            feedback_c: dep.c,
+            feedback_lc: t(dep.lc),
+            t_min: t(dep.t_min),
+            t_max: t(dep.t_max),
+            reach_tol: dep.reach_tol,
+            reach_speed: t(dep.reach_speed),
+            settle_orbits: dep.settle_orbits,
+            rate: t(dep.rate),
+            exp_c: dep.exp_c,
+            length_table: dep
+                .length_table
+                .map(|p| if p.is_relative() { base_dir.join(p) } else { p }),
+            start_length: t(dep.start_length),
+            brake: dep.brake,
+            static_friction: t(dep.static_friction),
+            nd_static_friction: dep.nd_static_friction,
+        };
+        Ok(MissionFileInput { input, note })
+    }
+
+    /// This input's fields over `base`'s (flags over a mission file).
+    pub fn over(self, base: MissionInput) -> MissionInput {
+        macro_rules! pick {
+            ($($f:ident),*) => { MissionInput { $($f: self.$f.or(base.$f)),* } };
+        }
+        pick!(
+            name,
+            tension,
+            mass,
+            speed,
+            altitude,
+            length,
+            nd_tension,
+            nd_speed,
+            constants,
+            law,
+            friction_k,
+            feedback_a,
+            feedback_b,
+            feedback_c,
+            feedback_lc,
+            t_min,
+            t_max,
+            reach_tol,
+            reach_speed,
+            settle_orbits,
+            rate,
+            exp_c,
+            length_table,
+            start_length,
+            brake,
+            static_friction,
+            nd_static_friction
+        )
+    }
+
+    /// Resolves the input into a mission ready to simulate; missing everything gives the default
+    /// mission. Accepts every law, the prescribed one included (`Resolved::prescribed`).
+    pub fn resolve(&self) -> Result<Resolved> {
+        let (tension, mass, speed, altitude, length) = (
+            self.tension.clone(),
+            self.mass.clone(),
+            self.speed.clone(),
+            self.altitude.clone(),
+            self.length.clone(),
+        );
+        let (nd_tension, nd_speed) = (self.nd_tension, self.nd_speed);
+        let constants = self.constants.clone().unwrap_or_else(|| "earth".into());
+        let body = constants_body(&constants)?;
+        let li = LawInput {
+            name: self.law.clone().unwrap_or_else(|| "constant".into()),
+            k: self.friction_k.clone(),
+            a: self.feedback_a,
+            b: self.feedback_b,
+            c: self.feedback_c,
+            lc: self.feedback_lc.clone(),
+            t_min: self.t_min.clone(),
+            t_max: self.t_max.clone(),
+            reach_tol: self.reach_tol,
+            reach_speed: self.reach_speed.clone(),
+            settle_orbits: self.settle_orbits,
+            rate: self.rate.clone(),
+            exp_c: self.exp_c,
+            length_table: self.length_table.clone(),
+            start_length: self.start_length.clone(),
+        };
+        let bi = BrakeInput {
+            name: self.brake.clone().unwrap_or_else(|| "locking".into()),
+            force: self.static_friction.clone(),
+            nd: self.nd_static_friction,
+        };
+        if prescribed_name(&li.name) && bi.name != "locking" {
+            bail_input!(
+                "brake: stick-slip applies to the friction laws (constant, quadratic), not law prescribed"
+            );
+        }
+        let law_name = li.name.clone();
+        if !["constant", "quadratic", "feedback", "prescribed"].contains(&law_name.as_str()) {
+            bail_input!(
+                "law: unknown tension law '{law_name}' (allowed: constant, quadratic, feedback, prescribed)"
+            );
+        }
+        li.check_applicable()?;
+        let feedback = law_name == "feedback";
+        let prescribed = law_name == "prescribed";
+        // Mission fields the law does not use are refused rather than ignored.
+        if (feedback || prescribed) && (tension.is_some() || nd_tension.is_some()) {
+            bail_input!(
+                "tension: not used by law {law_name} (the {} sets the tension; see --t-min/--t-max)",
+                if feedback {
+                    "controller"
+                } else {
+                    "prescribed length"
+                }
+            );
+        }
+        if prescribed {
+            if speed.is_some() {
+                bail_input!("speed: not used by law prescribed (the length law sets it: --rate, --exp-c or --length-table)");
+            }
+            if nd_speed.is_some() {
+                bail_input!("nd-speed: law prescribed takes a dimensional mission (mass, altitude, length)");
+            }
+        }
+
+        let any_dim = [&tension, &mass, &speed, &altitude, &length]
+            .iter()
+            .any(|x| x.is_some());
+        let any_nd = nd_tension.is_some() || nd_speed.is_some();
+        if any_dim && any_nd {
+            bail_input!(
+                "mission: give either the dimensional mission (tension, mass, speed, altitude, length) \
+                 or nd-tension and nd-speed, not both"
+            );
+        }
+        let settings = FeedbackSettings::default();
+        if any_nd {
+            let nd = NdMission {
+                nd_tension: if feedback {
+                    0.0
+                } else {
+                    nd_tension.ok_or_else(|| input("nd-tension: missing (a number >= 0)"))?
+                },
+                nd_speed: nd_speed.ok_or_else(|| input("nd-speed: missing (a number > 0)"))?,
+            };
+            nd.validate().map_err(|e| input(e.to_string()))?;
+            let (law, settings) = match law_name.as_str() {
+                "constant" => (
+                    TensionLaw::Constant {
+                        nd_tension: nd.nd_tension,
+                    },
+                    settings,
+                ),
+                "quadratic" => {
+                    let k: f64 =
+                        li.k.clone()
+                            .ok_or_else(|| {
+                                input("friction-k: missing for law quadratic (nondimensional k~ >= 0)")
+                            })?
+                            .parse()
+                            .map_err(|_| {
+                                input("friction-k: a nondimensional mission takes a bare number k~ >= 0")
+                            })?;
+                    if !(k.is_finite() && (0.0..=1e6).contains(&k)) {
+                        bail_input!("friction-k: must be in [0, 1e6] (nondimensional k~), got {k}");
+                    }
+                    (
+                        TensionLaw::Quadratic {
+                            nd_tension: nd.nd_tension,
+                            nd_k: k,
+                        },
+                        settings,
+                    )
+                }
+                _ => feedback_law(&li, &Scale::Nd)?,
+            };
+            let nd = NdMission {
+                nd_tension: base_of(&law, nd.nd_tension),
+                ..nd
+            };
+            let (brake, static_friction_n) = bi.resolve(&law, nd.nd_tension, None)?;
+            let label = format!(
+                "T~0={:.4}, L~'0={:.4}{}{}",
+                nd.nd_tension,
+                nd.nd_speed,
+                law_label(&law, None),
+                brake_label(&brake, None)
+            );
+            return Ok(Resolved {
+                dim: None,
+                nd,
+                law,
+                label,
+                prescribed: None,
+                feedback: settings,
+                brake,
+                static_friction_n,
+            });
+        }
+        let get = |v: Option<String>, i: usize| v.unwrap_or_else(|| DEFAULT_MISSION[i].1.to_string());
+        // A field not given (by flag or file) is the default mission's: `deploy --tension 50mN`
+        // changes one field of the default mission, and the text output names all five.
+        let mut dim = DimMission {
+            tension_n: if feedback || prescribed {
+                0.0
+            } else {
+                q("tension", &get(tension, 0), Dim::Force)?
+            },
+            mass_kg: q("mass", &get(mass, 1), Dim::Mass)?,
+            speed_m_s: if prescribed {
+                1.0
+            } else {
+                q("speed", &get(speed, 2), Dim::Speed)?
+            },
+            altitude_m: q("altitude", &get(altitude, 3), Dim::Length)?,
+            length_m: q("length", &get(length, 4), Dim::Length)?,
+            body,
+        };
+        dim.validate().map_err(|e| input(e.to_string()))?;
+        let scale = Scale::Dim {
+            mass: dim.mass_kg,
+            length: dim.length_m,
+            omega: dim.orbital_rate(),
+        };
+        let mut profile = None;
+        let (law, settings) = match law_name.as_str() {
+            "constant" => (
+                TensionLaw::Constant {
+                    nd_tension: dim.nondimensional().nd_tension,
+                },
+                settings,
+            ),
+            "quadratic" => {
+                let k = q(
+                    "friction-k",
+                    &li.k
+                        .clone()
+                        .ok_or_else(|| input("friction-k: missing for law quadratic (N s^2/m^2 >= 0)"))?,
+                    Dim::QuadraticDrag,
+                )?;
+                if k < 0.0 {
+                    bail_input!("friction-k: must be >= 0 N s^2/m^2, got {k}");
+                }
+                (
+                    TensionLaw::Quadratic {
+                        nd_tension: dim.nondimensional().nd_tension,
+                        nd_k: k * dim.length_m / dim.mass_kg,
+                    },
+                    settings,
+                )
+            }
+            "feedback" => feedback_law(&li, &scale)?,
+            _ => {
+                let p = prescribed_profile(&li, &scale)?;
+                // The dimensional record carries the profile's initial rate and no fixed tension.
+                dim.speed_m_s = p.eval(p.start_time(), Some(0)).1 * dim.orbital_rate() * dim.length_m;
+                profile = Some(p);
+                (TensionLaw::Constant { nd_tension: 0.0 }, settings)
+            }
+        };
+        // Derived: k~ = k Lf / mbar (and the law's other nondimensional values) in range.
+        if matches!(law, TensionLaw::Quadratic { .. }) {
+            law.validate().map_err(|e| input(e.to_string()))?;
+        }
+        if let TensionLaw::Feedback { nd_min, .. } = law {
+            // The fixed part of a feedback deployer is its minimum tension.
+            dim.tension_n = nd_min * dim.mass_kg * dim.length_m * dim.orbital_rate().powi(2);
+        }
+        let nd = dim.nondimensional();
+        let (brake, static_friction_n) = if profile.is_some() {
+            (Brake::Locking, None)
+        } else {
+            let scale = dim.mass_kg * dim.length_m * dim.orbital_rate().powi(2);
+            bi.resolve(&law, nd.nd_tension, Some((dim.tension_n, scale)))?
+        };
+        let mut label = if profile.is_some() {
+            format!(
+                "mbar={} kg, h={} km, Lf={} km",
+                fmt_num(dim.mass_kg),
+                fmt_num(dim.altitude_m / 1e3),
+                fmt_num(dim.length_m / 1e3)
+            )
+        } else if feedback {
+            format!(
+                "mbar={} kg, L'0={} m/s, h={} km, Lf={} km",
+                fmt_num(dim.mass_kg),
+                fmt_num(dim.speed_m_s),
+                fmt_num(dim.altitude_m / 1e3),
+                fmt_num(dim.length_m / 1e3)
+            )
+        } else {
+            format!(
+                "T0={} mN, mbar={} kg, L'0={} m/s, h={} km, Lf={} km",
+                fmt_num(dim.tension_n * 1e3),
+                fmt_num(dim.mass_kg),
+                fmt_num(dim.speed_m_s),
+                fmt_num(dim.altitude_m / 1e3),
+                fmt_num(dim.length_m / 1e3)
+            )
+        };
+        match &profile {
+            Some(p) => label.push_str(&profile_label(p, &dim)),
+            None => label.push_str(&law_label(&law, Some(&dim))),
+        }
+        label.push_str(&brake_label(&brake, Some(&dim)));
+        if let Some(n) = &self.name {
+            label = format!("{n}: {label}");
+        }
+        Ok(Resolved {
+            dim: Some(dim),
+            nd,
+            law,
+            label,
+            prescribed: profile,
+            feedback: settings,
+            brake,
+            static_friction_n,
+        })
+    }
+
+    /// [`MissionInput::resolve`] for the commands that sweep initial positions (map, study, grid,
+    /// design): refuses the prescribed law, whose length does not depend on the initial position.
+    pub fn resolve_sweepable(&self) -> Result<Resolved> {
+        let r = self.resolve()?;
+        if r.prescribed.is_some() {
+            bail_input!(
+                "law: prescribed is accepted only by `tetherdyn deploy` (the prescribed length does not \
+                 depend on the initial position, so there is nothing to map, sweep or design)"
+            );
+        }
+        Ok(r)
+    }
+}
+
+/// The note printed for an exponential law without an in-plane equilibrium (c > 3/4), `None`
+/// otherwise: the reported libration is then a tumble, not an oscillation about a settled angle.
+pub fn exponential_note(p: &LengthProfile) -> Option<String> {
+    match p {
+        LengthProfile::Exponential { c, .. } if !p.has_equilibrium() => Some(format!(
+            "note: exp-c = {c} > 3/4: no in-plane equilibrium exists (sin 2 theta = -4c/3 = {:.3} has no \
+             solution), so the tether tumbles; the reported max |theta| is not a libration amplitude",
+            -4.0 * c / 3.0
+        )),
+        _ => None,
+    }
+}
+
+/// T~0 reported for a law: its own base tension, or T~min for the feedback law.
+fn base_of(law: &TensionLaw, nd_tension: f64) -> f64 {
+    match *law {
+        TensionLaw::Feedback { nd_min, .. } => nd_min,
+        _ => nd_tension,
+    }
+}
+
+/// Builds the feedback law and its end-condition settings.
+fn feedback_law(li: &LawInput, scale: &Scale) -> Result<(TensionLaw, FeedbackSettings)> {
+    // Ranges are checked here on the values as given (SI with units for a dimensional mission);
+    // `TensionLaw::validate` checks the nondimensional law again.
+    let lc = match &li.lc {
+        Some(t) => {
+            let (v, nd) = scale.length("feedback-lc", t)?;
+            if !(v > 0.0 && nd <= 1.0 + 1e-12) {
+                bail_input!(
+                    "feedback-lc: must be in (0, Lf = {}], got {}",
+                    scale.show(scale.full_length(), "m"),
+                    scale.show(v, "m")
+                );
+            }
+            nd.min(1.0)
+        }
+        None => 1.0,
+    };
+    let (min_given, nd_min) = match &li.t_min {
+        Some(t) => scale.force("t-min", t)?,
+        None => (0.0, 0.0),
+    };
+    if min_given < 0.0 {
+        bail_input!(
+            "t-min: must be >= 0 N (a brake cannot push), got {}",
+            scale.show(min_given, "N")
+        );
+    }
+    let nd_max = match &li.t_max {
+        Some(t) => {
+            let (v, nd) = scale.force("t-max", t)?;
+            if v < min_given {
+                bail_input!(
+                    "t-max: must be >= t-min ({}), got {}",
+                    scale.show(min_given, "N"),
+                    scale.show(v, "N")
+                );
+            }
+            nd
+        }
+        None => bail_input!(
+            "t-max: missing for law feedback (the largest tension the deployer can apply, e.g. 4N)"
+        ),
+    };
+    let law = TensionLaw::Feedback {
+        a: li.a.unwrap_or(1.0),
+        b: li.b.unwrap_or(3.0),
+        c: li.c.unwrap_or(3.0),
+        nd_commanded_length: lc,
+        nd_min,
+        nd_max,
+    };
+    law.validate().map_err(|e| input(e.to_string()))?;
+    let mut s = FeedbackSettings::default();
+    if let Some(v) = li.reach_tol {
+        s.length_tol = v;
+    }
+    if let Some(t) = &li.reach_speed {
+        let (v, nd) = scale.speed("reach-speed", t)?;
+        if v <= 0.0 {
+            bail_input!("reach-speed: must be > 0 m/s, got {}", scale.show(v, "m/s"));
+        }
+        s.speed_tol = nd;
+    }
+    if let Some(v) = li.reach_tol {
+        if !(v > 0.0 && v < 1.0) {
+            bail_input!("reach-tol: must be in (0, 1) as a fraction of Lc, got {v}");
+        }
+    }
+    if let Some(o) = li.settle_orbits {
+        if !(o.is_finite() && o >= 0.0) {
+            bail_input!("settle-orbits: must be a finite number of orbits >= 0, got {o}");
+        }
+        s.settle_time = 2.0 * std::f64::consts::PI * o;
+    }
+    s.validate().map_err(input)?;
+    Ok((law, s))
+}
+
+/// Builds the prescribed length profile (exactly one of rate, exp-c, length-table).
+fn prescribed_profile(li: &LawInput, scale: &Scale) -> Result<LengthProfile> {
+    let given = [li.rate.is_some(), li.exp_c.is_some(), li.length_table.is_some()];
+    if given.iter().filter(|&&g| g).count() != 1 {
+        bail_input!("law: prescribed needs exactly one of rate (e.g. 2m/s), exp-c (e.g. 0.3) or length-table (FILE.csv)");
+    }
+    let l0 = match &li.start_length {
+        Some(t) => {
+            let (v, nd) = scale.length("start-length", t)?;
+            if v <= 0.0 {
+                bail_input!("start-length: must be > 0 m, got {}", scale.show(v, "m"));
+            }
+            nd
+        }
+        None => 1e-6,
+    };
+    let p = if let Some(t) = &li.length_table {
+        if li.start_length.is_some() {
+            bail_input!("start-length: not used with length-table (the table's first row is the start)");
+        }
+        read_table(t, scale)?
+    } else if let Some(r) = &li.rate {
+        let (v, rate) = scale.speed("rate", r)?;
+        if v < 0.0 {
+            bail_input!(
+                "rate: must be >= 0 m/s (0 = fixed length), got {}",
+                scale.show(v, "m/s")
+            );
+        }
+        LengthProfile::ConstantRate { l0, rate }
+    } else {
+        let c = li.exp_c.unwrap_or(0.0);
+        if !(c.is_finite() && c > 0.0) {
+            bail_input!("exp-c: must be a finite number > 0 (L' = c Omega L deploys), got {c}");
+        }
+        LengthProfile::Exponential { l0, c }
+    };
+    p.validate().map_err(|e| input(e.to_string()))?;
+    Ok(p)
+}
+
+/// Suffix describing a law for labels.
+fn law_label(law: &TensionLaw, dim: Option<&DimMission>) -> String {
+    match *law {
+        TensionLaw::Constant { .. } => String::new(),
+        TensionLaw::Quadratic { nd_k, .. } => format!(", k~={}", fmt_num(nd_k)),
+        TensionLaw::Feedback {
+            a,
+            b,
+            c,
+            nd_commanded_length,
+            nd_min,
+            nd_max,
+        } => match dim {
+            Some(d) => {
+                let f = d.mass_kg * d.length_m * d.orbital_rate().powi(2);
+                format!(
+                    ", feedback a={} b={} c={} Lc={} km, T in [{} mN, {} N]",
+                    fmt_num(a),
+                    fmt_num(b),
+                    fmt_num(c),
+                    fmt_num(nd_commanded_length * d.length_m / 1e3),
+                    fmt_num(nd_min * f * 1e3),
+                    fmt_num(nd_max * f)
+                )
+            }
+            None => format!(
+                ", feedback a={} b={} c={} L~c={}, T~ in [{}, {}]",
+                fmt_num(a),
+                fmt_num(b),
+                fmt_num(c),
+                fmt_num(nd_commanded_length),
+                fmt_num(nd_min),
+                fmt_num(nd_max)
+            ),
+        },
+    }
+}
+
+fn prescribed_name(law: &str) -> bool {
+    law == "prescribed"
+}
+
+/// Suffix describing the brake for labels (nothing for the locking brake).
+fn brake_label(brake: &Brake, dim: Option<&DimMission>) -> String {
+    match *brake {
+        Brake::Locking => String::new(),
+        Brake::StickSlip { nd_static_friction } => match (nd_static_friction, dim) {
+            (None, _) => ", stick-slip brake (Ts = T0)".to_string(),
+            (Some(v), Some(d)) => format!(
+                ", stick-slip brake (Ts = {} mN)",
+                fmt_num(v * d.mass_kg * d.length_m * d.orbital_rate().powi(2) * 1e3)
+            ),
+            (Some(v), None) => format!(", stick-slip brake (T~s = {})", fmt_num(v)),
+        },
+    }
+}
+
+/// Suffix describing a prescribed profile for labels.
+fn profile_label(p: &LengthProfile, d: &DimMission) -> String {
+    let vs = d.orbital_rate() * d.length_m;
+    match p {
+        LengthProfile::ConstantRate { rate, .. } => format!(", prescribed rate {} m/s", fmt_num(rate * vs)),
+        LengthProfile::Exponential { c, .. } => format!(", prescribed L' = {} Omega L", fmt_num(*c)),
+        LengthProfile::Table { t, .. } => format!(", prescribed table ({} rows)", t.len()),
+    }
+}
+
+/// Formats a number compactly (up to 4 significant decimals, no trailing zeros).
+pub fn fmt_num(x: f64) -> String {
+    let s = format!("{x:.4}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    s.to_string()
+}
+
+/// The constants set a resolved mission used, for the text reports: `earth (GM = …, R = … km)`,
+/// `mantri2007 (…)`, or `none (nondimensional mission)`.
+pub fn constants_line(r: &Resolved) -> String {
+    match &r.dim {
+        None => "none (nondimensional mission)".into(),
+        Some(d) => {
+            let name = match d.body.name.as_str() {
+                "earth-mantri2007" => "mantri2007",
+                n => n,
+            };
+            format!(
+                "{name} (GM = {:e} m^3/s^2, R = {} km)",
+                d.body.gm_m3_s2,
+                d.body.radius_m / 1e3
+            )
+        }
+    }
+}

@@ -26,6 +26,7 @@
 //! ```
 pub mod brake;
 pub mod control;
+pub mod deploy;
 pub mod design;
 pub mod elevator;
 pub mod error;

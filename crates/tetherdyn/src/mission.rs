@@ -3,7 +3,6 @@
 //! [`tetherdyn_analysis::mission`]); flags override the `--mission` file's fields.
 
 use crate::errln;
-use crate::error::input;
 use anyhow::Result;
 use std::path::PathBuf;
 pub use tetherdyn_analysis::mission::{
@@ -195,14 +194,5 @@ impl MissionArgs {
             errln!("{note}")?;
         }
         Ok(r)
-    }
-}
-
-/// Reads an optional f64 flag that must be in a range, with a clear error.
-pub fn check_range(field: &str, v: f64, lo: f64, hi: f64) -> Result<f64> {
-    if v.is_finite() && v >= lo && v <= hi {
-        Ok(v)
-    } else {
-        Err(input(format!("{field}: must be in [{lo}, {hi}], got {v}")))
     }
 }

@@ -4,9 +4,8 @@
 //! prescribed length (ends at L = Lf, the table's end or the time limit; the tension is computed
 //! and every `slack` interval reported). The CSV carries the tension (tension_nd, tension_n).
 
-use crate::error::input;
 use crate::input_bail;
-use crate::mission::{check_range, constants_line, MissionArgs};
+use crate::mission::{constants_line, MissionArgs};
 use crate::numargs::NumArgs;
 use crate::outln;
 use crate::output::OutputArgs;
@@ -16,12 +15,7 @@ use anyhow::Result;
 use plotters::prelude::*;
 use serde::Serialize;
 use std::path::Path;
-use tetherdyn_analysis::brake::{stick_slip_from, BrakePhase};
-use tetherdyn_analysis::control::{run_feedback, run_prescribed, ControlEvent, Libration, Sample};
-use tetherdyn_analysis::sweep::{deploy_scalar, deploy_scalar_sampled, SweepOptions};
-use tetherdyn_models::short::brake::demanded_tension;
-use tetherdyn_models::short::cartesian::Cartesian;
-use tetherdyn_models::short::{Formulation, InitialPosition, TensionLaw};
+use tetherdyn_analysis::deploy::{deploy, DeployError, DeploySummary, TrajectoryRow as Row};
 
 /// Flags of `tetherdyn deploy`.
 #[derive(clap::Args)]
@@ -54,378 +48,56 @@ pub struct Args {
     pub output: OutputArgs,
 }
 
-/// One row of the time-series CSV.
-#[derive(Serialize)]
-struct Row {
-    t_nd: f64,
-    t_s: Option<f64>,
-    length_frac: f64,
-    length_m: Option<f64>,
-    length_rate_nd: f64,
-    length_rate_m_s: Option<f64>,
-    theta_deg: f64,
-    phi_deg: f64,
-    theta_rate_nd: f64,
-    phi_rate_nd: f64,
-    /// Tension acting (friction and feedback laws) or required (prescribed law, unclipped).
-    tension_nd: f64,
-    tension_n: Option<f64>,
-}
-
-/// An event in the report, with dimensional values where the mission has them.
-#[derive(Serialize)]
-struct EventOut {
-    name: &'static str,
-    t_nd: f64,
-    t_s: Option<f64>,
-    length_fraction: f64,
-    length_m: Option<f64>,
-    length_rate_m_s: Option<f64>,
-}
-
-#[derive(Serialize)]
-struct LibrationOut {
-    window_orbits: f64,
-    theta_max_abs_deg: f64,
-    phi_max_abs_deg: f64,
-    length_error_max_fraction_of_lc: f64,
-    length_rate_max_abs_m_s: Option<f64>,
-    length_rate_max_abs_nd: f64,
-}
-
+/// The JSON report: the library's summary and the output folder.
 #[derive(Serialize)]
 struct Report {
-    outcome: &'static str,
-    law: &'static str,
-    /// The brake at L' = 0: locking or stick-slip (events held / slides / slack).
-    brake: &'static str,
-    final_length_m: Option<f64>,
-    final_length_fraction: f64,
-    final_speed_m_s: Option<f64>,
-    final_speed_nd: f64,
-    stop_time_s: Option<f64>,
-    stop_time_nd: f64,
-    stop_time_orbits: f64,
-    nd_tension: f64,
-    nd_speed: f64,
-    theta0_deg: f64,
-    phi0_deg: f64,
-    /// Largest |theta| and |phi| up to the end event.
-    theta_max_abs_deg: f64,
-    phi_max_abs_deg: f64,
-    tension_min_n: Option<f64>,
-    tension_max_n: Option<f64>,
-    tension_min_nd: f64,
-    tension_max_nd: f64,
-    /// First `slack` event (prescribed: required tension < 0; feedback with T_min = 0: command < 0).
-    slack_time_s: Option<f64>,
-    slack_time_nd: Option<f64>,
-    events: Vec<EventOut>,
-    /// Feedback runs: libration over the settle window after length_reached.
-    libration_after: Option<LibrationOut>,
-    steps: u32,
-    rejected_steps: u32,
-    rhs_evaluations: usize,
-    formulation: Option<Formulation>,
+    #[serde(flatten)]
+    summary: DeploySummary,
     out_dir: String,
 }
 
-/// What every law's run gives the report.
-struct RunOut {
-    outcome: &'static str,
-    end: Sample,
-    events: Vec<ControlEvent>,
-    libration: Option<Libration>,
-    steps: u32,
-    rejected: u32,
-    rhs_evals: usize,
+impl std::ops::Deref for Report {
+    type Target = DeploySummary;
+    fn deref(&self) -> &DeploySummary {
+        &self.summary
+    }
 }
 
 /// Runs the subcommand.
 pub fn run(args: Args) -> Result<()> {
     crate::output::check_given(args.output.out.as_deref())?;
     let m = args.mission.resolve_for_deploy()?;
-    let theta = check_range("theta", args.theta, -90.0, 90.0)?;
-    let phi = check_range("phi", args.phi, -90.0, 90.0)?;
-    let mut opts = args.num.options()?;
-    opts.brake = m.brake;
-    if m.prescribed.is_some() {
-        if args.num.formulation.is_some() {
-            input_bail!(
-                "formulation: does not apply to law prescribed (its model has its own state theta, phi and their rates)"
-            );
-        }
-        if phi.abs() == 90.0 {
-            input_bail!("phi: the prescribed model's angles are singular at ±90 degrees; use |phi| < 90");
-        }
-    }
-    let ip = InitialPosition::from_deg(theta, phi);
-
-    let mut samples: Vec<Sample> = Vec::new();
-    let out = if let Some(profile) = &m.prescribed {
-        let r = run_prescribed(profile, ip.theta0_rad, ip.phi0_rad, &opts, true, &mut |s| {
-            samples.push(*s)
-        });
-        RunOut {
-            outcome: r.end.as_str(),
-            end: r.at_end,
-            events: r.events,
-            libration: None,
-            steps: r.stats.accepted as u32,
-            rejected: r.stats.rejected as u32,
-            rhs_evals: r.stats.rhs_evals,
-        }
-    } else if let TensionLaw::Feedback { .. } = m.law {
-        let r = run_feedback(&m.law, m.nd.nd_speed, ip, &opts, &m.feedback, &mut |s| {
-            samples.push(*s)
-        });
-        RunOut {
-            outcome: r.end.as_str(),
-            end: r.at_end,
-            events: r.events,
-            libration: r.libration,
-            steps: r.stats.accepted as u32,
-            rejected: r.stats.rejected as u32,
-            rhs_evals: r.stats.rhs_evals,
-        }
-    } else if let Some(ts) = opts.brake.static_friction(m.law.tension(opts.eps, 0.0)) {
-        // Stick-slip brake: the phase log gives each sample its tension (sliding: the law; held:
-        // the demanded tension the brake supplies; slack: 0) and the report its events.
-        let law = m.law;
-        let ts = ts.max(law.tension(opts.eps, 0.0));
-        let y0 = Cartesian::initial_state(ip, opts.eps, m.nd.nd_speed);
-        let first = stick_slip_from(&law, ts, y0, BrakePhase::Sliding, &opts, None, &mut |_, _| {});
-        let dt = (first.end.stop_time / 500.0).max(1e-12);
-        let cart = SweepOptions {
-            formulation: Formulation::Cartesian,
-            ..opts
-        };
-        let mut raw: Vec<(f64, [f64; 6])> = Vec::new();
-        let r = stick_slip_from(&law, ts, y0, BrakePhase::Sliding, &cart, Some(dt), &mut |t, y| {
-            raw.push((t, *y))
-        });
-        let phase_at = |t: f64| {
-            // The phase of the segment holding t (a switch time belongs to the segment it ends).
-            let k = r.switches.partition_point(|s| s.0 < t).max(1) - 1;
-            r.switches[k].1
-        };
-        for (t, y) in &raw {
-            let s = Cartesian::to_spherical(y);
-            let tension = match phase_at(*t) {
-                BrakePhase::Sliding => law.tension(s[0], s[3]),
-                BrakePhase::Held => demanded_tension(y),
-                BrakePhase::Slack => 0.0,
-            };
-            samples.push(Sample {
-                t: *t,
-                length: s[0],
-                length_rate: s[3],
-                theta: s[1],
-                phi: s[2],
-                theta_rate: s[4],
-                phi_rate: s[5],
-                tension,
-            });
-        }
-        let events = r
-            .switches
-            .iter()
-            .skip(1)
-            .map(|&(t, p)| {
-                let k = raw.partition_point(|x| x.0 < t).min(raw.len() - 1);
-                let y = &raw[k].1;
-                ControlEvent {
-                    name: match p {
-                        BrakePhase::Sliding => "slides",
-                        BrakePhase::Held => "held",
-                        BrakePhase::Slack => "slack",
-                    },
-                    t,
-                    length: Cartesian::length(y),
-                    length_rate: Cartesian::length_rate(y),
-                }
-            })
-            .collect();
-        let last = *samples.last().expect("the observer sees the start");
-        RunOut {
-            outcome: r.end.outcome.as_str(),
-            end: Sample {
-                t: r.end.stop_time,
-                length: r.end.final_fraction,
-                ..last
-            },
-            events,
-            libration: None,
-            steps: r.end.steps,
-            rejected: r.end.rejected,
-            rhs_evals: r.stats.rhs_evals,
-        }
-    } else {
-        let law = m.law;
-        let form = opts.formulation;
-        // A first pass finds the stop time; the second, identical integration samples its dense
-        // output 500 times for a smooth time series (the step ends alone are too coarse to plot).
-        let (first, _) = deploy_scalar(&m.law, m.nd.nd_speed, ip, &opts, &mut |_, _| {});
-        let dt = (first.stop_time / 500.0).max(1e-12);
-        let (end, stats) = deploy_scalar_sampled(&m.law, m.nd.nd_speed, ip, &opts, Some(dt), &mut |t, y| {
-            let s = match form {
-                Formulation::Cartesian => Cartesian::to_spherical(y),
-                Formulation::Spherical => *y,
-            };
-            samples.push(Sample {
-                t,
-                length: s[0],
-                length_rate: s[3],
-                theta: s[1],
-                phi: s[2],
-                theta_rate: s[4],
-                phi_rate: s[5],
-                tension: law.tension(s[0], s[3]),
-            })
-        });
-        let last = *samples.last().expect("the observer sees the start");
-        RunOut {
-            outcome: end.outcome.as_str(),
-            end: Sample {
-                t: end.stop_time,
-                length: end.final_fraction,
-                ..last
-            },
-            events: Vec::new(),
-            libration: None,
-            steps: end.steps,
-            rejected: end.rejected,
-            rhs_evals: stats.rhs_evals,
-        }
-    };
-    if out.outcome == "integration_failed" {
-        anyhow::bail!(
-            "integration: the integration failed at theta0 = {theta} deg, phi0 = {phi} deg after {} accepted \
-             and {} rejected steps (step-size underflow, a non-finite state or the step budget spent); \
-             the mission or the tolerances are outside what the integrator resolves",
-            out.steps,
-            out.rejected
+    let (theta, phi) = (args.theta, args.phi);
+    let opts = args.num.options()?;
+    if m.prescribed.is_some() && args.num.formulation.is_some() {
+        input_bail!(
+            "formulation: does not apply to law prescribed (its model has its own state theta, phi and their rates)"
         );
     }
-    let omega = m.dim.as_ref().map(|d| d.orbital_rate());
-    let lf = m.dim.as_ref().map(|d| d.length_m);
-    let vscale = omega.zip(lf).map(|(w, l)| w * l);
-    let fscale = m
-        .dim
-        .as_ref()
-        .map(|d| d.mass_kg * d.length_m * d.orbital_rate().powi(2));
-    let rows: Vec<Row> = samples
-        .iter()
-        .map(|s| Row {
-            t_nd: s.t,
-            t_s: omega.map(|w| s.t / w),
-            length_frac: s.length,
-            length_m: lf.map(|l| s.length * l),
-            length_rate_nd: s.length_rate,
-            length_rate_m_s: vscale.map(|v| s.length_rate * v),
-            theta_deg: s.theta.to_degrees(),
-            phi_deg: s.phi.to_degrees(),
-            theta_rate_nd: s.theta_rate,
-            phi_rate_nd: s.phi_rate,
-            tension_nd: s.tension,
-            tension_n: fscale.map(|f| s.tension * f),
-        })
-        .collect();
-    if rows.iter().any(|r| {
-        !(r.length_frac.is_finite()
-            && r.theta_deg.is_finite()
-            && r.phi_deg.is_finite()
-            && r.tension_nd.is_finite())
-    }) {
-        return Err(input(
-            "mission: the integration produced non-finite values; check the inputs",
-        ));
-    }
-    let t_end = out.end.t;
-    let upto = |s: &&Sample| s.t <= t_end;
-    let theta_max = samples
-        .iter()
-        .filter(upto)
-        .fold(0.0f64, |a, s| a.max(s.theta.abs()));
-    let phi_max = samples
-        .iter()
-        .filter(upto)
-        .fold(0.0f64, |a, s| a.max(s.phi.abs()));
-    let tmin = samples.iter().fold(f64::INFINITY, |a, s| a.min(s.tension));
-    let tmax = samples.iter().fold(f64::NEG_INFINITY, |a, s| a.max(s.tension));
-    let slack = out.events.iter().find(|e| e.name == "slack").map(|e| e.t);
-    let law_name = if m.prescribed.is_some() {
-        "prescribed"
-    } else {
-        m.law.name()
+    let d = match deploy(&m, theta, phi, &opts) {
+        Ok(d) => d,
+        Err(DeployError::Input(e)) => return Err(e.into()),
+        Err(DeployError::Integration(msg)) => anyhow::bail!(msg),
     };
-    let with_tension = law_name != "constant" || m.brake.is_stick_slip();
-    let marker = out.libration.map(|_| t_end);
-
+    let rows = &d.rows;
     let mut files = OutputGuard::create(args.output.out.as_deref(), "deploy")?;
     let dir = files.dir().to_path_buf();
-    files.write("trajectory.csv", &csv_bytes(&rows)?)?;
+    files.write("trajectory.csv", &csv_bytes(rows)?)?;
     let fig = Figure {
-        rows: &rows,
+        rows,
         label: &m.label,
         theta,
         phi,
-        with_tension,
-        marker,
+        with_tension: d.with_tension,
+        marker: d.marker,
     };
     write_figure_atomic(&files.track("deploy.png"), |p| fig.draw(p, false))?;
     if args.output.svg {
         write_figure_atomic(&files.track("deploy.svg"), |p| fig.draw(p, true))?;
     }
     files.commit();
-
     let report = Report {
-        outcome: out.outcome,
-        law: law_name,
-        brake: m.brake.name(),
-        final_length_m: lf.map(|l| out.end.length * l),
-        final_length_fraction: out.end.length,
-        final_speed_m_s: vscale.map(|v| out.end.length_rate * v),
-        final_speed_nd: out.end.length_rate,
-        stop_time_s: omega.map(|w| t_end / w),
-        stop_time_nd: t_end,
-        stop_time_orbits: t_end / (2.0 * std::f64::consts::PI),
-        nd_tension: m.nd.nd_tension,
-        nd_speed: m.nd.nd_speed,
-        theta0_deg: theta,
-        phi0_deg: phi,
-        theta_max_abs_deg: theta_max.to_degrees(),
-        phi_max_abs_deg: phi_max.to_degrees(),
-        tension_min_n: fscale.map(|f| tmin * f),
-        tension_max_n: fscale.map(|f| tmax * f),
-        tension_min_nd: tmin,
-        tension_max_nd: tmax,
-        slack_time_s: slack.zip(omega).map(|(t, w)| t / w),
-        slack_time_nd: slack,
-        events: out
-            .events
-            .iter()
-            .map(|e| EventOut {
-                name: e.name,
-                t_nd: e.t,
-                t_s: omega.map(|w| e.t / w),
-                length_fraction: e.length,
-                length_m: lf.map(|l| e.length * l),
-                length_rate_m_s: vscale.map(|v| e.length_rate * v),
-            })
-            .collect(),
-        libration_after: out.libration.map(|l| LibrationOut {
-            window_orbits: l.window / (2.0 * std::f64::consts::PI),
-            theta_max_abs_deg: l.theta_max_abs_rad.to_degrees(),
-            phi_max_abs_deg: l.phi_max_abs_rad.to_degrees(),
-            length_error_max_fraction_of_lc: l.length_error_max,
-            length_rate_max_abs_m_s: vscale.map(|v| l.length_rate_max_abs * v),
-            length_rate_max_abs_nd: l.length_rate_max_abs,
-        }),
-        steps: out.steps,
-        rejected_steps: out.rejected,
-        rhs_evaluations: out.rhs_evals,
-        formulation: m.prescribed.is_none().then_some(opts.formulation),
+        summary: d.summary,
         out_dir: dir.display().to_string(),
     };
     if args.output.json {

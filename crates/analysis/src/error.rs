@@ -21,8 +21,55 @@ pub fn input(msg: impl Into<String>) -> InputError {
     InputError(msg.into())
 }
 
+/// Rewrites every decimal number of more than 16 digits in `msg` (how Rust prints 1e308 or 1e-300
+/// with `{}`) in scientific notation, so that a message stays one short line.
+pub fn compact_numbers(msg: &str) -> String {
+    let b = msg.as_bytes();
+    let mut out = String::with_capacity(msg.len());
+    let mut i = 0;
+    while i < b.len() {
+        let c = b[i];
+        let starts =
+            c.is_ascii_digit() && (i == 0 || !(b[i - 1].is_ascii_alphanumeric() || b[i - 1] == b'.'));
+        if starts {
+            let mut j = i;
+            while j < b.len() && (b[j].is_ascii_digit() || b[j] == b'.') {
+                j += 1;
+            }
+            let tok = &msg[i..j];
+            let digits = tok.bytes().filter(u8::is_ascii_digit).count();
+            match tok.parse::<f64>() {
+                Ok(v) if digits > 16 => out.push_str(&format!("{v:e}")),
+                _ => out.push_str(tok),
+            }
+            i = j;
+        } else {
+            let ch = msg[i..].chars().next().expect("in bounds");
+            out.push(ch);
+            i += ch.len_utf8();
+        }
+    }
+    out
+}
+
 /// `bail!` for input errors inside the library.
 macro_rules! bail_input {
     ($($arg:tt)*) => { return Err($crate::error::input(format!($($arg)*))) };
 }
 pub(crate) use bail_input;
+
+#[cfg(test)]
+mod tests {
+    use super::compact_numbers;
+
+    #[test]
+    fn long_decimals_become_scientific() {
+        let big = format!("mass: must be in (0, 1e12] kg, got {}", 1e308f64);
+        assert_eq!(compact_numbers(&big), "mass: must be in (0, 1e12] kg, got 1e308");
+        let small = format!("eps: got {}", 1e-300f64);
+        assert_eq!(compact_numbers(&small), "eps: got 1e-300");
+        // Ordinary numbers and names with digits stay as they are.
+        let s = "T~0 = 1.64, L~'0 = 1.47, x2 = 3, 75mN, theta 12.5";
+        assert_eq!(compact_numbers(s), s);
+    }
+}

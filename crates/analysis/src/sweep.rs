@@ -261,6 +261,34 @@ impl Default for SweepOptions {
 
 impl SweepOptions {
     /// Checks tolerances, eps and the time limit.
+    /// Sets the formulation by name: `cartesian` (the orbital frame) or `spherical` (eqs. 2.7-2.9).
+    pub fn set_formulation(&mut self, name: &str) -> Result<(), crate::InputError> {
+        self.formulation = match name {
+            "cartesian" => Formulation::Cartesian,
+            "spherical" => Formulation::Spherical,
+            other => {
+                return Err(crate::error::input(format!(
+                    "formulation: unknown '{other}' (allowed: cartesian, spherical)"
+                )))
+            }
+        };
+        Ok(())
+    }
+
+    /// Sets the scalar integrator by name: `dopri5` (also `rk45`, `dp5`) or `dop853`.
+    pub fn set_method(&mut self, name: &str) -> Result<(), crate::InputError> {
+        self.method = match name {
+            "dopri5" | "rk45" | "dp5" => MethodName::Dopri5,
+            "dop853" => MethodName::Dop853,
+            other => {
+                return Err(crate::error::input(format!(
+                    "method: unknown '{other}' (allowed: dopri5, dop853)"
+                )))
+            }
+        };
+        Ok(())
+    }
+
     pub fn validate(&self) -> Result<(), SweepError> {
         // Tolerances below these cannot be met in double precision (the step size underflows or
         // the step budget is spent), and eps below 1e-12 overflows the first derivatives.

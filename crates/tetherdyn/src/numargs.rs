@@ -3,8 +3,7 @@
 use crate::error::input;
 use crate::input_bail;
 use anyhow::Result;
-use tetherdyn_analysis::sweep::{IpGrid, MethodName, SweepOptions};
-use tetherdyn_models::short::Formulation;
+use tetherdyn_analysis::sweep::{IpGrid, SweepOptions};
 
 /// Integrator flags.
 #[derive(clap::Args, Debug, Clone, Default)]
@@ -94,18 +93,10 @@ impl NumArgs {
     pub fn options(&self) -> Result<SweepOptions> {
         let mut o = SweepOptions::default();
         if let Some(f) = &self.formulation {
-            o.formulation = match f.as_str() {
-                "cartesian" => Formulation::Cartesian,
-                "spherical" => Formulation::Spherical,
-                other => input_bail!("formulation: unknown '{other}' (allowed: cartesian, spherical)"),
-            };
+            o.set_formulation(f)?;
         }
         if let Some(m) = &self.method {
-            o.method = match m.as_str() {
-                "dopri5" | "rk45" | "dp5" => MethodName::Dopri5,
-                "dop853" => MethodName::Dop853,
-                other => input_bail!("method: unknown '{other}' (allowed: dopri5, dop853)"),
-            };
+            o.set_method(m)?;
         }
         if let Some(v) = self.rtol {
             o.rtol = v;

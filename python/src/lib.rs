@@ -1,0 +1,496 @@
+//! `tetherdyn._core`: the Python extension. Thin, like the CLI: it converts Python arguments to
+//! the library's inputs ([`MissionInput`], [`SweepOptions`], [`IpGrid`], [`GridSpec`]), calls the
+//! library with the GIL released, and returns numpy arrays and the library's serde JSON (which is
+//! what the CLI writes, so the two agree to the last bit). The Python classes live in
+//! `tetherdyn/__init__.py`.
+
+use numpy::{IntoPyArray, PyArrayMethods};
+use pyo3::create_exception;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyDict};
+use serde::Serialize;
+use tetherdyn_analysis::deploy::{deploy as deploy_run, DeployError};
+use tetherdyn_analysis::error::compact_numbers;
+use tetherdyn_analysis::grid::{compute_points, Axis, GridSpec};
+use tetherdyn_analysis::mission::{constants_line, MissionInput, Resolved};
+use tetherdyn_analysis::sweep::{sweep, IpGrid, Outcome, Summary, SweepOptions};
+use tetherdyn_models::short::{DimMission, TensionLaw};
+
+create_exception!(
+    _core,
+    IntegrationError,
+    PyRuntimeError,
+    "An integration failed (step-size underflow, a non-finite state or the step budget spent)."
+);
+
+/// A `ValueError` with the CLI's one-line message (long decimals in scientific notation).
+fn value_error(msg: impl std::fmt::Display) -> PyErr {
+    PyValueError::new_err(compact_numbers(&msg.to_string()))
+}
+
+/// The field names of a mission, as Python keyword arguments (the CLI's flags in snake_case).
+const MISSION_FIELDS: &[&str] = &[
+    "name",
+    "tension",
+    "mass",
+    "speed",
+    "altitude",
+    "length",
+    "nd_tension",
+    "nd_speed",
+    "constants",
+    "law",
+    "friction_k",
+    "feedback_a",
+    "feedback_b",
+    "feedback_c",
+    "feedback_lc",
+    "t_min",
+    "t_max",
+    "reach_tol",
+    "reach_speed",
+    "settle_orbits",
+    "rate",
+    "exp_c",
+    "length_table",
+    "start_length",
+    "brake",
+    "static_friction",
+    "nd_static_friction",
+];
+
+/// The flag spelling of a keyword (`nd_tension` -> `nd-tension`), as the library's messages use.
+fn flag(field: &str) -> String {
+    field.replace('_', "-")
+}
+
+/// A quantity: a string as given ("75mN"), a number as its shortest round-trip decimal in SI.
+fn quantity(v: &Bound<'_, PyAny>, field: &str) -> PyResult<String> {
+    if let Ok(s) = v.extract::<String>() {
+        return Ok(s);
+    }
+    if !v.is_instance_of::<PyBool>() {
+        if let Ok(x) = v.extract::<f64>() {
+            return Ok(format!("{x}"));
+        }
+    }
+    Err(value_error(format!(
+        "{}: expected a number (SI) or a string with a unit such as \"75mN\", got {}",
+        flag(field),
+        v.get_type().name()?
+    )))
+}
+
+/// A plain number (nondimensional values, gains).
+fn number(v: &Bound<'_, PyAny>, field: &str) -> PyResult<f64> {
+    if !v.is_instance_of::<PyBool>() {
+        if let Ok(x) = v.extract::<f64>() {
+            return Ok(x);
+        }
+    }
+    Err(value_error(format!(
+        "{}: expected a number, got {}",
+        flag(field),
+        v.get_type().name()?
+    )))
+}
+
+fn text(v: &Bound<'_, PyAny>, field: &str) -> PyResult<String> {
+    v.extract::<String>().map_err(|_| {
+        value_error(format!(
+            "{}: expected a string, got {}",
+            flag(field),
+            type_name(v)
+        ))
+    })
+}
+
+fn type_name(v: &Bound<'_, PyAny>) -> String {
+    v.get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_else(|_| "?".into())
+}
+
+/// The library's mission input from keyword fields (None = not given); `file` is read first and
+/// the fields override it, as the CLI's flags override `--mission`.
+fn mission_input(fields: &Bound<'_, PyDict>) -> PyResult<(MissionInput, Option<String>)> {
+    let mut m = MissionInput::default();
+    let mut file = None;
+    for (k, v) in fields.iter() {
+        let key: String = k.extract()?;
+        if v.is_none() {
+            continue;
+        }
+        let q = || quantity(&v, &key);
+        let n = || number(&v, &key);
+        match key.as_str() {
+            "file" => file = Some(std::path::PathBuf::from(text(&v, "mission")?)),
+            "name" => m.name = Some(text(&v, &key)?),
+            "tension" => m.tension = Some(q()?),
+            "mass" => m.mass = Some(q()?),
+            "speed" => m.speed = Some(q()?),
+            "altitude" => m.altitude = Some(q()?),
+            "length" => m.length = Some(q()?),
+            "nd_tension" => m.nd_tension = Some(n()?),
+            "nd_speed" => m.nd_speed = Some(n()?),
+            "constants" => m.constants = Some(text(&v, &key)?),
+            "law" => m.law = Some(text(&v, &key)?),
+            "friction_k" => m.friction_k = Some(q()?),
+            "feedback_a" => m.feedback_a = Some(n()?),
+            "feedback_b" => m.feedback_b = Some(n()?),
+            "feedback_c" => m.feedback_c = Some(n()?),
+            "feedback_lc" => m.feedback_lc = Some(q()?),
+            "t_min" => m.t_min = Some(q()?),
+            "t_max" => m.t_max = Some(q()?),
+            "reach_tol" => m.reach_tol = Some(n()?),
+            "reach_speed" => m.reach_speed = Some(q()?),
+            "settle_orbits" => m.settle_orbits = Some(n()?),
+            "rate" => m.rate = Some(q()?),
+            "exp_c" => m.exp_c = Some(n()?),
+            "length_table" => m.length_table = Some(text(&v, &key)?.into()),
+            "start_length" => m.start_length = Some(q()?),
+            "brake" => m.brake = Some(text(&v, &key)?),
+            "static_friction" => m.static_friction = Some(q()?),
+            "nd_static_friction" => m.nd_static_friction = Some(n()?),
+            other => {
+                return Err(value_error(format!(
+                    "mission: unknown field '{other}' (allowed: {})",
+                    MISSION_FIELDS.join(", ")
+                )))
+            }
+        }
+    }
+    match file {
+        Some(p) => {
+            let f = MissionInput::from_file(&p).map_err(value_error)?;
+            Ok((m.over(f.input), f.note))
+        }
+        None => Ok((m, None)),
+    }
+}
+
+fn resolved(fields: &Bound<'_, PyDict>, sweepable: bool) -> PyResult<Resolved> {
+    let (m, _note) = mission_input(fields)?;
+    if sweepable {
+        m.resolve_sweepable()
+    } else {
+        m.resolve()
+    }
+    .map_err(value_error)
+}
+
+/// Integrator options from keywords: rtol, atol, eps, time_limit, formulation, method.
+fn options(o: &Bound<'_, PyDict>) -> PyResult<SweepOptions> {
+    let mut s = SweepOptions::default();
+    for (k, v) in o.iter() {
+        let key: String = k.extract()?;
+        if v.is_none() {
+            continue;
+        }
+        match key.as_str() {
+            "rtol" => s.rtol = number(&v, &key)?,
+            "atol" => s.atol = number(&v, &key)?,
+            "eps" => s.eps = number(&v, &key)?,
+            "time_limit" => s.t_max = number(&v, &key)?,
+            "formulation" => s.set_formulation(&text(&v, &key)?).map_err(value_error)?,
+            "method" => s.set_method(&text(&v, &key)?).map_err(value_error)?,
+            other => {
+                return Err(value_error(format!(
+                    "options: unknown option '{other}' (allowed: rtol, atol, eps, time_limit, formulation, method)"
+                )))
+            }
+        }
+    }
+    s.validate().map_err(value_error)?;
+    Ok(s)
+}
+
+/// A (min, max) pair.
+fn pair(v: &Bound<'_, PyAny>, field: &str) -> PyResult<(f64, f64)> {
+    v.extract::<(f64, f64)>().map_err(|_| {
+        value_error(format!(
+            "{}: expected (min, max), got {}",
+            flag(field),
+            type_name(v)
+        ))
+    })
+}
+
+/// The IP grid: ip_step (degrees), theta_range, phi_range.
+fn ip_grid(
+    ip_step: Option<f64>,
+    theta: Option<&Bound<'_, PyAny>>,
+    phi: Option<&Bound<'_, PyAny>>,
+) -> PyResult<IpGrid> {
+    let mut g = IpGrid::default();
+    if let Some(s) = ip_step {
+        g.step_deg = s;
+    }
+    if let Some(t) = theta.filter(|t| !t.is_none()) {
+        (g.theta_min_deg, g.theta_max_deg) = pair(t, "theta_range")?;
+    }
+    if let Some(p) = phi.filter(|p| !p.is_none()) {
+        (g.phi_min_deg, g.phi_max_deg) = pair(p, "phi_range")?;
+    }
+    g.validate().map_err(value_error)?;
+    Ok(g)
+}
+
+/// The failure rule of the CLI: failed integrations are an error unless `keep_going`.
+fn check_failures(failed: usize, total: usize, first: &str, keep_going: bool) -> PyResult<()> {
+    if failed == 0 || keep_going {
+        return Ok(());
+    }
+    Err(IntegrationError::new_err(format!(
+        "integration: {failed} of {total} IP runs failed to integrate (step-size underflow, a \
+         non-finite state or the step budget spent; first: {first}); the mission or the tolerances \
+         are outside what the integrator resolves: check them, or pass keep_going=True"
+    )))
+}
+
+fn json<T: Serialize>(v: &T) -> PyResult<String> {
+    serde_json::to_string(v).map_err(|e| PyRuntimeError::new_err(e.to_string()))
+}
+
+/// What a resolved mission is: its label, nondimensional point, law and dimensional fields.
+#[derive(Serialize)]
+struct MissionInfo<'a> {
+    label: &'a str,
+    nd_tension: f64,
+    nd_speed: f64,
+    law: &'a str,
+    tension_law: TensionLaw,
+    brake: &'static str,
+    mission: Option<&'a DimMission>,
+    constants: String,
+}
+
+/// Resolves and validates a mission; returns its description as JSON and the file's
+/// deprecation note (or None).
+#[pyfunction]
+#[pyo3(signature = (fields, sweepable=false))]
+fn resolve_mission(fields: &Bound<'_, PyDict>, sweepable: bool) -> PyResult<(String, Option<String>)> {
+    let (m, note) = mission_input(fields)?;
+    let r = if sweepable {
+        m.resolve_sweepable()
+    } else {
+        m.resolve()
+    }
+    .map_err(value_error)?;
+    let info = MissionInfo {
+        label: &r.label,
+        nd_tension: r.nd.nd_tension,
+        nd_speed: r.nd.nd_speed,
+        law: if r.prescribed.is_some() {
+            "prescribed"
+        } else {
+            r.law.name()
+        },
+        tension_law: r.law,
+        brake: r.brake.name(),
+        mission: r.dim.as_ref(),
+        constants: constants_line(&r),
+    };
+    Ok((json(&info)?, note))
+}
+
+/// One deployment: the summary as JSON (the CLI's `deploy --json` without `out_dir`) and the
+/// time-series columns as numpy arrays (dimensional columns only for a dimensional mission).
+#[pyfunction]
+fn deploy<'py>(
+    py: Python<'py>,
+    fields: &Bound<'py, PyDict>,
+    theta: f64,
+    phi: f64,
+    opts: &Bound<'py, PyDict>,
+) -> PyResult<(String, Bound<'py, PyDict>)> {
+    let m = resolved(fields, false)?;
+    let o = options(opts)?;
+    let d = py
+        .allow_threads(|| deploy_run(&m, theta, phi, &o))
+        .map_err(|e| match e {
+            DeployError::Input(e) => value_error(e),
+            DeployError::Integration(msg) => IntegrationError::new_err(compact_numbers(&msg)),
+        })?;
+    let cols = PyDict::new(py);
+    let rows = &d.rows;
+    macro_rules! col {
+        ($name:ident) => {
+            cols.set_item(
+                stringify!($name),
+                rows.iter()
+                    .map(|r| r.$name)
+                    .collect::<Vec<f64>>()
+                    .into_pyarray(py),
+            )?;
+        };
+        (opt $name:ident) => {
+            if rows.first().is_some_and(|r| r.$name.is_some()) {
+                cols.set_item(
+                    stringify!($name),
+                    rows.iter()
+                        .map(|r| r.$name.unwrap_or(0.0))
+                        .collect::<Vec<f64>>()
+                        .into_pyarray(py),
+                )?;
+            }
+        };
+    }
+    col!(t_nd);
+    col!(opt t_s);
+    col!(length_frac);
+    col!(opt length_m);
+    col!(length_rate_nd);
+    col!(opt length_rate_m_s);
+    col!(theta_deg);
+    col!(phi_deg);
+    col!(theta_rate_nd);
+    col!(phi_rate_nd);
+    col!(tension_nd);
+    col!(opt tension_n);
+    Ok((json(&d.summary)?, cols))
+}
+
+/// A map's summary as JSON: the library's [`Summary`] with the mission's point and the grid.
+#[derive(Serialize)]
+struct MapOut<'a> {
+    label: &'a str,
+    nd_tension: f64,
+    nd_speed: f64,
+    summary: &'a Summary,
+    trajectories_integrated: usize,
+    ip_grid: IpGrid,
+    options: SweepOptions,
+}
+
+/// A whole IP map: the summary as JSON and per-IP arrays (theta0 rows, phi0 columns).
+#[pyfunction]
+#[pyo3(signature = (fields, opts, ip_step=None, theta_range=None, phi_range=None, keep_going=false))]
+fn map<'py>(
+    py: Python<'py>,
+    fields: &Bound<'py, PyDict>,
+    opts: &Bound<'py, PyDict>,
+    ip_step: Option<f64>,
+    theta_range: Option<&Bound<'py, PyAny>>,
+    phi_range: Option<&Bound<'py, PyAny>>,
+    keep_going: bool,
+) -> PyResult<(String, Bound<'py, PyDict>)> {
+    let m = resolved(fields, true)?;
+    let mut o = options(opts)?;
+    o.brake = m.brake;
+    let grid = ip_grid(ip_step, theta_range, phi_range)?;
+    let sw = py.allow_threads(|| sweep(&m.law, m.nd.nd_speed, &grid, &o));
+    let first = sw
+        .ips
+        .iter()
+        .find(|r| r.end.outcome == Outcome::Failed)
+        .map(|r| format!("theta0 = {} deg, phi0 = {} deg", r.theta0_deg, r.phi0_deg))
+        .unwrap_or_default();
+    check_failures(sw.summary.failed, sw.summary.n_ips, &first, keep_going)?;
+    let (thetas, phis) = (grid.thetas(), grid.phis());
+    let shape = [thetas.len(), phis.len()];
+    let arrays = PyDict::new(py);
+    let col = |f: &dyn Fn(&tetherdyn_analysis::sweep::IpResult) -> f64| -> Vec<f64> {
+        sw.ips.iter().map(f).collect()
+    };
+    arrays.set_item("theta_deg", thetas.clone().into_pyarray(py))?;
+    arrays.set_item("phi_deg", phis.clone().into_pyarray(py))?;
+    arrays.set_item(
+        "final_length",
+        col(&|r| r.end.final_fraction).into_pyarray(py).reshape(shape)?,
+    )?;
+    arrays.set_item(
+        "stop_time_nd",
+        col(&|r| r.end.stop_time).into_pyarray(py).reshape(shape)?,
+    )?;
+    let outcomes: Vec<&str> = sw.ips.iter().map(|r| r.end.outcome.as_str()).collect();
+    arrays.set_item("outcome", outcomes)?;
+    let out = MapOut {
+        label: &m.label,
+        nd_tension: m.nd.nd_tension,
+        nd_speed: m.nd.nd_speed,
+        summary: &sw.summary,
+        trajectories_integrated: sw.trajectories,
+        ip_grid: grid,
+        options: o,
+    };
+    Ok((json(&out)?, arrays))
+}
+
+/// An AD/PFD grid over (T~0, L~'0): the spec as JSON and 2D arrays (T~0 rows, L~'0 columns).
+#[pyfunction]
+#[pyo3(signature = (opts, nd_tension_range=(0.1, 220.0), nd_speed_range=(0.2, 22.0), tension_points=30, speed_points=30, log_tension=false, log_speed=false, friction_k_nd=None, ip_step=None, theta_range=None, phi_range=None, keep_going=false))]
+#[allow(clippy::too_many_arguments)]
+fn grid<'py>(
+    py: Python<'py>,
+    opts: &Bound<'py, PyDict>,
+    nd_tension_range: (f64, f64),
+    nd_speed_range: (f64, f64),
+    tension_points: usize,
+    speed_points: usize,
+    log_tension: bool,
+    log_speed: bool,
+    friction_k_nd: Option<f64>,
+    ip_step: Option<f64>,
+    theta_range: Option<&Bound<'py, PyAny>>,
+    phi_range: Option<&Bound<'py, PyAny>>,
+    keep_going: bool,
+) -> PyResult<(String, Bound<'py, PyDict>)> {
+    let spec = GridSpec {
+        nd_tension: Axis {
+            min: nd_tension_range.0,
+            max: nd_tension_range.1,
+            points: tension_points,
+            log: log_tension,
+        },
+        nd_speed: Axis {
+            min: nd_speed_range.0,
+            max: nd_speed_range.1,
+            points: speed_points,
+            log: log_speed,
+        },
+        ip_grid: ip_grid(ip_step, theta_range, phi_range)?,
+        options: options(opts)?,
+        nd_k: friction_k_nd,
+    };
+    spec.validate().map_err(value_error)?;
+    let indices: Vec<usize> = (0..spec.len()).collect();
+    let sums = py.allow_threads(|| compute_points(&spec, &indices, &|_| {}));
+    let failed: usize = sums.iter().map(|s| s.failed).sum();
+    check_failures(
+        failed,
+        sums.iter().map(|s| s.n_ips).sum(),
+        "at a grid point",
+        keep_going,
+    )?;
+    let shape = [spec.nd_tension.points, spec.nd_speed.points];
+    let arrays = PyDict::new(py);
+    arrays.set_item("nd_tension", spec.nd_tension.values().into_pyarray(py))?;
+    arrays.set_item("nd_speed", spec.nd_speed.values().into_pyarray(py))?;
+    let put = |name: &str, f: &dyn Fn(&Summary) -> f64| -> PyResult<()> {
+        let v: Vec<f64> = sums.iter().map(f).collect();
+        arrays.set_item(name, v.into_pyarray(py).reshape(shape)?)
+    };
+    put("ad", &|s| s.ad)?;
+    put("pfd", &|s| s.pfd)?;
+    put("ad_solid_angle", &|s| s.ad_solid_angle)?;
+    put("pfd_solid_angle", &|s| s.pfd_solid_angle)?;
+    put("did_not_finish", &|s| s.did_not_finish as f64)?;
+    put("grazing", &|s| s.grazing as f64)?;
+    Ok((json(&spec)?, arrays))
+}
+
+/// The extension module.
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(resolve_mission, m)?)?;
+    m.add_function(wrap_pyfunction!(deploy, m)?)?;
+    m.add_function(wrap_pyfunction!(map, m)?)?;
+    m.add_function(wrap_pyfunction!(grid, m)?)?;
+    m.add("IntegrationError", m.py().get_type::<IntegrationError>())?;
+    m.add("MISSION_FIELDS", MISSION_FIELDS.to_vec())?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

@@ -1,0 +1,381 @@
+"""tetherdyn: space tether deployment dynamics from Python.
+
+The same library as the ``tetherdyn`` command line, with the same validation and one-line
+messages (bad input raises ``ValueError``; a failed integration raises ``IntegrationError``)
+and the same numbers to the last bit. Computations release the GIL and run on the library's
+threads; results do not depend on the thread count.
+
+>>> import tetherdyn as td
+>>> m = td.Mission(tension="75mN", mass="17.5kg", speed="4m/s", altitude="1200km", length="2.85km")
+>>> r = td.map(m)                     # every initial position: AD, PFD, bands, final lengths
+>>> round(r.pfd, 2), r.final_length.shape
+(18.41, (37, 37))
+
+Quantities are strings with a unit ("75mN", "2.85km") or numbers in SI units (0.075, 2850.0).
+A nondimensional mission is ``Mission(nd_tension=2.0, nd_speed=1.5)``.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from typing import Any, Dict, List, Optional, Tuple
+
+import numpy as np
+
+from . import _core
+from ._core import IntegrationError
+
+__all__ = [
+    "Mission",
+    "DeployResult",
+    "MapResult",
+    "GridResult",
+    "IntegrationError",
+    "deploy",
+    "map",
+    "grid",
+    "BAND_LABELS",
+]
+
+__version__ = _core.__version__
+
+#: The five bands of final length, in the order of ``MapResult.bands``.
+BAND_LABELS = ("[0,25)%", "[25,50)%", "[50,75)%", "[75,100)%", "full")
+
+_OPTION_KEYS = ("rtol", "atol", "eps", "time_limit", "formulation", "method")
+
+
+def _options(rtol, atol, eps, time_limit, formulation, method) -> Dict[str, Any]:
+    return {
+        "rtol": rtol,
+        "atol": atol,
+        "eps": eps,
+        "time_limit": time_limit,
+        "formulation": formulation,
+        "method": method,
+    }
+
+
+class Mission:
+    """A short-tether mission, validated when it is made.
+
+    Keyword arguments are the CLI's flags in snake_case: ``tension``, ``mass``, ``speed``,
+    ``altitude``, ``length`` (strings with units or SI numbers; any not given takes the default
+    mission's value, h = 1200 km, Lf = 2.85 km, T0 = 75 mN, mbar = 17.5 kg, L'0 = 4 m/s), or
+    ``nd_tension`` and ``nd_speed``; ``constants`` ("earth" or "mantri2007"); the deployer law
+    ``law`` ("constant", "quadratic", "feedback", "prescribed") with its parameters
+    (``friction_k``, ``feedback_a``, ``t_max``, ``rate``, ``exp_c``, ...) and the brake
+    (``brake="stick-slip"``, ``static_friction``). Raises ``ValueError`` with the CLI's
+    one-line message for bad input.
+    """
+
+    def __init__(self, **fields: Any) -> None:
+        self._fields = {k: v for k, v in fields.items() if v is not None}
+        info, note = _core.resolve_mission(self._fields)
+        self._info = json.loads(info)
+        #: The deprecation note of an old-style mission file, or None.
+        self.note: Optional[str] = note
+
+    @classmethod
+    def from_file(cls, path: str, **overrides: Any) -> "Mission":
+        """Reads a TOML mission file (the CLI's ``--mission``); keyword fields override it."""
+        return cls(file=str(path), **overrides)
+
+    @property
+    def fields(self) -> Dict[str, Any]:
+        """The fields as given."""
+        return dict(self._fields)
+
+    @property
+    def label(self) -> str:
+        return self._info["label"]
+
+    @property
+    def nd_tension(self) -> float:
+        """T~0 = T0 / (mbar Lf Omega^2)."""
+        return self._info["nd_tension"]
+
+    @property
+    def nd_speed(self) -> float:
+        """L~'0 = L'0 / (Omega Lf)."""
+        return self._info["nd_speed"]
+
+    @property
+    def law(self) -> str:
+        return self._info["law"]
+
+    @property
+    def dimensional(self) -> Optional[Dict[str, Any]]:
+        """The dimensional mission in SI units (tension_n, mass_kg, ...), or None."""
+        return self._info["mission"]
+
+    @property
+    def constants(self) -> str:
+        return self._info["constants"]
+
+    def to_dict(self) -> Dict[str, Any]:
+        return dict(self._info)
+
+    def __repr__(self) -> str:
+        return f"Mission({self.label}; T~0={self.nd_tension:.6g}, L~'0={self.nd_speed:.6g})"
+
+
+@dataclass
+class DeployResult:
+    """One deployment: ``summary`` (the CLI's ``deploy --json`` without ``out_dir``) and the
+    time series as numpy arrays in ``series`` (t_nd, t_s, length_frac, length_m, length_rate_nd,
+    length_rate_m_s, theta_deg, phi_deg, theta_rate_nd, phi_rate_nd, tension_nd, tension_n; the
+    dimensional ones only for a dimensional mission)."""
+
+    mission: Mission
+    summary: Dict[str, Any]
+    series: Dict[str, np.ndarray]
+
+    @property
+    def outcome(self) -> str:
+        return self.summary["outcome"]
+
+    @property
+    def final_length_fraction(self) -> float:
+        return self.summary["final_length_fraction"]
+
+    def __getattr__(self, name: str) -> Any:
+        series = self.__dict__.get("series", {})
+        if name in series:
+            return series[name]
+        summary = self.__dict__.get("summary", {})
+        if name in summary:
+            return summary[name]
+        raise AttributeError(name)
+
+    def to_dict(self) -> Dict[str, Any]:
+        return {"summary": dict(self.summary), "series": {k: v.tolist() for k, v in self.series.items()}}
+
+    def __repr__(self) -> str:
+        s = self.summary
+        return (
+            f"DeployResult({s['outcome']} at {100 * s['final_length_fraction']:.4g} % of Lf, "
+            f"t~ = {s['stop_time_nd']:.6g}, {len(self.series['t_nd'])} samples)"
+        )
+
+
+@dataclass
+class MapResult:
+    """A whole IP map: AD, PFD (percent), the solid-angle metrics, the five bands, and per-IP
+    arrays over (theta0 rows, phi0 columns): ``final_length`` (L/Lf), ``stop_time_nd`` and
+    ``outcome`` (strings)."""
+
+    mission: Mission
+    summary: Dict[str, Any]
+    theta_deg: np.ndarray
+    phi_deg: np.ndarray
+    final_length: np.ndarray
+    stop_time_nd: np.ndarray
+    outcome: np.ndarray
+    ip_grid: Dict[str, Any] = field(default_factory=dict)
+    options: Dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def ad(self) -> float:
+        return self.summary["ad"]
+
+    @property
+    def pfd(self) -> float:
+        return self.summary["pfd"]
+
+    @property
+    def ad_solid_angle(self) -> float:
+        return self.summary["ad_solid_angle"]
+
+    @property
+    def pfd_solid_angle(self) -> float:
+        return self.summary["pfd_solid_angle"]
+
+    @property
+    def bands(self) -> List[float]:
+        """Shares of the five bands in percent (see ``BAND_LABELS``)."""
+        return list(self.summary["bands"])
+
+    @property
+    def band_counts(self) -> List[int]:
+        return list(self.summary["band_counts"])
+
+    @property
+    def did_not_finish(self) -> int:
+        return self.summary["did_not_finish"]
+
+    @property
+    def failed(self) -> int:
+        return self.summary["failed"]
+
+    @property
+    def grazing(self) -> int:
+        return self.summary["grazing"]
+
+    @property
+    def n_ips(self) -> int:
+        return self.summary["n_ips"]
+
+    def to_dict(self) -> Dict[str, Any]:
+        return {
+            "label": self.mission.label,
+            "summary": dict(self.summary),
+            "theta_deg": self.theta_deg.tolist(),
+            "phi_deg": self.phi_deg.tolist(),
+            "final_length": self.final_length.tolist(),
+            "stop_time_nd": self.stop_time_nd.tolist(),
+            "outcome": self.outcome.tolist(),
+            "ip_grid": dict(self.ip_grid),
+            "options": dict(self.options),
+        }
+
+    def __repr__(self) -> str:
+        return (
+            f"MapResult({self.mission.label}: AD {self.ad:.2f} %, PFD {self.pfd:.2f} %, "
+            f"{self.n_ips} IPs, {self.did_not_finish} did not finish)"
+        )
+
+
+@dataclass
+class GridResult:
+    """AD and PFD (percent) over a (T~0 rows, L~'0 columns) grid, with the axes."""
+
+    nd_tension: np.ndarray
+    nd_speed: np.ndarray
+    ad: np.ndarray
+    pfd: np.ndarray
+    ad_solid_angle: np.ndarray
+    pfd_solid_angle: np.ndarray
+    did_not_finish: np.ndarray
+    grazing: np.ndarray
+    spec: Dict[str, Any]
+
+    def to_dict(self) -> Dict[str, Any]:
+        d = {k: getattr(self, k).tolist() for k in (
+            "nd_tension", "nd_speed", "ad", "pfd", "ad_solid_angle", "pfd_solid_angle",
+            "did_not_finish", "grazing")}
+        d["spec"] = dict(self.spec)
+        return d
+
+    def __repr__(self) -> str:
+        n, m = self.ad.shape
+        return (
+            f"GridResult({n} x {m}: T~0 {self.nd_tension[0]:.4g}..{self.nd_tension[-1]:.4g}, "
+            f"L~'0 {self.nd_speed[0]:.4g}..{self.nd_speed[-1]:.4g}; AD {self.ad.min():.2f}..{self.ad.max():.2f} %)"
+        )
+
+
+def _mission(mission: Optional[Mission]) -> Mission:
+    if mission is None:
+        return Mission()
+    if not isinstance(mission, Mission):
+        raise ValueError(f"mission: expected a tetherdyn.Mission, got {type(mission).__name__}")
+    return mission
+
+
+def deploy(
+    mission: Optional[Mission] = None,
+    theta: float = 0.0,
+    phi: float = 0.0,
+    *,
+    rtol: Optional[float] = None,
+    atol: Optional[float] = None,
+    eps: Optional[float] = None,
+    time_limit: Optional[float] = None,
+    formulation: Optional[str] = None,
+    method: Optional[str] = None,
+) -> DeployResult:
+    """Deploys ``mission`` (default: the built-in mission) from the initial position
+    (``theta``, ``phi``) in degrees, like ``tetherdyn deploy``."""
+    m = _mission(mission)
+    summary, series = _core.deploy(
+        m._fields, float(theta), float(phi), _options(rtol, atol, eps, time_limit, formulation, method)
+    )
+    return DeployResult(m, json.loads(summary), dict(series))
+
+
+def map(  # noqa: A001 - mirrors the CLI's `map`
+    mission: Optional[Mission] = None,
+    *,
+    ip_step: Optional[float] = None,
+    theta_range: Optional[Tuple[float, float]] = None,
+    phi_range: Optional[Tuple[float, float]] = None,
+    rtol: Optional[float] = None,
+    atol: Optional[float] = None,
+    eps: Optional[float] = None,
+    time_limit: Optional[float] = None,
+    formulation: Optional[str] = None,
+    method: Optional[str] = None,
+    keep_going: bool = False,
+) -> MapResult:
+    """Deploys ``mission`` from every initial position, like ``tetherdyn map``: IPs every
+    ``ip_step`` degrees (default 5: 37 x 37) over ``theta_range`` and ``phi_range`` (default
+    (-90, 90)). Raises ``IntegrationError`` when an IP's integration fails, unless
+    ``keep_going``."""
+    m = _mission(mission)
+    out, arrays = _core.map(
+        m._fields,
+        _options(rtol, atol, eps, time_limit, formulation, method),
+        ip_step=ip_step,
+        theta_range=theta_range,
+        phi_range=phi_range,
+        keep_going=keep_going,
+    )
+    d = json.loads(out)
+    shape = arrays["final_length"].shape
+    return MapResult(
+        mission=m,
+        summary=d["summary"],
+        theta_deg=arrays["theta_deg"],
+        phi_deg=arrays["phi_deg"],
+        final_length=arrays["final_length"],
+        stop_time_nd=arrays["stop_time_nd"],
+        outcome=np.array(arrays["outcome"], dtype=object).reshape(shape),
+        ip_grid=d["ip_grid"],
+        options=d["options"],
+    )
+
+
+def grid(
+    *,
+    nd_tension_range: Tuple[float, float] = (0.1, 220.0),
+    nd_speed_range: Tuple[float, float] = (0.2, 22.0),
+    points: Optional[int] = None,
+    tension_points: Optional[int] = None,
+    speed_points: Optional[int] = None,
+    log: bool = False,
+    log_tension: bool = False,
+    log_speed: bool = False,
+    friction_k_nd: Optional[float] = None,
+    ip_step: Optional[float] = None,
+    theta_range: Optional[Tuple[float, float]] = None,
+    phi_range: Optional[Tuple[float, float]] = None,
+    rtol: Optional[float] = None,
+    atol: Optional[float] = None,
+    eps: Optional[float] = None,
+    time_limit: Optional[float] = None,
+    formulation: Optional[str] = None,
+    method: Optional[str] = None,
+    keep_going: bool = False,
+) -> GridResult:
+    """AD and PFD over a grid of nondimensional (T~0, L~'0), like ``tetherdyn grid``
+    (default 30 x 30 linear; ``log=True, points=101`` gives the log plots)."""
+    n = 30 if points is None else points
+    spec, arrays = _core.grid(
+        _options(rtol, atol, eps, time_limit, formulation, method),
+        nd_tension_range=tuple(nd_tension_range),
+        nd_speed_range=tuple(nd_speed_range),
+        tension_points=n if tension_points is None else tension_points,
+        speed_points=n if speed_points is None else speed_points,
+        log_tension=log or log_tension,
+        log_speed=log or log_speed,
+        friction_k_nd=friction_k_nd,
+        ip_step=ip_step,
+        theta_range=theta_range,
+        phi_range=phi_range,
+        keep_going=keep_going,
+    )
+    return GridResult(spec=json.loads(spec), **{k: arrays[k] for k in (
+        "nd_tension", "nd_speed", "ad", "pfd", "ad_solid_angle", "pfd_solid_angle",
+        "did_not_finish", "grazing")})

@@ -825,9 +825,9 @@ impl MissionArgs {
             };
             let (brake, static_friction_n) = bi.resolve(&law, nd.nd_tension, None)?;
             let label = format!(
-                "T~0={:.4}, L~'0={:.4}{}{}",
-                nd.nd_tension,
-                nd.nd_speed,
+                "T~0={}, L~'0={}{}{}",
+                crate::output::num_sig(nd.nd_tension, 4, 3),
+                crate::output::num_sig(nd.nd_speed, 4, 3),
                 law_label(&law, None),
                 brake_label(&brake, None)
             );
@@ -1172,11 +1172,10 @@ fn profile_label(p: &LengthProfile, d: &DimMission) -> String {
     }
 }
 
-/// Formats a number compactly (up to 4 significant decimals, no trailing zeros).
+/// Formats a number compactly for labels and reports ([`crate::output::short`]: up to 4
+/// decimals, scientific notation outside [1e-3, 1e6), no trailing zeros, never `-0`).
 pub fn fmt_num(x: f64) -> String {
-    let s = format!("{x:.4}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    s.to_string()
+    crate::output::short(x)
 }
 
 /// Reads an optional f64 flag that must be in a range, with a clear error.
@@ -1201,7 +1200,7 @@ pub fn constants_line(r: &Resolved) -> String {
             format!(
                 "{name} (GM = {:e} m^3/s^2, R = {} km)",
                 d.body.gm_m3_s2,
-                d.body.radius_m / 1e3
+                fmt_num(d.body.radius_m / 1e3)
             )
         }
     }

@@ -475,6 +475,25 @@ pub fn sig(x: f64, digits: usize) -> String {
     format!("{x:.decimals$}")
 }
 
+/// A physical quantity for the text reports: [`num`] with `decimals` decimals where that shows at
+/// least `digits` significant digits (`2850.000 m`, `8.003 m` at 3 decimals and 3 digits), else
+/// [`sig`] with `digits` digits (`0.0123 m`, `1.00e-7 m`), so that a small value keeps its digits
+/// instead of printing as `0.000`.
+pub fn num_sig(x: f64, decimals: usize, digits: usize) -> String {
+    let s = num(x, decimals);
+    let shown = s
+        .bytes()
+        .skip_while(|b| matches!(b, b'-' | b'0' | b'.'))
+        .take_while(|b| *b != b'e')
+        .filter(u8::is_ascii_digit)
+        .count();
+    if x == 0.0 || s.contains('e') || shown >= digits {
+        s
+    } else {
+        sig(x, digits)
+    }
+}
+
 /// [`num`] with a sign always (`+0.44`, `-2.12`, `+0.00` for zero and values that round to it).
 pub fn signed(x: f64, decimals: usize) -> String {
     let s = num(x, decimals);
@@ -531,7 +550,7 @@ fn non_finite(x: f64) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::{num, short, sig, signed};
+    use super::{num, num_sig, short, sig, signed};
 
     #[test]
     fn num_never_prints_minus_zero() {
@@ -573,6 +592,19 @@ mod tests {
         assert_eq!(sig(-0.0, 4), "0");
         assert_eq!(sig(0.0, 4), "0");
         assert_eq!(sig(5.0, 0), "5");
+    }
+
+    #[test]
+    fn num_sig_keeps_decimals_or_digits() {
+        assert_eq!(num_sig(2850.0, 3, 3), "2850.000");
+        assert_eq!(num_sig(8.0031, 3, 3), "8.003");
+        assert_eq!(num_sig(0.012_34, 3, 3), "0.0123");
+        assert_eq!(num_sig(1e-7, 3, 3), "1.00e-7");
+        assert_eq!(num_sig(-1e-12, 5, 3), "-1.00e-12");
+        assert_eq!(num_sig(0.0, 3, 3), "0.000");
+        assert_eq!(num_sig(-0.0, 3, 3), "0.000");
+        assert_eq!(num_sig(5e8, 3, 3), "5.000e8");
+        assert_eq!(num_sig(1.641_829_3, 6, 4), "1.641829");
     }
 
     #[test]

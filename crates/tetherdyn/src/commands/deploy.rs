@@ -7,6 +7,7 @@
 use crate::error::input;
 use crate::input_bail;
 use crate::mission::{check_range, constants_line, MissionArgs};
+use crate::output::{num, num_sig, short};
 use crate::numargs::NumArgs;
 use crate::outln;
 use crate::output::OutputArgs;
@@ -431,12 +432,24 @@ pub fn run(args: Args) -> Result<()> {
     if args.output.json {
         outln!("{}", serde_json::to_string(&report)?)?;
     } else {
-        print_report(&report, &m.label, &constants_line(&m), theta, phi)?;
+        let speed_scale = m.dim.as_ref().map_or(1.0, |d| d.orbital_rate() * d.length_m);
+        print_report(&report, &m.label, &constants_line(&m), theta, phi, speed_scale)?;
     }
     Ok(())
 }
 
-fn print_report(r: &Report, label: &str, constants: &str, theta: f64, phi: f64) -> Result<()> {
+fn print_report(
+    r: &Report,
+    label: &str,
+    constants: &str,
+    theta: f64,
+    phi: f64,
+    speed_scale: f64,
+) -> Result<()> {
+    // A rate below 1e-9 of the mission's speed scale Omega Lf is the integrator's rounding (L' at
+    // a length_rate_zero event): it prints as 0, not as -7e-15 m/s.
+    let snap = |v: f64, scale: f64| if v.abs() < 1e-9 * scale { 0.0 } else { v };
+    let speed = |v: f64| num_sig(snap(v, speed_scale), 5, 3);
     outln!("mission      {label}")?;
     outln!("constants    {constants}")?;
     outln!("law          {}", r.law)?;
@@ -444,59 +457,74 @@ fn print_report(r: &Report, label: &str, constants: &str, theta: f64, phi: f64) 
         outln!("brake        {}", r.brake)?;
     }
     if r.law != "prescribed" {
-        outln!("nondim       T~0 = {:.6}, L~'0 = {:.6}", r.nd_tension, r.nd_speed)?;
+        outln!(
+            "nondim       T~0 = {}, L~'0 = {}",
+            num_sig(r.nd_tension, 6, 4),
+            num_sig(r.nd_speed, 6, 4)
+        )?;
     }
-    outln!("IP           theta0 = {theta} deg, phi0 = {phi} deg")?;
+    outln!("IP           theta0 = {} deg, phi0 = {} deg", short(theta), short(phi))?;
     outln!("outcome      {}", r.outcome)?;
     match r.final_length_m {
         Some(l) => outln!(
-            "final length {:.3} m ({:.4} % of Lf)",
-            l,
-            100.0 * r.final_length_fraction
+            "final length {} m ({} % of Lf)",
+            num_sig(l, 3, 4),
+            num_sig(100.0 * r.final_length_fraction, 4, 3)
         )?,
-        None => outln!("final length {:.4} % of Lf", 100.0 * r.final_length_fraction)?,
+        None => outln!(
+            "final length {} % of Lf",
+            num_sig(100.0 * r.final_length_fraction, 4, 3)
+        )?,
     }
     let time = match r.stop_time_s {
         Some(t) => format!(
-            "{:.3} s = {:.2} min ({:.5} orbits)",
-            t,
-            t / 60.0,
-            r.stop_time_orbits
+            "{} s = {} min ({} orbits)",
+            num_sig(t, 3, 4),
+            num_sig(t / 60.0, 2, 3),
+            num_sig(r.stop_time_orbits, 5, 3)
         ),
-        None => format!("t~ = {:.6} ({:.5} orbits)", r.stop_time_nd, r.stop_time_orbits),
+        None => format!(
+            "t~ = {} ({} orbits)",
+            num_sig(r.stop_time_nd, 6, 4),
+            num_sig(r.stop_time_orbits, 5, 3)
+        ),
     };
     outln!("stop time    {time}")?;
     if r.law != "constant" {
         match r.final_speed_m_s {
-            Some(v) => outln!("final speed  {v:.5} m/s")?,
-            None => outln!("final speed  L~' = {:.6}", r.final_speed_nd)?,
+            Some(v) => outln!("final speed  {} m/s", speed(v))?,
+            None => outln!("final speed  L~' = {}", num_sig(snap(r.final_speed_nd, 1.0), 6, 4))?,
         }
         match (r.tension_min_n, r.tension_max_n) {
-            (Some(a), Some(b)) => outln!("tension      {a:.5} N to {b:.5} N")?,
+            (Some(a), Some(b)) => outln!(
+                "tension      {} N to {} N",
+                num_sig(a, 5, 3),
+                num_sig(b, 5, 3)
+            )?,
             _ => outln!(
-                "tension      T~ from {:.6} to {:.6}",
-                r.tension_min_nd,
-                r.tension_max_nd
+                "tension      T~ from {} to {}",
+                num_sig(r.tension_min_nd, 6, 4),
+                num_sig(r.tension_max_nd, 6, 4)
             )?,
         }
         outln!(
-            "libration    max |theta| = {:.3} deg, max |phi| = {:.3} deg (to the end event)",
-            r.theta_max_abs_deg,
-            r.phi_max_abs_deg
+            "libration    max |theta| = {} deg, max |phi| = {} deg (to the end event)",
+            num(r.theta_max_abs_deg, 3),
+            num(r.phi_max_abs_deg, 3)
         )?;
     }
     if let Some(l) = &r.libration_after {
         outln!(
-            "after        {:.2} orbits at Lc: max |theta| = {:.4} deg, max |phi| = {:.4} deg, max |L - Lc| = {:.4} % of Lc",
-            l.window_orbits,
-            l.theta_max_abs_deg,
-            l.phi_max_abs_deg,
-            100.0 * l.length_error_max_fraction_of_lc
+            "after        {} orbits at Lc: max |theta| = {} deg, max |phi| = {} deg, max |L - Lc| = {} % of Lc",
+            num_sig(l.window_orbits, 2, 3),
+            num(l.theta_max_abs_deg, 4),
+            num(l.phi_max_abs_deg, 4),
+            num(100.0 * l.length_error_max_fraction_of_lc, 4)
         )?;
     }
     match (r.slack_time_s, r.slack_time_nd) {
-        (Some(t), _) => outln!("slack        first at {t:.3} s")?,
-        (None, Some(t)) => outln!("slack        first at t~ = {t:.6}")?,
+        (Some(t), _) => outln!("slack        first at {} s", num_sig(t, 3, 4))?,
+        (None, Some(t)) => outln!("slack        first at t~ = {}", num_sig(t, 6, 4))?,
         _ if r.law == "prescribed" => outln!("slack        none (the required tension stays >= 0)")?,
         _ => {}
     }
@@ -509,12 +537,12 @@ fn print_report(r: &Report, label: &str, constants: &str, theta: f64, phi: f64) 
     }
     for e in r.events.iter().take(SHOWN) {
         let when = match e.t_s {
-            Some(t) => format!("{t:.3} s"),
-            None => format!("t~ = {:.6}", e.t_nd),
+            Some(t) => format!("{} s", num_sig(t, 3, 4)),
+            None => format!("t~ = {}", num_sig(e.t_nd, 6, 4)),
         };
         let at = match (e.length_m, e.length_rate_m_s) {
-            (Some(l), Some(v)) => format!("L = {l:.3} m, L' = {v:.5} m/s"),
-            _ => format!("L~ = {:.6}", e.length_fraction),
+            (Some(l), Some(v)) => format!("L = {} m, L' = {} m/s", num_sig(l, 3, 4), speed(v)),
+            _ => format!("L~ = {}", num_sig(e.length_fraction, 6, 4)),
         };
         outln!("event        {:<17} {when:>14}  {at}", e.name)?;
     }

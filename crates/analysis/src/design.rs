@@ -407,7 +407,8 @@ impl Parameter {
         }
     }
 
-    /// `shown` as text: at most 4 decimals, trailing zeros dropped ("100 mN", "2.415 m/s").
+    /// `shown` as text: at most 4 decimals, trailing zeros dropped ("100 mN", "2.415 m/s"; outside
+    /// [1e-3, 1e6) in scientific notation, "1e12 kg").
     pub fn fmt_shown(&self, si: f64) -> String {
         let (v, unit) = self.shown(si);
         format!("{} {unit}", fmt_short(v))
@@ -424,10 +425,9 @@ impl Parameter {
     }
 }
 
-/// A number with at most 4 decimals, trailing zeros dropped.
+/// A number with at most 4 decimals, trailing zeros dropped ([`crate::numfmt::short`]).
 fn fmt_short(x: f64) -> String {
-    let s = format!("{x:.4}");
-    s.trim_end_matches('0').trim_end_matches('.').to_string()
+    crate::numfmt::short(x)
 }
 
 /// The single parameters, in the order they are reported.

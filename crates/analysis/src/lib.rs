@@ -30,6 +30,7 @@ pub mod design;
 pub mod elevator;
 pub mod grid;
 pub mod long;
+pub mod numfmt;
 pub mod reference;
 pub mod study;
 pub mod sweep;

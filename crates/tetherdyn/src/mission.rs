@@ -1192,16 +1192,26 @@ pub fn check_range(field: &str, v: f64, lo: f64, hi: f64) -> Result<f64> {
 pub fn constants_line(r: &Resolved) -> String {
     match &r.dim {
         None => "none (nondimensional mission)".into(),
-        Some(d) => {
-            let name = match d.body.name.as_str() {
-                "earth-mantri2007" => "mantri2007",
-                n => n,
-            };
-            format!(
-                "{name} (GM = {:e} m^3/s^2, R = {} km)",
-                d.body.gm_m3_s2,
-                fmt_num(d.body.radius_m / 1e3)
-            )
-        }
+        Some(d) => body_constants(&d.body, false),
     }
+}
+
+/// The constants of a body for the text reports: `earth (GM = 3.986004418e14 m^3/s^2, R =
+/// 6378.137 km)` (`mantri2007` for the dissertation's Earth), with `rotation` also its sidereal
+/// rotation period (`, rotation = 23.9345 h`).
+pub fn body_constants(body: &Body, rotation: bool) -> String {
+    let name = match body.name.as_str() {
+        "earth-mantri2007" => "mantri2007",
+        n => n,
+    };
+    let turn = if rotation {
+        format!(", rotation = {} h", fmt_num(body.rotation_period_s / 3600.0))
+    } else {
+        String::new()
+    };
+    format!(
+        "{name} (GM = {:e} m^3/s^2, R = {} km{turn})",
+        body.gm_m3_s2,
+        fmt_num(body.radius_m / 1e3)
+    )
 }

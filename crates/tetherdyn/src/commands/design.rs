@@ -14,7 +14,7 @@ use crate::input_bail;
 use crate::mission::{constants_line, fmt_num, MissionArgs};
 use crate::numargs::{IpArgs, NumArgs};
 use crate::output::OutputArgs;
-use crate::output::{csv_bytes, out_dir, write_atomic};
+use crate::output::{csv_bytes, num, num_sig, out_dir, short, write_atomic};
 use crate::units::{parse, Dim};
 use crate::{out, outln};
 use anyhow::Result;
@@ -299,20 +299,20 @@ pub fn print_subgrid(sg: &SubGrid, target: &Target) -> Result<()> {
         outln!(
             "{name}: rows T~0, columns L~'0; * meets {} >= {} %",
             target.name(),
-            target.percent()
+            short(target.percent())
         )?;
         out!("{:>8} |", "T~0")?;
         for v in &sg.nd_speed {
-            out!("{v:>7.3}")?;
+            out!("{:>7}", num_sig(*v, 3, 3))?;
         }
         outln!()?;
         outln!("{}", "-".repeat(10 + 7 * sg.nd_speed.len()))?;
         for i in (0..sg.nd_tension.len()).rev() {
-            out!("{:>8.3} |", sg.nd_tension[i])?;
+            out!("{:>8} |", num_sig(sg.nd_tension[i], 3, 3))?;
             for j in 0..sg.nd_speed.len() {
                 let p = sg.at(i, j);
                 let v = if ad { p.ad } else { p.pfd };
-                out!("{:>6.1}{}", v, if p.meets { '*' } else { ' ' })?;
+                out!("{:>6}{}", num(v, 1), if p.meets { '*' } else { ' ' })?;
             }
             outln!()?;
         }
@@ -516,13 +516,17 @@ pub fn run(args: Args) -> Result<()> {
     }
     outln!("mission   {}", m.label)?;
     outln!("constants {}", constants_line(&m))?;
-    outln!("point     (L~'0 = {:.4}, T~0 = {:.4})", s.nd_speed, s.nd_tension)?;
-    outln!("AD        {:.2} %", s.ad)?;
-    outln!("PFD       {:.2} %", s.pfd)?;
+    outln!(
+        "point     (L~'0 = {}, T~0 = {})",
+        num_sig(s.nd_speed, 4, 3),
+        num_sig(s.nd_tension, 4, 3)
+    )?;
+    outln!("AD        {} %", num_sig(s.ad, 2, 2))?;
+    outln!("PFD       {} %", num(s.pfd, 2))?;
     outln!(
         "target    {} >= {} %: {}",
         target.name(),
-        target.percent(),
+        short(target.percent()),
         if s.meets { "met" } else { "not met" }
     )?;
     outln!(
@@ -561,25 +565,30 @@ pub fn run(args: Args) -> Result<()> {
             .join(", ");
         let moved = o.changes.iter().any(|c| c.to != c.from);
         if r.reachable && !moved {
-            outln!("  {what:<11} {}  (AD {:.2} %, PFD {:.2} %)", r.note, o.ad, o.pfd)?;
+            outln!(
+                "  {what:<11} {}  (AD {} %, PFD {} %)",
+                r.note,
+                num_sig(o.ad, 2, 2),
+                num(o.pfd, 2)
+            )?;
         } else if r.reachable {
             outln!(
-                "  {what:<11} {change}  => AD {:.2} %, PFD {:.2} % at (L~'0 = {:.3}, T~0 = {:.3})",
-                o.ad,
-                o.pfd,
-                o.nd_speed,
-                o.nd_tension
+                "  {what:<11} {change}  => AD {} %, PFD {} % at (L~'0 = {}, T~0 = {})",
+                num_sig(o.ad, 2, 2),
+                num(o.pfd, 2),
+                num_sig(o.nd_speed, 3, 3),
+                num_sig(o.nd_tension, 3, 3)
             )?;
-            if let Some(short) = &r.just_short {
-                let label = if short.mission == s.mission {
+            if let Some(near) = &r.just_short {
+                let label = if near.mission == s.mission {
                     "the start (outside the range) fails"
                 } else {
                     "one tolerance short"
                 };
                 outln!(
-                    "              {label}: AD {:.2} %, PFD {:.2} %",
-                    short.ad,
-                    short.pfd
+                    "              {label}: AD {} %, PFD {} %",
+                    num_sig(near.ad, 2, 2),
+                    num(near.pfd, 2)
                 )?;
             }
         } else if moved {
@@ -595,9 +604,9 @@ pub fn run(args: Args) -> Result<()> {
                 "at the range end"
             };
             outln!(
-                "  {what:<11} not reachable within range: {at} ({change}) AD {:.2} %, PFD {:.2} %",
-                o.ad,
-                o.pfd
+                "  {what:<11} not reachable within range: {at} ({change}) AD {} %, PFD {} %",
+                num_sig(o.ad, 2, 2),
+                num(o.pfd, 2)
             )?;
         } else {
             outln!("  {what:<11} {}", r.note)?;
@@ -616,7 +625,7 @@ pub fn run(args: Args) -> Result<()> {
         }
     }
     outln!()?;
-    outln!("runtime   {runtime:.2} s")?;
+    outln!("runtime   {} s", num(runtime, 2))?;
     outln!(
         "wrote     {}/design.json, subgrid.csv, subgrid_ad.png, subgrid_pfd.png, space_ad.png, space_pfd.png, {}",
         dir.display(),

@@ -4,7 +4,8 @@
 
 use crate::error::input;
 use crate::outln;
-use crate::output::{csv_bytes, out_dir, write_atomic, write_figure_atomic};
+use crate::mission::body_constants;
+use crate::output::{csv_bytes, num, num_sig, out_dir, short, sig, write_atomic, write_figure_atomic};
 use crate::units::{parse, Dim};
 use anyhow::{anyhow, Result};
 use plotters::coord::Shift;
@@ -453,15 +454,6 @@ fn print_json(
     Ok(())
 }
 
-/// `v` with `digits` significant digits; scientific notation outside [0.01, 1e4).
-fn sig(v: f64, digits: usize) -> String {
-    if v == 0.0 || !(0.01..1e4).contains(&v.abs()) {
-        return format!("{:.*e}", digits.saturating_sub(1), v);
-    }
-    let decimals = (digits as i32 - 1 - v.abs().log10().floor() as i32).max(0) as usize;
-    format!("{v:.decimals$}")
-}
-
 fn fmt_ratio(x: Option<f64>) -> String {
     x.map(|v| sig(v, 4)).unwrap_or_else(|| "overflow".into())
 }
@@ -480,25 +472,23 @@ fn print_text(
 ) -> Result<()> {
     let r = body.radius_m;
     outln!(
-        "space elevator: {} (GM {:.6e} m3/s2, R {:.1} km, rotation {:.4} h), {} ({} GPa, {} kg/m3), safety factor {}",
+        "space elevator: {}, {} ({} GPa, {} kg/m3), safety factor {}",
         body.name,
-        body.gm_m3_s2,
-        r / 1e3,
-        body.rotation_period_s / 3600.0,
         m.name,
-        m.strength_pa / 1e9,
-        m.density_kg_m3,
-        sf
+        short(m.strength_pa / 1e9),
+        short(m.density_kg_m3),
+        short(sf)
+    )?;
+    outln!("  constants                 {}", body_constants(body, true))?;
+    outln!(
+        "  synchronous radius        {} km (altitude {} km)",
+        num(s.synchronous_radius_m / 1e3, 1),
+        num((s.synchronous_radius_m - r) / 1e3, 1)
     )?;
     outln!(
-        "  synchronous radius        {:.1} km (altitude {:.1} km)",
-        s.synchronous_radius_m / 1e3,
-        (s.synchronous_radius_m - r) / 1e3
-    )?;
-    outln!(
-        "  top radius                {:.1} km (altitude {:.1} km){}",
-        s.top_radius_m / 1e3,
-        (s.top_radius_m - r) / 1e3,
+        "  top radius                {} km (altitude {} km){}",
+        num(s.top_radius_m / 1e3, 1),
+        num((s.top_radius_m - r) / 1e3, 1),
         if top_default {
             ", Pearson balance radius A(top) = A(surface)"
         } else {
@@ -506,29 +496,29 @@ fn print_text(
         }
     )?;
     outln!(
-        "  working strength          {:.4} GPa",
-        s.working_strength_pa / 1e9
+        "  working strength          {} GPa",
+        num_sig(s.working_strength_pa / 1e9, 4, 3)
     )?;
     outln!(
-        "  characteristic length Lc  {:.1} km (free-standing height in 1 g; {:.1} km at safety factor {}; {:.1} km under {}'s gravity)",
-        s.characteristic_length_m / 1e3,
-        s.working_characteristic_length_m / 1e3,
-        sf,
-        s.free_standing_height_surface_gravity_m / 1e3,
+        "  characteristic length Lc  {} km (free-standing height in 1 g; {} km at safety factor {}; {} km under {}'s gravity)",
+        num_sig(s.characteristic_length_m / 1e3, 1, 3),
+        num_sig(s.working_characteristic_length_m / 1e3, 1, 3),
+        short(sf),
+        num_sig(s.free_standing_height_surface_gravity_m / 1e3, 1, 3),
         body.name
     )?;
     outln!(
-        "  taper ratio A(rs)/A(R)    {} (sf 1: {}, sf 2: {}; bracket {:.5})",
+        "  taper ratio A(rs)/A(R)    {} (sf 1: {}, sf 2: {}; bracket {})",
         fmt_ratio(Some(s.taper_ratio)),
         fmt_ratio(tr1),
         fmt_ratio(tr2),
-        s.taper_bracket
+        num_sig(s.taper_bracket, 5, 3)
     )?;
     outln!(
-        "  anchor tension            {:.4e} N (payload {:.4e} kg at g_eff {:.4} m/s2); base area {:.4e} m2",
+        "  anchor tension            {:.4e} N (payload {:.4e} kg at g_eff {} m/s2); base area {:.4e} m2",
         s.anchor_tension_n,
         s.payload_mass_kg,
-        s.effective_surface_gravity_m_s2,
+        num_sig(s.effective_surface_gravity_m_s2, 4, 3),
         s.base_area_m2
     )?;
     outln!(
@@ -555,16 +545,16 @@ fn print_text(
             "material", "sigma_GPa", "rho_kg_m3", "Lc_km", "TR_sf1", "TR_sf2"
         );
         if extra {
-            head += &format!(" {:>10}", format!("TR_sf{sf}"));
+            head += &format!(" {:>10}", format!("TR_sf{}", short(sf)));
         }
         outln!("{head} {:>11} {:>11}", "mass_ratio", "with_cw")?;
         for c in rows {
             let mut line = format!(
-                "{:<22} {:>9.3} {:>9.0} {:>9.1} {:>10} {:>10}",
+                "{:<22} {:>9} {:>9} {:>9} {:>10} {:>10}",
                 c.material,
-                c.strength_gpa,
-                c.density_kg_m3,
-                c.characteristic_length_km,
+                num_sig(c.strength_gpa, 3, 3),
+                num(c.density_kg_m3, 0),
+                num_sig(c.characteristic_length_km, 1, 3),
                 fmt_ratio(c.taper_ratio_sf1),
                 fmt_ratio(c.taper_ratio_sf2)
             );
@@ -577,7 +567,10 @@ fn print_text(
                 fmt_ratio(c.total_mass_ratio)
             )?;
         }
-        outln!("(mass ratios at safety factor {sf}: tether / payload, and with the counterweight)")?;
+        outln!(
+            "(mass ratios at safety factor {}: tether / payload, and with the counterweight)",
+            short(sf)
+        )?;
     }
     for p in written {
         outln!("wrote {}", p.display())?;

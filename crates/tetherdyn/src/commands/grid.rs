@@ -17,7 +17,7 @@ use crate::error::input;
 use crate::heatmap::grid_figures;
 use crate::input_bail;
 use crate::numargs::{pair, IpArgs, NumArgs};
-use crate::output::{csv_bytes, out_dir, write_atomic};
+use crate::output::{csv_bytes, num, num_sig, out_dir, short, write_atomic};
 use crate::progress::bar;
 use crate::{errln, outln};
 use anyhow::{Context, Result};
@@ -602,7 +602,7 @@ fn rate(n: usize, s: f64) -> f64 {
 pub fn figure_title(spec: &GridSpec) -> String {
     let law = match spec.nd_k {
         None => "constant friction".to_string(),
-        Some(k) => format!("quadratic friction, k~ = {}", k),
+        Some(k) => format!("quadratic friction, k~ = {}", short(k)),
     };
     match spec.options.brake {
         Brake::Locking => law,
@@ -611,7 +611,7 @@ pub fn figure_title(spec: &GridSpec) -> String {
         } => format!("{law}, stick-slip brake (T~s = T~0)"),
         Brake::StickSlip {
             nd_static_friction: Some(v),
-        } => format!("{law}, stick-slip brake (T~s = {v})"),
+        } => format!("{law}, stick-slip brake (T~s = {})", short(v)),
     }
 }
 
@@ -715,11 +715,18 @@ pub fn write_outputs(
 pub fn print_report(dir: &Path, spec: &GridSpec, s: &GridSummary, from_checkpoint: usize) -> Result<()> {
     let ax = |a: &Axis| {
         if a.points == 1 {
-            format!("= {}", a.min)
+            format!("= {}", short(a.min))
         } else {
-            format!("[{}, {}] {}", a.min, a.max, if a.log { "log" } else { "linear" })
+            format!(
+                "[{}, {}] {}",
+                short(a.min),
+                short(a.max),
+                if a.log { "log" } else { "linear" }
+            )
         }
     };
+    // The grid's points are nondimensional missions: no body enters them.
+    outln!("constants none (nondimensional grid)")?;
     outln!(
         "grid      {} x {} = {} points: T~0 {} (rows), L~'0 {} (columns); {} IPs each; {}",
         spec.nd_tension.points,
@@ -745,23 +752,23 @@ pub fn print_report(dir: &Path, spec: &GridSpec, s: &GridSummary, from_checkpoin
             dirs.len()
         )?,
         None => outln!(
-            "computed  {} points in {:.2} s ({} from the checkpoint)",
+            "computed  {} points in {} s ({} from the checkpoint)",
             s.points_computed,
-            s.runtime_invocation_s,
+            num(s.runtime_invocation_s, 2),
             from_checkpoint
         )?,
     }
     outln!(
-        "compute   {:.2} s in all for {} points: {:.0} trajectories/s ({:.0} integrated/s)",
-        s.runtime_s,
+        "compute   {} s in all for {} points: {} trajectories/s ({} integrated/s)",
+        num(s.runtime_s, 2),
         s.points_in_output,
-        s.trajectories_per_s,
-        s.trajectories_integrated_per_s
+        num(s.trajectories_per_s, 0),
+        num(s.trajectories_integrated_per_s, 0)
     )?;
     outln!(
-        "AD        {:.2} % to {:.2} %; full deployment at every IP on {} of {} points",
-        s.ad_min,
-        s.ad_max,
+        "AD        {} % to {} %; full deployment at every IP on {} of {} points",
+        num_sig(s.ad_min, 2, 2),
+        num_sig(s.ad_max, 2, 2),
         s.points_full_deployment,
         s.points_in_output
     )?;

@@ -8,7 +8,8 @@ use crate::error::input;
 use crate::figures::deployment_maps;
 use crate::heatmap::{subgrid_figures, Mark};
 use crate::input_bail;
-use crate::mission::{constants_body, fmt_num, DeployerArgs, MissionArgs};
+use crate::mission::{body_constants, constants_body, fmt_num, DeployerArgs, MissionArgs};
+use crate::output::{num, num_sig, short};
 use crate::numargs::{IpArgs, NumArgs};
 use crate::outln;
 use crate::output::OutputArgs;
@@ -147,15 +148,7 @@ fn length(field: &str, text: &str) -> Result<f64> {
 
 /// k in N s^2/m^2 with 6 significant digits (k is typically 1e-3).
 fn fmt_k(k: f64) -> String {
-    let s = format!("{k:.6e}");
-    match s.split_once('e') {
-        Some((m, e)) => {
-            let m = m.trim_end_matches('0').trim_end_matches('.');
-            let x: f64 = format!("{m}e{e}").parse().unwrap_or(k);
-            format!("{x}")
-        }
-        None => s,
-    }
+    crate::output::sig_trimmed(k, 6)
 }
 
 /// Runs the subcommand.
@@ -411,10 +404,11 @@ pub fn run(args: Args) -> Result<()> {
         }
     };
     outln!(
-        "mission   h = {} km, Lf = {} km, constants {constants}, deployer {law}",
+        "mission   h = {} km, Lf = {} km, deployer {law}",
         fmt_num(altitude_m / 1e3),
         fmt_num(length_m / 1e3),
     )?;
+    outln!("constants {}", body_constants(&body, false))?;
     outln!(
         "ranges    T0 [{}, {}] mN, mbar [{}, {}] kg, L'0 [{}, {}] m/s",
         fmt_num(ranges.tension_n.min * 1e3),
@@ -425,11 +419,11 @@ pub fn run(args: Args) -> Result<()> {
         fmt_num(ranges.speed_m_s.max)
     )?;
     outln!(
-        "nondim    T~0 in [{:.4}, {:.4}], L~'0 in [{:.4}, {:.4}]",
-        nr.nd_tension.min,
-        nr.nd_tension.max,
-        nr.nd_speed.min,
-        nr.nd_speed.max
+        "nondim    T~0 in [{}, {}], L~'0 in [{}, {}]",
+        num_sig(nr.nd_tension.min, 4, 3),
+        num_sig(nr.nd_tension.max, 4, 3),
+        num_sig(nr.nd_speed.min, 4, 3),
+        num_sig(nr.nd_speed.max, 4, 3)
     )?;
     outln!()?;
     print_subgrid(&rep.subgrid, &target)?;
@@ -439,7 +433,7 @@ pub fn run(args: Args) -> Result<()> {
         outln!(
             "region    no sub-grid point meets {} >= {} %",
             target.name(),
-            target.percent()
+            short(target.percent())
         )?;
     } else {
         let (tmin, tmax) = region
@@ -453,15 +447,15 @@ pub fn run(args: Args) -> Result<()> {
                 (a.min(p.nd_speed), b.max(p.nd_speed))
             });
         outln!(
-            "region    {} of {} sub-grid points meet {} >= {} % (T~0 {:.3}..{:.3}, L~'0 {:.3}..{:.3})",
+            "region    {} of {} sub-grid points meet {} >= {} % (T~0 {}..{}, L~'0 {}..{})",
             region.len(),
             rep.subgrid.points.len(),
             target.name(),
-            target.percent(),
-            tmin,
-            tmax,
-            vmin,
-            vmax
+            short(target.percent()),
+            num_sig(tmin, 3, 3),
+            num_sig(tmax, 3, 3),
+            num_sig(vmin, 3, 3),
+            num_sig(vmax, 3, 3)
         )?;
     }
     outln!()?;
@@ -470,7 +464,7 @@ pub fn run(args: Args) -> Result<()> {
         outln!(
             "designs   no design within the ranges meets {} >= {} %{}",
             target.name(),
-            target.percent(),
+            short(target.percent()),
             if rep.n_meeting > 0 {
                 " (the sub-grid points that do lost it when rounded to a dimensional design)"
             } else {
@@ -478,14 +472,14 @@ pub fn run(args: Args) -> Result<()> {
             }
         )?;
         outln!(
-            "best      AD {:.2} %, PFD {:.2} % at T0={} mN, mbar={} kg, L'0={} m/s (L~'0 = {:.4}, T~0 = {:.4}; direct run)",
-            b.ad,
-            b.pfd,
+            "best      AD {} %, PFD {} % at T0={} mN, mbar={} kg, L'0={} m/s (L~'0 = {}, T~0 = {}; direct run)",
+            num_sig(b.ad, 2, 2),
+            num(b.pfd, 2),
             fmt_num(b.tension_mn),
             fmt_num(b.mass_kg),
             fmt_num(b.speed_ms),
-            b.nd_speed,
-            b.nd_tension
+            num_sig(b.nd_speed, 4, 3),
+            num_sig(b.nd_tension, 4, 3)
         )?;
     } else {
         outln!(
@@ -505,16 +499,16 @@ pub fn run(args: Args) -> Result<()> {
         )?;
         for d in &out.designs {
             outln!(
-                "{:>4} {:>10.2} {:>9.3} {:>9.3} {:>8.4} {:>8.4} {:>8.2} {:>8.2} {:>7.4}",
+                "{:>4} {:>10} {:>9} {:>9} {:>8} {:>8} {:>8} {:>8} {:>7}",
                 d.rank,
-                d.tension_mn,
-                d.mass_kg,
-                d.speed_ms,
-                d.nd_speed,
-                d.nd_tension,
-                d.ad,
-                d.pfd,
-                d.margin
+                num_sig(d.tension_mn, 2, 3),
+                num_sig(d.mass_kg, 3, 3),
+                num_sig(d.speed_ms, 3, 3),
+                num_sig(d.nd_speed, 4, 3),
+                num_sig(d.nd_tension, 4, 3),
+                num_sig(d.ad, 2, 2),
+                num(d.pfd, 2),
+                num(d.margin, 4)
             )?;
         }
     }
@@ -526,19 +520,19 @@ pub fn run(args: Args) -> Result<()> {
     }
     if let Some(f) = &out.file_design {
         outln!(
-            "file      T0={} mN, mbar={} kg, L'0={} m/s at (L~'0 = {:.4}, T~0 = {:.4}): AD {:.2} %, PFD {:.2} % ({})",
+            "file      T0={} mN, mbar={} kg, L'0={} m/s at (L~'0 = {}, T~0 = {}): AD {} %, PFD {} % ({})",
             fmt_num(f.tension_mn),
             fmt_num(f.mass_kg),
             fmt_num(f.speed_ms),
-            f.nd_speed,
-            f.nd_tension,
-            f.ad,
-            f.pfd,
+            num_sig(f.nd_speed, 4, 3),
+            num_sig(f.nd_tension, 4, 3),
+            num_sig(f.ad, 2, 2),
+            num(f.pfd, 2),
             if f.meets_target { "meets the target" } else { "misses the target" }
         )?;
     }
     outln!()?;
-    outln!("runtime   {runtime:.2} s")?;
+    outln!("runtime   {} s", num(runtime, 2))?;
     outln!(
         "wrote     {}/identify.json, subgrid.csv, subgrid_ad.png, subgrid_pfd.png{}{}",
         dir.display(),

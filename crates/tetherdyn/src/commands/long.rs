@@ -29,10 +29,10 @@
 use crate::error::input;
 use crate::figures::render;
 use crate::input_bail;
-use crate::mission::{deprecation_note, kebab_keys};
+use crate::mission::{body_constants, deprecation_note, kebab_keys};
 use crate::outln;
 use crate::output::OutputArgs;
-use crate::output::{csv_bytes, OutputGuard};
+use crate::output::{csv_bytes, num, num_sig, short, sig, OutputGuard};
 use crate::plot::FONT;
 use crate::units::{parse, Dim};
 use anyhow::Result;
@@ -753,48 +753,51 @@ pub fn run(args: Args) -> Result<()> {
         outln!("{}", serde_json::to_string(&report)?)?;
     } else {
         outln!("case         {title}")?;
+        outln!("constants    {}", body_constants(&base.body, true))?;
         for r in &reports {
             outln!("[{}]", r.model)?;
             outln!(
-                "  outcome    {} at t = {:.4} d ({:.1} s)",
+                "  outcome    {} at t = {} d ({} s)",
                 r.outcome,
-                r.event_time_days,
-                r.event_time_s
+                num_sig(r.event_time_days, 4, 3),
+                num_sig(r.event_time_s, 1, 3)
             )?;
             if let (Some(end), Some(lon)) = (r.contact_end, r.contact_longitude_deg) {
                 outln!(
-                    "  contact    end body {end} at longitude {lon:.2} deg, {:.1} m/s relative to the ground \
-                     ({:.1} m/s downward)",
-                    r.contact_ground_speed_m_s.unwrap_or(f64::NAN),
-                    r.contact_descent_speed_m_s.unwrap_or(f64::NAN)
+                    "  contact    end body {end} at longitude {} deg, {} m/s relative to the ground \
+                     ({} m/s downward)",
+                    num(lon, 2),
+                    num(r.contact_ground_speed_m_s.unwrap_or(f64::NAN), 1),
+                    num(r.contact_descent_speed_m_s.unwrap_or(f64::NAN), 1)
                 )?;
             }
             match r.full_length_time_s {
                 Some(t) => outln!(
-                    "  full length {:.1} km reached at {:.4} d",
-                    base.final_length_m / 1e3,
-                    t / 86_400.0
+                    "  full length {} km reached at {} d",
+                    num_sig(base.final_length_m / 1e3, 1, 3),
+                    num_sig(t / 86_400.0, 4, 3)
                 )?,
                 None => outln!(
-                    "  length     {:.1} km at the end (full length not reached)",
-                    r.final_length_km
+                    "  length     {} km at the end (full length not reached)",
+                    num_sig(r.final_length_km, 1, 3)
                 )?,
             }
             outln!(
-                "  R          min {:.1} km, max {:.1} km, final {:.1} km",
-                r.r_min_km,
-                r.r_max_km,
-                r.r_final_km
+                "  R          min {} km, max {} km, final {} km",
+                num(r.r_min_km, 1),
+                num(r.r_max_km, 1),
+                num(r.r_final_km, 1)
             )?;
-            outln!("  theta      max |theta| = {:.3} deg", r.theta_max_deg)?;
+            outln!("  theta      max |theta| = {} deg", num(r.theta_max_deg, 3))?;
+            // An end body at the surface has altitude -1e-10 km: `num` prints it as 0.0.
             outln!(
-                "  ends       lowest altitude {:.1} km",
-                no_negative_zero(r.min_end_altitude_km, 0.05)
+                "  ends       lowest altitude {} km",
+                num(r.min_end_altitude_km, 1)
             )?;
             outln!(
-                "  tension    max {} at t = {:.4} d (deployer A: max {}, end B: max {}); min {}",
+                "  tension    max {} at t = {} d (deployer A: max {}, end B: max {}); min {}",
                 newtons(r.max_tension_n),
-                r.max_tension_time_s / 86_400.0,
+                num_sig(r.max_tension_time_s / 86_400.0, 4, 3),
                 newtons(r.max_tension_deployer_n),
                 newtons(r.max_tension_end_n),
                 newtons(r.min_tension_n)
@@ -802,7 +805,8 @@ pub fn run(args: Args) -> Result<()> {
             if let (Some(a), Some(s)) = (r.area_m2, r.max_stress_pa) {
                 let sf = match (r.strength_pa, r.safety_factor) {
                     (Some(st), Some(f)) => format!(
-                        ", strength {st:.3e} Pa: safety factor {f:.3}{}",
+                        ", strength {st:.3e} Pa: safety factor {}{}",
+                        num_sig(f, 3, 3),
                         if f < 1.0 {
                             " (below 1: the tether would break)"
                         } else {
@@ -816,22 +820,22 @@ pub fn run(args: Args) -> Result<()> {
             }
             match r.slack_first_time_s {
                 Some(t) => outln!(
-                    "  slack      first at t = {:.4} d ({:.1} s); {} interval(s), {:.4} d in all \
+                    "  slack      first at t = {} d ({} s); {} interval(s), {} d in all \
                      (flagged only: the {} model cannot represent slack)",
-                    t / 86_400.0,
-                    t,
+                    num_sig(t / 86_400.0, 4, 3),
+                    num_sig(t, 1, 3),
                     r.slack_intervals,
-                    r.slack_duration_s / 86_400.0,
+                    num_sig(r.slack_duration_s / 86_400.0, 4, 3),
                     r.model
                 )?,
                 None => outln!("  slack      none (the demanded tension stays >= 0)")?,
             }
             outln!(
-                "  numerics   {} steps, {} RHS evaluations, H drift {:.2e}, {:.3} s",
+                "  numerics   {} steps, {} RHS evaluations, H drift {:.2e}, {} s",
                 r.steps,
                 r.rhs_evals,
                 r.angular_momentum_rel_drift,
-                r.wall_time_s
+                num(r.wall_time_s, 3)
             )?;
         }
         let ext = if args.output.svg { " (+ .svg)" } else { "" };
@@ -860,28 +864,18 @@ pub(crate) fn check_integration<'a>(results: impl IntoIterator<Item = &'a RunRes
     Ok(())
 }
 
-/// `x`, with values that would print as -0.0 (|x| below half the last printed digit `half_ulp`)
-/// shown as 0 (an end body at the surface has altitude -1e-10 km, not "-0.0 km").
-pub(crate) fn no_negative_zero(x: f64, half_ulp: f64) -> f64 {
-    if x.abs() < half_ulp {
-        0.0
-    } else {
-        x
-    }
-}
-
 pub(crate) fn title_of(c: &Case) -> String {
     let mut t = format!(
         "m~ = {}, L'0 = {} m/s, Lf = {} km, h0 = {} km",
-        c.mass_ratio,
-        c.speed_m_s,
-        c.final_length_m / 1e3,
-        c.altitude_m / 1e3
+        short(c.mass_ratio),
+        short(c.speed_m_s),
+        short(c.final_length_m / 1e3),
+        short(c.altitude_m / 1e3)
     );
     if c.eccentricity > 0.0 {
         t += &format!(
             ", e = {} from {}",
-            c.eccentricity,
+            short(c.eccentricity),
             if c.start == Start::Perigee {
                 "perigee"
             } else {
@@ -890,7 +884,7 @@ pub(crate) fn title_of(c: &Case) -> String {
         );
     }
     if c.theta0_rad != 0.0 {
-        t += &format!(", theta0 = {:.1} deg", c.theta0_rad.to_degrees());
+        t += &format!(", theta0 = {} deg", num(c.theta0_rad.to_degrees(), 1));
     }
     if c.body.name != "earth" {
         t += &format!(" ({})", c.body.name);
@@ -927,9 +921,9 @@ fn rows_of(r: &RunResult) -> Vec<Row> {
         .collect()
 }
 
-/// A force for the text report: N with 4 significant digits.
+/// A force for the text report: N with 5 significant digits (`245.28 N`, `7.8490e-3 N`).
 fn newtons(x: f64) -> String {
-    format!("{x:.4e} N")
+    format!("{} N", sig(x, 5))
 }
 
 /// One labelled curve of a line plot.
@@ -1053,7 +1047,7 @@ mod tests {
         let e = check_integration([&r]).unwrap_err();
         assert!(e.to_string().contains("integration failed"), "{e}");
         assert!(e.downcast_ref::<crate::error::InputError>().is_none());
-        assert_eq!(format!("{:.1}", no_negative_zero(-1e-10, 0.05)), "0.0");
-        assert_eq!(format!("{:.1}", no_negative_zero(-0.2, 0.05)), "-0.2");
+        assert_eq!(crate::output::num(-1e-10, 1), "0.0");
+        assert_eq!(crate::output::num(-0.2, 1), "-0.2");
     }
 }

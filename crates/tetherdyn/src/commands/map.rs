@@ -4,7 +4,7 @@ use crate::figures::deployment_maps;
 use crate::mission::{constants_line, MissionArgs};
 use crate::numargs::{IpArgs, NumArgs};
 use crate::output::OutputArgs;
-use crate::output::{csv_bytes, write_atomic, OutputGuard};
+use crate::output::{csv_bytes, num, num_sig, write_atomic, OutputGuard};
 use crate::progress::bar;
 use crate::{errln, outln};
 use anyhow::Result;
@@ -73,17 +73,21 @@ pub struct MapSummary<'a> {
 /// Prints the text report of one sweep.
 pub fn print_summary(label: &str, nd_t: f64, nd_v: f64, s: &Summary) -> Result<()> {
     outln!("mission   {label}")?;
-    outln!("nondim    T~0 = {nd_t:.6}, L~'0 = {nd_v:.6}")?;
-    outln!("AD        {:.2} %", s.ad)?;
-    outln!("PFD       {:.2} %", s.pfd)?;
     outln!(
-        "solid angle  AD {:.2} %, PFD {:.2} % (each IP weighted by its share of the directions)",
-        s.ad_solid_angle,
-        s.pfd_solid_angle
+        "nondim    T~0 = {}, L~'0 = {}",
+        num_sig(nd_t, 6, 4),
+        num_sig(nd_v, 6, 4)
+    )?;
+    outln!("AD        {} %", num_sig(s.ad, 2, 2))?;
+    outln!("PFD       {} %", num(s.pfd, 2))?;
+    outln!(
+        "solid angle  AD {} %, PFD {} % (each IP weighted by its share of the directions)",
+        num_sig(s.ad_solid_angle, 2, 2),
+        num(s.pfd_solid_angle, 2)
     )?;
     outln!("band        IPs   share")?;
     for ((label, count), share) in BAND_LABELS.iter().zip(s.band_counts).zip(s.bands) {
-        outln!("{label:<10} {count:>5} {share:>6.2} %")?;
+        outln!("{label:<10} {count:>5} {:>6} %", num(share, 2))?;
     }
     outln!("did not finish: {} of {} IPs", s.did_not_finish, s.n_ips)?;
     if s.failed > 0 {
@@ -214,8 +218,8 @@ pub fn run(args: Args) -> Result<()> {
         outln!("constants {}", constants_line(&m))?;
         print_summary(&m.label, m.nd.nd_tension, m.nd.nd_speed, s)?;
         outln!(
-            "runtime   {:.3} s for {} IPs ({} trajectories integrated)",
-            runtime,
+            "runtime   {} s for {} IPs ({} trajectories integrated)",
+            num(runtime, 3),
             s.n_ips,
             sw.trajectories
         )?;

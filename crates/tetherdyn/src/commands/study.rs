@@ -3,6 +3,7 @@
 use crate::error::input;
 use crate::input_bail;
 use crate::mission::{constants_body, constants_line, MissionArgs};
+use crate::output::{num, num_sig, short, signed};
 use crate::numargs::{IpArgs, NumArgs};
 use crate::outln;
 use crate::output::{csv_bytes, OutputGuard};
@@ -247,18 +248,18 @@ pub fn run(args: Args) -> Result<()> {
         outln!("T0 mN  mbar kg  L'0 m/s |   AD %  publ.   diff |  PFD %  publ.   diff | AD sa %  PFD sa %")?;
         for r in &rows {
             outln!(
-                "{:>5} {:>8} {:>8} | {:>6.2} {:>6.2} {:>+6.2} | {:>6.2} {:>6.2} {:>+6.2} | {:>7.2} {:>8.2}",
-                r.tension_mn,
-                r.mass_kg,
-                r.speed_ms,
-                r.ad,
-                r.published_ad.unwrap_or(f64::NAN),
-                r.ad_diff.unwrap_or(0.0),
-                r.pfd,
-                r.published_pfd.unwrap_or(f64::NAN),
-                r.pfd_diff.unwrap_or(0.0),
-                r.ad_solid_angle,
-                r.pfd_solid_angle
+                "{:>5} {:>8} {:>8} | {:>6} {:>6} {:>6} | {:>6} {:>6} {:>6} | {:>7} {:>8}",
+                short(r.tension_mn),
+                short(r.mass_kg),
+                short(r.speed_ms),
+                num(r.ad, 2),
+                num(r.published_ad.unwrap_or(f64::NAN), 2),
+                signed(r.ad_diff.unwrap_or(0.0), 2),
+                num(r.pfd, 2),
+                num(r.published_pfd.unwrap_or(f64::NAN), 2),
+                signed(r.pfd_diff.unwrap_or(0.0), 2),
+                num(r.ad_solid_angle, 2),
+                num(r.pfd_solid_angle, 2)
             )?;
         }
         outln!("AD sa, PFD sa: each IP weighted by the solid angle of its initial directions")?;
@@ -268,21 +269,21 @@ pub fn run(args: Args) -> Result<()> {
         )?;
         for r in &rows {
             outln!(
-                "{:<8} {:>6} {:>8} {:>8} {:>6} {:>6} | {:>6.3} {:>6.3} | {:>6.2} {:>6.2} | {:>7.2} {:>8.2} {:>4}",
+                "{:<8} {:>6} {:>8} {:>8} {:>6} {:>6} | {:>6} {:>6} | {:>6} {:>6} | {:>7} {:>8} {:>4}",
                 r.varied
                     .map(|p| format!("{p:?}").to_lowercase())
                     .unwrap_or_default(),
-                r.tension_mn,
-                r.mass_kg,
-                r.speed_ms,
-                r.altitude_km,
-                r.length_km,
-                r.nd_tension,
-                r.nd_speed,
-                r.ad,
-                r.pfd,
-                r.ad_solid_angle,
-                r.pfd_solid_angle,
+                short(r.tension_mn),
+                short(r.mass_kg),
+                short(r.speed_ms),
+                short(r.altitude_km),
+                short(r.length_km),
+                num_sig(r.nd_tension, 3, 3),
+                num_sig(r.nd_speed, 3, 3),
+                num_sig(r.ad, 2, 2),
+                num(r.pfd, 2),
+                num_sig(r.ad_solid_angle, 2, 2),
+                num(r.pfd_solid_angle, 2),
                 r.did_not_finish
             )?;
         }

@@ -307,14 +307,17 @@ fn long_study_table_csv_and_figures() {
         .map(|l| l.split(',').next().unwrap().to_string())
         .collect();
     assert_eq!(idx, (0..8).map(|i| i.to_string()).collect::<Vec<_>>());
+    // Figures named by what they show and the swept value (with its unit), not by an index.
     for f in [
-        "r_time_m0.png",
-        "r_time_m1.png",
-        "r_length_v0.png",
-        "r_length_v1.png",
+        "r_vs_time_mass_ratio_-0.4.png",
+        "r_vs_time_mass_ratio_0.4.png",
+        "r_vs_length_speed_10m_s.png",
+        "r_vs_length_speed_25m_s.png",
     ] {
         assert!(out1.join(f).exists(), "{f}");
     }
+    assert!(!out1.join("r_time_m0.png").exists());
+    assert!(text.contains("constants earth (GM = 3.986004418e14"), "{text}");
 }
 
 #[test]

@@ -7,11 +7,11 @@
 use crate::error::input;
 use crate::input_bail;
 use crate::mission::{check_range, constants_line, MissionArgs};
-use crate::output::{num, num_sig, short};
 use crate::numargs::NumArgs;
 use crate::outln;
 use crate::output::OutputArgs;
 use crate::output::{csv_bytes, write_figure_atomic, OutputGuard};
+use crate::output::{num, num_sig, short};
 use crate::plot::{init_fonts, FONT};
 use anyhow::Result;
 use plotters::prelude::*;
@@ -463,7 +463,11 @@ fn print_report(
             num_sig(r.nd_speed, 6, 4)
         )?;
     }
-    outln!("IP           theta0 = {} deg, phi0 = {} deg", short(theta), short(phi))?;
+    outln!(
+        "IP           theta0 = {} deg, phi0 = {} deg",
+        short(theta),
+        short(phi)
+    )?;
     outln!("outcome      {}", r.outcome)?;
     match r.final_length_m {
         Some(l) => outln!(
@@ -493,14 +497,13 @@ fn print_report(
     if r.law != "constant" {
         match r.final_speed_m_s {
             Some(v) => outln!("final speed  {} m/s", speed(v))?,
-            None => outln!("final speed  L~' = {}", num_sig(snap(r.final_speed_nd, 1.0), 6, 4))?,
+            None => outln!(
+                "final speed  L~' = {}",
+                num_sig(snap(r.final_speed_nd, 1.0), 6, 4)
+            )?,
         }
         match (r.tension_min_n, r.tension_max_n) {
-            (Some(a), Some(b)) => outln!(
-                "tension      {} N to {} N",
-                num_sig(a, 5, 3),
-                num_sig(b, 5, 3)
-            )?,
+            (Some(a), Some(b)) => outln!("tension      {} N to {} N", num_sig(a, 5, 3), num_sig(b, 5, 3))?,
             _ => outln!(
                 "tension      T~ from {} to {}",
                 num_sig(r.tension_min_nd, 6, 4),

@@ -3,8 +3,8 @@
 //! counterweight masses; a material comparison table, a taper-profile CSV and a figure.
 
 use crate::error::input;
-use crate::outln;
 use crate::mission::body_constants;
+use crate::outln;
 use crate::output::{csv_bytes, num, num_sig, out_dir, short, sig, write_atomic, write_figure_atomic};
 use crate::units::{parse, Dim};
 use anyhow::{anyhow, Result};

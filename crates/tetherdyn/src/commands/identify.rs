@@ -9,10 +9,10 @@ use crate::figures::deployment_maps;
 use crate::heatmap::{subgrid_figures, Mark};
 use crate::input_bail;
 use crate::mission::{body_constants, constants_body, fmt_num, DeployerArgs, MissionArgs};
-use crate::output::{num, num_sig, short};
 use crate::numargs::{IpArgs, NumArgs};
 use crate::outln;
 use crate::output::OutputArgs;
+use crate::output::{num, num_sig, short};
 use crate::output::{out_dir, write_atomic};
 use crate::units::{parse, Dim};
 use anyhow::Result;
@@ -528,7 +528,11 @@ pub fn run(args: Args) -> Result<()> {
             num_sig(f.nd_tension, 4, 3),
             num_sig(f.ad, 2, 2),
             num(f.pfd, 2),
-            if f.meets_target { "meets the target" } else { "misses the target" }
+            if f.meets_target {
+                "meets the target"
+            } else {
+                "misses the target"
+            }
         )?;
     }
     outln!()?;

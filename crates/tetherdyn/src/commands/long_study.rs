@@ -9,8 +9,9 @@
 use super::long::{check_integration, number, quantity, read_case_file, save_plot, CaseArgs, Curve};
 use crate::error::input;
 use crate::input_bail;
+use crate::mission::body_constants;
 use crate::outln;
-use crate::output::{csv_bytes, OutputGuard};
+use crate::output::{csv_bytes, num, num_sig, short, OutputGuard};
 use crate::units::Dim;
 use anyhow::Result;
 use serde::Serialize;
@@ -267,36 +268,37 @@ pub fn run(args: Args) -> Result<()> {
         };
         outln!("{}", serde_json::to_string(&out)?)?;
     } else {
+        outln!("constants {}", body_constants(&study.base.body, true))?;
         outln!(
-            "{:>4} {:>6} {:>7} {:>5} {:>9} {:>7} {:>12} {:>10} {:>11} {:>10} {:>10} {:>9}",
+            "{:>4} {:>6} {:>7} {:>5} {:>9} {:>10} {:>12} {:>10} {:>11} {:>10} {:>10} {:>13}",
             "#",
             "m~",
-            "L'0m/s",
+            "L'0_m/s",
             "e",
             "h0_km",
-            "th0deg",
+            "theta0_deg",
             "outcome",
-            "t_days",
-            "L_km",
-            "Rmin_km",
-            "Rmax_km",
-            "thmaxdeg"
+            "t_end_days",
+            "L_end_km",
+            "R_min_km",
+            "R_max_km",
+            "theta_max_deg"
         )?;
         for r in &table_rows {
             outln!(
-                "{:>4} {:>6.2} {:>7.2} {:>5.2} {:>9.0} {:>7.1} {:>12} {:>10.3} {:>11.1} {:>10.1} {:>10.1} {:>9.2}",
+                "{:>4} {:>6} {:>7} {:>5} {:>9} {:>10} {:>12} {:>10} {:>11} {:>10} {:>10} {:>13}",
                 r.index,
-                r.mass_ratio,
-                r.speed_m_s,
-                r.eccentricity,
-                r.altitude_km,
-                r.theta0_deg,
+                num_sig(r.mass_ratio, 2, 2),
+                num_sig(r.speed_m_s, 2, 2),
+                num_sig(r.eccentricity, 2, 2),
+                num(r.altitude_km, 0),
+                num(r.theta0_deg, 1),
                 r.outcome,
-                r.event_time_days,
-                r.final_length_km,
-                r.r_min_km,
-                r.r_max_km,
-                r.theta_max_deg
+                num_sig(r.event_time_days, 3, 3),
+                num_sig(r.final_length_km, 1, 3),
+                num(r.r_min_km, 1),
+                num(r.r_max_km, 1),
+                num(r.theta_max_deg, 2)
             )?;
         }
         outln!(
@@ -308,17 +310,27 @@ pub fn run(args: Args) -> Result<()> {
     Ok(())
 }
 
-/// Figs. 4.15–4.19: R against time, one curve per speed, one figure per mass ratio; Figs.
-/// 4.20–4.23: R against the deployed length L, one curve per (m~, e), one figure per speed.
-/// Other swept parameters are held at their first value in these figures (the CSV has all).
+/// Figs. 4.15–4.19: R against time, one curve per speed, one figure per mass ratio
+/// (`r_vs_time_mass_ratio_<m~>.png`); Figs. 4.20–4.23: R against the deployed length L, one curve
+/// per (m~, e), one figure per speed (`r_vs_length_speed_<L'0>m_s.png`). Other swept parameters
+/// are held at their first value in these figures (the CSV has all).
 fn figures(out: &mut OutputGuard, study: &Study, rows: &[StudyRow], svg: bool) -> Result<Vec<String>> {
     let dir = out.dir().to_path_buf();
     let dir = dir.as_path();
-    let mut track = |name: &str| {
+    let mut used = std::collections::HashSet::new();
+    let mut track = |base: String, i: usize| {
+        // Two values that print alike (or a value listed twice) get the list index too.
+        let name = if used.insert(base.clone()) {
+            base
+        } else {
+            format!("{base}_{i}")
+        };
+        used.insert(name.clone());
         out.track(&format!("{name}.png"));
         if svg {
             out.track(&format!("{name}.svg"));
         }
+        name
     };
     let (e0, h0, th0) = (study.eccentricities[0], study.altitudes_m[0], study.thetas_rad[0]);
     let at = |c: &Case| c.altitude_m == h0 && c.theta0_rad == th0;
@@ -328,7 +340,11 @@ fn figures(out: &mut OutputGuard, study: &Study, rows: &[StudyRow], svg: bool) -
             .iter()
             .filter(|r| r.case.mass_ratio == m && r.case.eccentricity == e0 && at(&r.case))
             .map(|r| Curve {
-                label: format!("L'0 = {} m/s ({})", r.case.speed_m_s, r.result.outcome.name()),
+                label: format!(
+                    "L'0 = {} m/s ({})",
+                    short(r.case.speed_m_s),
+                    r.result.outcome.name()
+                ),
                 points: r
                     .result
                     .samples
@@ -337,12 +353,13 @@ fn figures(out: &mut OutputGuard, study: &Study, rows: &[StudyRow], svg: bool) -
                     .collect(),
             })
             .collect();
-        let name = format!("r_time_m{i}");
-        track(&name);
+        let name = track(format!("r_vs_time_mass_ratio_{}", short(m)), i);
         let title = format!(
-            "Deployment at various speeds: m~ = {m}, Lf = {} km, h0 = {} km, e = {e0}",
-            study.base.final_length_m / 1e3,
-            h0 / 1e3
+            "Deployment at various speeds: m~ = {}, Lf = {} km, h0 = {} km, e = {}",
+            short(m),
+            short(study.base.final_length_m / 1e3),
+            short(h0 / 1e3),
+            short(e0)
         );
         save_plot(dir, &name, svg, &title, "time (days)", "R (km)", &curves)?;
         names.push(format!("{name}.png"));
@@ -367,9 +384,9 @@ fn figures(out: &mut OutputGuard, study: &Study, rows: &[StudyRow], svg: bool) -
             })
             .map(|r| Curve {
                 label: if by_e {
-                    format!("e = {}", r.case.eccentricity)
+                    format!("e = {}", short(r.case.eccentricity))
                 } else {
-                    format!("m~ = {}", r.case.mass_ratio)
+                    format!("m~ = {}", short(r.case.mass_ratio))
                 },
                 points: r
                     .result
@@ -379,16 +396,16 @@ fn figures(out: &mut OutputGuard, study: &Study, rows: &[StudyRow], svg: bool) -
                     .collect(),
             })
             .collect();
-        let name = format!("r_length_v{i}");
-        track(&name);
+        let name = track(format!("r_vs_length_speed_{}m_s", short(v)), i);
         let fixed = if by_e {
-            format!("m~ = {m_mid}")
+            format!("m~ = {}", short(m_mid))
         } else {
-            format!("e = {e0}")
+            format!("e = {}", short(e0))
         };
         let title = format!(
-            "R against deployed length: L'0 = {v} m/s, {fixed}, h0 = {} km",
-            h0 / 1e3
+            "R against deployed length: L'0 = {} m/s, {fixed}, h0 = {} km",
+            short(v),
+            short(h0 / 1e3)
         );
         save_plot(
             dir,

@@ -3,10 +3,10 @@
 use crate::error::input;
 use crate::input_bail;
 use crate::mission::{constants_body, constants_line, MissionArgs};
-use crate::output::{num, num_sig, short, signed};
 use crate::numargs::{IpArgs, NumArgs};
 use crate::outln;
 use crate::output::{csv_bytes, OutputGuard};
+use crate::output::{num, num_sig, short, signed};
 use crate::units::{parse, Dim};
 use anyhow::Result;
 use serde::Serialize;

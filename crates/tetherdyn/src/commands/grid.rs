@@ -926,7 +926,7 @@ pub fn run(args: Args) -> Result<()> {
         todo.len() * per,
         spec.options.formulation == tetherdyn_models::short::Formulation::Cartesian,
     )?;
-    let pb = bar((todo.len() * per) as u64, args.json, "grid");
+    let pb = bar((todo.len() * per) as u64, args.json, "grid", "trajectories");
     let mut file = std::fs::OpenOptions::new()
         .append(true)
         .open(&ckpt)

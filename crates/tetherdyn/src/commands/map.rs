@@ -151,7 +151,7 @@ pub fn run(args: Args) -> Result<()> {
     let n = grid.points().len() as u64;
     let lanes = opts.formulation == tetherdyn_models::short::Formulation::Cartesian && m.law.is_friction();
     crate::numargs::warn_long_run(n as usize, lanes)?;
-    let pb = bar(n, args.output.json, "map");
+    let pb = bar(n, args.output.json, "map", "IPs");
     let start = Instant::now();
     let sw = sweep_with_progress(&m.law, m.nd.nd_speed, &grid, &opts, &|k| pb.inc(k as u64));
     let runtime = start.elapsed().as_secs_f64();

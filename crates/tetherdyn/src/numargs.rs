@@ -54,8 +54,8 @@ pub fn warn_long_run(trajectories: usize, lanes: bool) -> Result<()> {
     let est = trajectories as f64 / (rate * threads);
     if est > 60.0 {
         crate::errln!(
-            "note: {trajectories} trajectories to integrate; estimated {:.0} min on {} thread(s)",
-            (est / 60.0).ceil(),
+            "note: {trajectories} trajectories to integrate; estimated {} min on {} thread(s)",
+            crate::output::num((est / 60.0).ceil(), 0),
             threads
         )?;
     }

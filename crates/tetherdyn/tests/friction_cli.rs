@@ -1,5 +1,6 @@
 //! Friction a user meets (issue 12): angles with units, the constants line in text reports,
-//! readable run-folder names, and `elevator` writing to ./runs/ like the other commands.
+//! compact numbers in them, readable run-folder names, and `elevator` writing to ./runs/ like the
+//! other commands.
 
 use std::path::Path;
 use std::process::{Command, Output};
@@ -177,6 +178,210 @@ fn text_reports_name_the_constants() {
     assert!(s.contains("constants earth (GM = "), "{s}");
     let s = ok(&run_in(d, &["design", "--out", &out("g")]));
     assert!(s.contains("constants earth (GM = "), "{s}");
+}
+
+/// The defects of a text report's numbers: a line over 200 characters (a 1e-300 printed with `{}`
+/// has 300 digits), a run of more than 16 digits, or a number that reads as negative zero (`-0`,
+/// `-0.00`).
+fn number_defects(text: &str) -> Vec<String> {
+    let mut bad = Vec::new();
+    for line in text.lines() {
+        if line.chars().count() > 200 {
+            bad.push(format!("{} chars: {line}", line.chars().count()));
+        }
+        let mut run = 0;
+        for c in line.chars() {
+            run = if c.is_ascii_digit() { run + 1 } else { 0 };
+            if run > 16 {
+                bad.push(format!("a run of {run} digits: {line}"));
+                break;
+            }
+        }
+        for tok in line.split(|c: char| c.is_whitespace() || ",;:()[]=|*<>".contains(c)) {
+            let t = tok.trim_end_matches(['%', '.']);
+            if t.starts_with('-') && t.parse::<f64>().is_ok_and(|v| v == 0.0) {
+                bad.push(format!("negative zero '{tok}': {line}"));
+            }
+        }
+    }
+    bad
+}
+
+#[test]
+fn the_number_check_sees_the_defects() {
+    let long = format!("IP           theta0 = {} deg", 1e-300f64);
+    assert_eq!(number_defects(&long).len(), 2, "{long}");
+    assert_eq!(number_defects("m~ -0.00 at (L~'0 = -0, T~0 = 1.2)").len(), 2);
+    assert!(number_defects("diff -0.44 +0.00, 1.000e300 kg, -1.00e-12 m/s, -0.4").is_empty());
+}
+
+#[test]
+fn reports_print_huge_and_tiny_valid_inputs_compactly() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let out = |n: &str| d.join(n).to_str().unwrap().to_string();
+    let runs: Vec<Vec<&str>> = vec![
+        // Angles of 1e-300 deg (valid: in [-90, 90]) once printed with 300 digits; the stick-slip
+        // brake's tiny negative values as -0.00.
+        vec![
+            "deploy",
+            "--law",
+            "feedback",
+            "--t-max",
+            "1e12N",
+            "--mass",
+            "1e12kg",
+            "--theta",
+            "-0.0000001",
+            "--phi",
+            "1e-300",
+        ],
+        vec![
+            "deploy",
+            "--brake",
+            "stick-slip",
+            "--static-friction",
+            "1e12N",
+            "--mass",
+            "1e12kg",
+            "--tension",
+            "1e11N",
+        ],
+        vec![
+            "grid",
+            "--ip-step",
+            "45",
+            "--points",
+            "2",
+            "--log",
+            "--nd-tension-range",
+            "1e-300,1e6",
+            "--friction-k-nd",
+            "1e-300",
+        ],
+        vec![
+            "identify",
+            "--ip-step",
+            "90",
+            "--subgrid-points",
+            "3",
+            "--law",
+            "quadratic",
+            "--friction-k",
+            "1e-300",
+        ],
+        vec![
+            "long",
+            "--theta",
+            "1e-300",
+            "--mass-ratio",
+            "1e-300",
+            "--eccentricity",
+            "1e-300",
+            "--final-length",
+            "1000km",
+            "--speed",
+            "100m/s",
+        ],
+        vec![
+            "long-study",
+            "--mass-ratios",
+            "1e-300,-1e-300",
+            "--speeds",
+            "1e3m/s",
+            "--final-length",
+            "3000km",
+        ],
+        vec!["elevator", "--payload", "1e300kg", "--compare"],
+    ];
+    for (i, args) in runs.iter().enumerate() {
+        let dir = out(&format!("r{i}"));
+        let mut a = args.clone();
+        a.extend(["--out", &dir]);
+        let text = ok(&run_in(d, &a));
+        let bad = number_defects(&text);
+        assert!(bad.is_empty(), "{args:?}:\n{}\n{text}", bad.join("\n"));
+    }
+    // A large mass and tension in the mission line: 1e15 mN, not sixteen digits.
+    let text = ok(&run_in(
+        d,
+        &[
+            "deploy",
+            "--mass",
+            "1e12kg",
+            "--tension",
+            "1e12N",
+            "--out",
+            &out("big"),
+        ],
+    ));
+    assert!(text.contains("T0=1e15 mN, mbar=1e12 kg"), "{text}");
+    assert!(number_defects(&text).is_empty(), "{text}");
+}
+
+#[test]
+fn every_text_report_has_a_constants_line() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let out = |n: &str| d.join(n).to_str().unwrap().to_string();
+    let grid = ["grid", "--points", "2", "--ip-step", "90"];
+    let mut runs: Vec<(Vec<String>, &str)> = vec![
+        (
+            grid.iter().map(|s| s.to_string()).collect(),
+            "constants none (nondimensional grid)",
+        ),
+        (
+            ["identify", "--ip-step", "90", "--subgrid-points", "3"]
+                .map(String::from)
+                .to_vec(),
+            "constants earth (GM = 3.986004418e14 m^3/s^2, R = 6378.137 km)",
+        ),
+        (
+            ["long", "--final-length", "3000km", "--speed", "25m/s", "--body", "mars"]
+                .map(String::from)
+                .to_vec(),
+            "constants    mars (GM = 4.282837e13 m^3/s^2, R = 3396.19 km, rotation = 24.623 h)",
+        ),
+        (
+            [
+                "long-study",
+                "--mass-ratios",
+                "0",
+                "--speeds",
+                "25m/s",
+                "--final-length",
+                "3000km",
+            ]
+            .map(String::from)
+            .to_vec(),
+            "constants earth (GM = 3.986004418e14 m^3/s^2, R = 6378.137 km, rotation = 23.9345 h)",
+        ),
+        (
+            ["elevator"].map(String::from).to_vec(),
+            "  constants                 earth (GM = 3.986004418e14 m^3/s^2, R = 6378.137 km, rotation = 23.9345 h)",
+        ),
+    ];
+    // merge of two grid shards.
+    for k in ["1/2", "2/2"] {
+        let mut a: Vec<&str> = grid.to_vec();
+        let dir = out(&format!("shard{}", &k[..1]));
+        a.extend(["--shard", k, "--out", &dir]);
+        ok(&run_in(d, &a));
+    }
+    runs.push((
+        vec!["merge".into(), out("shard1"), out("shard2")],
+        "constants none (nondimensional grid)",
+    ));
+    for (i, (args, line)) in runs.iter().enumerate() {
+        let dir = out(&format!("c{i}"));
+        let mut a: Vec<&str> = args.iter().map(String::as_str).collect();
+        a.extend(["--out", &dir]);
+        let text = ok(&run_in(d, &a));
+        assert!(
+            text.lines().any(|l| l == *line),
+            "{args:?}: no '{line}' in\n{text}"
+        );
+    }
 }
 
 /// The folders under `d/runs`, sorted.

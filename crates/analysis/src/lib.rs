@@ -33,6 +33,7 @@ pub mod error;
 pub mod grid;
 pub mod long;
 pub mod mission;
+pub mod numfmt;
 pub mod reference;
 pub mod study;
 pub mod sweep;

@@ -800,9 +800,9 @@ impl MissionInput {
             };
             let (brake, static_friction_n) = bi.resolve(&law, nd.nd_tension, None)?;
             let label = format!(
-                "T~0={:.4}, L~'0={:.4}{}{}",
-                nd.nd_tension,
-                nd.nd_speed,
+                "T~0={}, L~'0={}{}{}",
+                crate::numfmt::num_sig(nd.nd_tension, 4, 3),
+                crate::numfmt::num_sig(nd.nd_speed, 4, 3),
                 law_label(&law, None),
                 brake_label(&brake, None)
             );
@@ -1160,11 +1160,10 @@ fn profile_label(p: &LengthProfile, d: &DimMission) -> String {
     }
 }
 
-/// Formats a number compactly (up to 4 significant decimals, no trailing zeros).
+/// Formats a number compactly for labels and reports ([`crate::numfmt::short`]: up to 4
+/// decimals, scientific notation outside [1e-3, 1e6), no trailing zeros, never `-0`).
 pub fn fmt_num(x: f64) -> String {
-    let s = format!("{x:.4}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    s.to_string()
+    crate::numfmt::short(x)
 }
 
 /// The constants set a resolved mission used, for the text reports: `earth (GM = …, R = … km)`,
@@ -1172,16 +1171,26 @@ pub fn fmt_num(x: f64) -> String {
 pub fn constants_line(r: &Resolved) -> String {
     match &r.dim {
         None => "none (nondimensional mission)".into(),
-        Some(d) => {
-            let name = match d.body.name.as_str() {
-                "earth-mantri2007" => "mantri2007",
-                n => n,
-            };
-            format!(
-                "{name} (GM = {:e} m^3/s^2, R = {} km)",
-                d.body.gm_m3_s2,
-                d.body.radius_m / 1e3
-            )
-        }
+        Some(d) => body_constants(&d.body, false),
     }
+}
+
+/// The constants of a body for the text reports: `earth (GM = 3.986004418e14 m^3/s^2, R =
+/// 6378.137 km)` (`mantri2007` for the dissertation's Earth), with `rotation` also its sidereal
+/// rotation period (`, rotation = 23.9345 h`).
+pub fn body_constants(body: &Body, rotation: bool) -> String {
+    let name = match body.name.as_str() {
+        "earth-mantri2007" => "mantri2007",
+        n => n,
+    };
+    let turn = if rotation {
+        format!(", rotation = {} h", fmt_num(body.rotation_period_s / 3600.0))
+    } else {
+        String::new()
+    };
+    format!(
+        "{name} (GM = {:e} m^3/s^2, R = {} km{turn})",
+        body.gm_m3_s2,
+        fmt_num(body.radius_m / 1e3)
+    )
 }

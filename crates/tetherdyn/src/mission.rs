@@ -6,8 +6,8 @@ use crate::errln;
 use anyhow::Result;
 use std::path::PathBuf;
 pub use tetherdyn_analysis::mission::{
-    constants_body, constants_line, deprecation_note, exponential_note, fmt_num, kebab_keys, MissionInput,
-    Resolved,
+    body_constants, constants_body, constants_line, deprecation_note, exponential_note, fmt_num, kebab_keys,
+    MissionInput, Resolved,
 };
 
 /// Mission flags.

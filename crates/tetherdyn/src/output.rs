@@ -418,3 +418,7 @@ macro_rules! errln {
     () => { $crate::output::write_stderr(format_args!("\n")) };
     ($($arg:tt)*) => { $crate::output::write_stderr(format_args!("{}\n", format_args!($($arg)*))) };
 }
+
+/// The numbers of the text reports (shared with the analyses' notes): see
+/// [`tetherdyn_analysis::numfmt`]. CSV and JSON keep Rust's round-trip `{}` and serde.
+pub use tetherdyn_analysis::numfmt::{num, num_sig, short, sig, sig_trimmed, signed};

@@ -2,7 +2,7 @@
 //! AD/PFD heatmaps over (L~'0, T~0) (Figs. 2.12–2.15 style). PNG always, SVG on request.
 
 use crate::output::write_figure_atomic;
-use crate::plot::{init_fonts, FONT};
+use crate::plot::{axis_formatter, init_fonts, FONT};
 use anyhow::Result;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -79,21 +79,23 @@ where
         top.draw(&Text::new(line.to_string(), (20, 8 + 24 * i as i32), (FONT, 18)))?;
     }
     let (plot_area, legend_area) = rest.split_horizontally(720);
+    let (xr, yr) = (
+        (g.phi_min_deg - h)..(g.phi_max_deg + h),
+        (g.theta_min_deg - h)..(g.theta_max_deg + h),
+    );
+    let (fx, fy) = (axis_formatter(xr.start, xr.end), axis_formatter(yr.start, yr.end));
     let mut chart = ChartBuilder::on(&plot_area)
         .margin(15)
         .x_label_area_size(45)
         .y_label_area_size(55)
-        .build_cartesian_2d(
-            (g.phi_min_deg - h)..(g.phi_max_deg + h),
-            (g.theta_min_deg - h)..(g.theta_max_deg + h),
-        )?;
+        .build_cartesian_2d(xr, yr)?;
     chart
         .configure_mesh()
         .disable_mesh()
         .x_desc("phi0 (deg)")
         .y_desc("theta0 (deg)")
-        .x_label_formatter(&|v| format!("{:.0}", v + 0.0))
-        .y_label_formatter(&|v| format!("{:.0}", v + 0.0))
+        .x_label_formatter(&fx)
+        .y_label_formatter(&fy)
         .label_style((FONT, 14))
         .axis_desc_style((FONT, 16))
         .draw()?;
@@ -174,8 +176,14 @@ where
         p.scale = 0.8;
         p.into_matrix()
     });
+    let fx = axis_formatter(g.phi_min_deg, g.phi_max_deg);
+    let fy = axis_formatter(0.0, 100.0);
+    let fz = axis_formatter(g.theta_min_deg, g.theta_max_deg);
     chart
         .configure_axes()
+        .x_formatter(&fx)
+        .y_formatter(&fy)
+        .z_formatter(&fz)
         .label_style((FONT, 13))
         .light_grid_style(BLACK.mix(0.1))
         .max_light_lines(3)

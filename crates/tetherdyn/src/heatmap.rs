@@ -11,7 +11,7 @@
 //! geometric (the design zoom) and linear otherwise.
 
 use crate::figures::render;
-use crate::plot::FONT;
+use crate::plot::{axis_formatter, tick_label, FONT};
 use anyhow::Result;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -279,25 +279,6 @@ fn ticks(log: bool, lo: f64, hi: f64) -> Vec<f64> {
     (first..=last).map(|i| i as f64 * step).collect()
 }
 
-/// A tick label: up to 3 decimals, trailing zeros trimmed.
-fn tick_label(v: f64) -> String {
-    let s = if v.abs() >= 100.0 {
-        format!("{v:.0}")
-    } else {
-        format!("{v:.3}")
-    };
-    let s = if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
-    };
-    if s == "-0" {
-        "0".to_string()
-    } else {
-        s
-    }
-}
-
 /// Line segments of the `level` contour of `f` (rows = y, columns = x) by marching squares,
 /// linear interpolation along cell edges; saddles resolved by the cell-centre mean.
 pub fn contour_segments(x: &[f64], y: &[f64], f: &[Vec<f64>], level: f64) -> Vec<[(f64, f64); 2]> {
@@ -421,6 +402,16 @@ where
         .axis_desc_style((FONT, 16))
         .draw()?;
     let label = TextStyle::from((FONT, 14).into_font());
+    // The shared tick labels: as they are on a log axis, one notation per linear axis.
+    let axis_label = |log: bool, lo: f64, hi: f64| -> Box<dyn Fn(f64) -> String> {
+        if log {
+            Box::new(|u| tick_label(from_u(true, u)))
+        } else {
+            let f = axis_formatter(lo, hi);
+            Box::new(move |u| f(&u))
+        }
+    };
+    let (label_x, label_y) = (axis_label(lx, x0, x1), axis_label(ly, y0, y1));
     for &u in &kx {
         let (px, py) = chart.backend_coord(&(u, y0));
         root.draw(&PathElement::new(
@@ -428,7 +419,7 @@ where
             BLACK.stroke_width(1),
         ))?;
         root.draw(&Text::new(
-            tick_label(from_u(lx, u)),
+            label_x(u),
             (px, py + 9),
             label.pos(Pos::new(HPos::Center, VPos::Top)),
         ))?;
@@ -440,7 +431,7 @@ where
             BLACK.stroke_width(1),
         ))?;
         root.draw(&Text::new(
-            tick_label(from_u(ly, u)),
+            label_y(u),
             (px - 9, py),
             label.pos(Pos::new(HPos::Right, VPos::Center)),
         ))?;

@@ -19,3 +19,142 @@ pub fn init_fonts() {
         let _ = register_font(FONT, FontStyle::Oblique, dejavu::sans::oblique());
     });
 }
+
+/// The tick label of a value, compact, for every axis of every figure (used as is on logarithmic
+/// axes, through [`axis_formatter`] on linear ones): integers without a needless `.0` (`40000.0`
+/// prints `40000`), at most 8 significant digits (`0.1 + 0.2` prints `0.3`), never `-0`, and the
+/// exponent form with at most 4 significant digits for magnitudes of 1e5 and above or below 1e-3
+/// (`1e5`, `1.235e8`, `1e-7`). A non-finite value prints empty.
+pub fn tick_label(v: f64) -> String {
+    let a = v.abs();
+    if a > 0.0 && !(1e-3..1e5).contains(&a) {
+        exponent_label(v)
+    } else {
+        plain_label(v)
+    }
+}
+
+/// `v` with at most 8 significant digits, trailing zeros trimmed, never `-0`.
+fn plain_label(v: f64) -> String {
+    if !v.is_finite() {
+        return String::new();
+    }
+    if v == 0.0 {
+        return "0".to_string();
+    }
+    let decimals = (7 - v.abs().log10().floor() as i32).clamp(0, 12) as usize;
+    let s = trim_zeros(&format!("{v:.decimals$}"));
+    if s == "-0" {
+        "0".to_string()
+    } else {
+        s
+    }
+}
+
+/// `v` as `<mantissa>e<exponent>` with at most 4 significant digits (`4e4`, `1.235e8`), 0 as `0`.
+fn exponent_label(v: f64) -> String {
+    if !v.is_finite() {
+        return String::new();
+    }
+    if v == 0.0 {
+        return "0".to_string();
+    }
+    let s = format!("{v:.3e}");
+    let (mantissa, exponent) = s.split_once('e').unwrap_or((&s, "0"));
+    format!("{}e{exponent}", trim_zeros(mantissa))
+}
+
+/// Trailing zeros of a decimal fraction removed, and the point with them (`2.50` -> `2.5`).
+fn trim_zeros(s: &str) -> String {
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s.to_string()
+    }
+}
+
+/// The tick-label formatter of a linear axis over `[lo, hi]` (for plotters' `x_label_formatter`
+/// and the like), one notation for the whole axis: the exponent form of [`tick_label`] for every
+/// tick when the axis reaches 1e5 in magnitude or stays below 1e-2 (`0, 5e4, 1e5, 1.5e5`, not
+/// `50000, 1e5, 1.5e5`), the plain form otherwise; a tick within 1e-9 of the span of zero is zero
+/// (a tick computed as `lo + k * step` misses zero by rounding, e.g. 5.55e-17).
+pub fn axis_formatter(lo: f64, hi: f64) -> impl Fn(&f64) -> String {
+    let eps = 1e-9 * (hi - lo).abs();
+    let m = lo.abs().max(hi.abs());
+    let exponent = !(1e-2..1e5).contains(&m);
+    move |&v| {
+        let v = if v.abs() <= eps { 0.0 } else { v };
+        if exponent {
+            exponent_label(v)
+        } else {
+            plain_label(v)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tick_labels_are_compact() {
+        assert_eq!(tick_label(-0.0), "0");
+        assert_eq!(tick_label(0.0), "0");
+        assert_eq!(tick_label(-1e-12), "-1e-12");
+        assert_eq!(tick_label(40000.0), "40000");
+        assert_eq!(tick_label(-40000.0), "-40000");
+        assert_eq!(tick_label(0.1 + 0.2), "0.3");
+        assert_eq!(tick_label(1e-7), "1e-7");
+        assert_eq!(tick_label(123456789.0), "1.235e8");
+        assert_eq!(tick_label(1e5), "1e5");
+        assert_eq!(tick_label(1e8), "1e8");
+        assert_eq!(tick_label(2.5e-4), "2.5e-4");
+        assert_eq!(tick_label(0.001), "0.001");
+        assert_eq!(tick_label(0.5), "0.5");
+        assert_eq!(tick_label(-80.0), "-80");
+        assert_eq!(tick_label(2.0), "2");
+        assert_eq!(tick_label(199.99999999999997), "200");
+        assert_eq!(tick_label(42164.05), "42164.05");
+        assert_eq!(tick_label(99999.0), "99999");
+        assert_eq!(tick_label(f64::NAN), "");
+        // No label ends in ".0", is "-0" or is longer than 9 characters over a range of values.
+        for k in -2000..=2000 {
+            for v in [
+                k as f64 * 0.1,
+                k as f64 * 0.25,
+                k as f64 * 1e-4,
+                k as f64 * 1e3,
+                k as f64 * 7.7e6,
+            ] {
+                let s = tick_label(v);
+                assert!(
+                    !s.ends_with(".0") && !s.contains(".0e") && s != "-0" && s.len() <= 9,
+                    "{v}: {s}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn axis_formatter_snaps_rounding_residue_to_zero() {
+        let f = axis_formatter(-1.05, 1.05);
+        assert_eq!(f(&(-1.0 + 0.2 * 5.0)), "0");
+        assert_eq!(f(&-5.551115123125783e-17), "0");
+        assert_eq!(f(&0.4), "0.4");
+        let g = axis_formatter(0.0, 1e-6);
+        assert_eq!(g(&2e-7), "2e-7");
+        assert_eq!(g(&0.0), "0");
+        // One notation per axis: exponent form throughout once the axis reaches 1e5.
+        let big = axis_formatter(0.0, 1.44e5);
+        let labels: Vec<String> = [0.0, 20000.0, 80000.0, 1e5, 1.4e5].iter().map(&big).collect();
+        assert_eq!(labels, ["0", "2e4", "8e4", "1e5", "1.4e5"]);
+        let km = axis_formatter(14000.0, 43000.0);
+        assert_eq!(km(&40000.0), "40000");
+        let small = axis_formatter(0.0, 0.005);
+        assert_eq!(small(&0.001), "1e-3");
+        assert_eq!(small(&0.0025), "2.5e-3");
+        let mid = axis_formatter(0.0, 0.02);
+        assert_eq!(mid(&0.0025), "0.0025");
+        assert_eq!(mid(&0.0005), "0.0005");
+    }
+}

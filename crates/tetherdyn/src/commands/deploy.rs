@@ -600,6 +600,8 @@ impl Figure<'_> {
                 hi += 1.0;
             }
             let pad = 0.05 * (hi - lo);
+            let fx = crate::plot::axis_formatter(0.0, x_end);
+            let fy = crate::plot::axis_formatter(lo - pad, hi + pad);
             let mut chart = ChartBuilder::on(area)
                 .margin(10)
                 .x_label_area_size(40)
@@ -609,6 +611,8 @@ impl Figure<'_> {
                 .configure_mesh()
                 .x_desc(x_name)
                 .y_desc(*name)
+                .x_label_formatter(&fx)
+                .y_label_formatter(&fy)
                 .label_style((FONT, 14))
                 .axis_desc_style((FONT, 15))
                 .draw()?;

@@ -649,15 +649,6 @@ const COLORS: [RGBColor; 7] = [
     RGBColor(0, 0, 0),
 ];
 
-fn tick_label(v: &f64) -> String {
-    if *v >= 1e4 || *v < 1e-2 {
-        format!("{v:.0e}")
-    } else {
-        let s = format!("{v:.2}");
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    }
-}
-
 fn draw_on<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
     title: &str,
@@ -680,6 +671,9 @@ fn draw_on<DB: DrawingBackend>(
     }
     let y_min = y_min.min(1.0) * 0.8;
     let y_max = (y_max * 2.0).max(3.0);
+    // Linear altitudes; the logarithmic area ratio takes the plain tick label (1, 10, ..., 1e5).
+    let fx = crate::plot::axis_formatter(0.0, x_max);
+    let fy = |v: &f64| crate::plot::tick_label(*v);
     let mut chart = ChartBuilder::on(&root)
         .caption(title, (font, 24))
         .margin(20)
@@ -693,8 +687,8 @@ fn draw_on<DB: DrawingBackend>(
         .y_desc("A(r) / A(surface)")
         .label_style((font, 15))
         .axis_desc_style((font, 17))
-        .y_label_formatter(&tick_label)
-        .x_label_formatter(&|v| format!("{v:.0}"))
+        .y_label_formatter(&fy)
+        .x_label_formatter(&fx)
         .draw()
         .map_err(|e| err(&e))?;
     let sync_km = sync_alt_m / 1e3;

@@ -991,6 +991,8 @@ where
         y1 += 1.0;
     }
     let pad = 0.04 * (y1 - y0);
+    let fx = crate::plot::axis_formatter(x0, x1);
+    let fy = crate::plot::axis_formatter(y0 - pad, y1 + pad);
     let mut chart = ChartBuilder::on(&root)
         .caption(title, (FONT, 20))
         .margin(15)
@@ -1001,6 +1003,8 @@ where
         .configure_mesh()
         .x_desc(x_desc)
         .y_desc(y_desc)
+        .x_label_formatter(&fx)
+        .y_label_formatter(&fy)
         .label_style((FONT, 15))
         .axis_desc_style((FONT, 16))
         .draw()?;

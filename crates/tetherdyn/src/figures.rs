@@ -6,6 +6,7 @@ use crate::plot::{axis_formatter, init_fonts, FONT};
 use anyhow::Result;
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
 use tetherdyn_analysis::sweep::{band_of, Outcome, Sweep, BAND_LABELS};
 
@@ -220,11 +221,87 @@ where
         let c = ViridisRGB::get_color(mean / 100.0);
         Polygon::new(pts.to_vec(), c.filled())
     }))?;
-    root.draw(&Text::new(
-        "horizontal: phi0 (deg), depth: theta0 (deg), height: L/Lf (%)",
-        (20, 730),
-        (FONT, 13),
-    ))?;
+    // Axis titles (plotters draws none on 3D axes): each along its axis, outside its tick labels.
+    let at = |x: f64, y: f64, z: f64| chart.plotting_area().map_coordinate(&(x, y, z));
+    let (x0, x1, z0, z1) = (g.phi_min_deg, g.phi_max_deg, g.theta_min_deg, g.theta_max_deg);
+    for (text, (ax, ay), (bx, by), centre) in surface_axis_titles(
+        [at(x0, 0.0, z0), at(x1, 0.0, z0), at(x0, 0.0, z1), at(x1, 0.0, z1)],
+        at(x0, 100.0, z0).1,
+    ) {
+        let style = TextStyle::from((FONT, 15).into_font()).pos(Pos::new(HPos::Center, VPos::Center));
+        let style = if ax == bx {
+            style.transform(FontTransform::Rotate270)
+        } else {
+            style
+        };
+        let mid = ((ax + bx) / 2, (ay + by) / 2);
+        let (nx, ny) = outward((ax, ay), (bx, by), centre);
+        let off = if ax == bx { 42.0 } else { 72.0 };
+        let pos = (mid.0 + (off * nx) as i32, mid.1 + (off * ny) as i32);
+        root.draw(&Text::new(text, pos, style))?;
+    }
     root.present()?;
     Ok(())
+}
+
+/// A 3D axis title: text, the ends of its edge (pixels) and a point inside the edge.
+type AxisTitle = (&'static str, (i32, i32), (i32, i32), (i32, i32));
+
+/// Titles of the 3D surface's axes with the edges that carry plotters' tick labels, from the
+/// projected bottom corners `[(x0, z0), (x1, z0), (x0, z1), (x1, z1)]` (x = phi0, z = theta0) and
+/// the projected height of the top: phi0 and theta0 along the two bottom edges meeting at the
+/// front corner (lowest on screen), the height up the left-most vertical edge. Each item: text,
+/// edge ends, and a point on the inside of the edge (the titles go to the other side).
+fn surface_axis_titles(c: [(i32, i32); 4], top_y: i32) -> Vec<AxisTitle> {
+    let front = (0..4).max_by_key(|&i| (c[i].1, c[i].0)).unwrap_or(0);
+    let left = (0..4).min_by_key(|&i| c[i].0).unwrap_or(0);
+    let centre = (
+        c.iter().map(|p| p.0).sum::<i32>() / 4,
+        c.iter().map(|p| p.1).sum::<i32>() / 4,
+    );
+    // Corner index bit 0: x1 instead of x0; bit 1: z1 instead of z0.
+    let (along_x, along_z) = (front ^ 1, front ^ 2);
+    let (lx, ly) = c[left];
+    vec![
+        ("phi0 (deg)", c[front], c[along_x], centre),
+        ("theta0 (deg)", c[front], c[along_z], centre),
+        ("final length L/Lf (%)", (lx, ly), (lx, top_y), (lx + 1, ly)),
+    ]
+}
+
+/// Unit normal of the segment a-b on the side away from `inside`.
+fn outward(a: (i32, i32), b: (i32, i32), inside: (i32, i32)) -> (f64, f64) {
+    let (dx, dy) = ((b.0 - a.0) as f64, (b.1 - a.1) as f64);
+    let len = dx.hypot(dy).max(1e-9);
+    let (nx, ny) = (-dy / len, dx / len);
+    let (mx, my) = ((a.0 + b.0) as f64 / 2.0, (a.1 + b.1) as f64 / 2.0);
+    if nx * (inside.0 as f64 - mx) + ny * (inside.1 as f64 - my) > 0.0 {
+        (-nx, -ny)
+    } else {
+        (nx, ny)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn surface_titles_sit_on_the_front_edges_outside_the_box() {
+        // The projection of `surface`: corners (x0,z0) top, (x1,z0) right, (x0,z1) left,
+        // (x1,z1) front (lowest on screen).
+        let c = [(450, 500), (760, 580), (140, 600), (470, 735)];
+        let t = surface_axis_titles(c, 200);
+        let names: Vec<&str> = t.iter().map(|x| x.0).collect();
+        assert_eq!(names, ["phi0 (deg)", "theta0 (deg)", "final length L/Lf (%)"]);
+        assert_eq!((t[0].1, t[0].2), (c[3], c[2]));
+        assert_eq!((t[1].1, t[1].2), (c[3], c[1]));
+        assert_eq!((t[2].1, t[2].2), ((140, 600), (140, 200)));
+        // phi0 goes below-left of its edge, theta0 below-right, the height title to the left.
+        let (nx, ny) = outward(t[0].1, t[0].2, t[0].3);
+        assert!(nx < 0.0 && ny > 0.0, "{nx} {ny}");
+        let (nx, ny) = outward(t[1].1, t[1].2, t[1].3);
+        assert!(nx > 0.0 && ny > 0.0, "{nx} {ny}");
+        assert_eq!(outward(t[2].1, t[2].2, t[2].3), (-1.0, 0.0));
+    }
 }

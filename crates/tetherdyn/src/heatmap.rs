@@ -329,6 +329,48 @@ pub fn contour_segments(x: &[f64], y: &[f64], f: &[Vec<f64>], level: f64) -> Vec
     out
 }
 
+/// One contour drawn on a heatmap: a level of the metric (`None`: the full-deployment
+/// boundary), its line and its segments (never empty).
+struct Contour {
+    level: Option<f64>,
+    colour: RGBColor,
+    width: u32,
+    segments: Vec<[(f64, f64); 2]>,
+}
+
+/// The contours of a heatmap that some cell crosses, in legend order: the 25/50/75 % levels of
+/// `values`, then the boundary of full deployment (PFD = 100 %) from `pfd`; a level with no
+/// segment of positive length is left out, so the legend lists only what is drawn.
+fn contour_layers(x: &[f64], y: &[f64], values: &[Vec<f64>], pfd: &[Vec<f64>]) -> Vec<Contour> {
+    let drawn = |mut s: Vec<[(f64, f64); 2]>| {
+        s.retain(|[a, b]| a != b);
+        s
+    };
+    let mut out: Vec<Contour> = LEVELS
+        .iter()
+        .map(|&(level, colour)| Contour {
+            level: Some(level),
+            colour,
+            width: 2,
+            segments: drawn(contour_segments(x, y, values, level)),
+        })
+        .collect();
+    // Full deployment at every IP (PFD = 100 %, hence AD = 100 %): the boundary of that set,
+    // half-way between a full point and its not-full neighbour.
+    let full: Vec<Vec<f64>> = pfd
+        .iter()
+        .map(|row| row.iter().map(|&p| if p >= 100.0 { 1.0 } else { 0.0 }).collect())
+        .collect();
+    out.push(Contour {
+        level: None,
+        colour: FULL,
+        width: 3,
+        segments: drawn(contour_segments(x, y, &full, 0.5)),
+    });
+    out.retain(|c| !c.segments.is_empty());
+    out
+}
+
 fn grey(v: f64) -> RGBColor {
     let g = (v.clamp(0.0, 100.0) / 100.0 * 255.0).round() as u8;
     RGBColor(g, g, g)
@@ -468,38 +510,41 @@ where
             })
         }))?;
     }
+    // Contours (only those that some cell crosses), then the cell values over them: each on a
+    // small opaque box in its cell's shade, so no contour line runs through a value.
+    let contours = contour_layers(&ux, &uy, values, &plane.pfd);
+    for c in &contours {
+        chart.draw_series(
+            c.segments
+                .iter()
+                .map(|s| PathElement::new(s.to_vec(), c.colour.stroke_width(c.width))),
+        )?;
+    }
     if plane.cell_values && cell >= 16.0 {
         let size = if cell >= 40.0 { 12 } else { 9 };
-        chart.draw_series((0..nt).flat_map(|it| {
-            let (ux, uy) = (&ux, &uy);
-            (0..ns).map(move |is| {
+        for it in 0..nt {
+            for is in 0..ns {
                 let v = values[it][is];
+                let text = format!("{v:.0}");
                 let style = TextStyle::from((FONT, size).into_font())
                     .color(if v > 55.0 { &BLACK } else { &WHITE })
                     .pos(Pos::new(HPos::Center, VPos::Center));
-                Text::new(format!("{v:.0}"), (ux[is], uy[it]), style)
-            })
-        }))?;
+                let (w, h) = root.estimate_text_size(&text, &style)?;
+                let (px, py) = chart.backend_coord(&(ux[is], uy[it]));
+                // The box stays inside the cell, clear of the target frame at its edge.
+                let (ax, ay) = chart.backend_coord(&(ex[is], ey[it]));
+                let (bx, by) = chart.backend_coord(&(ex[is + 1], ey[it + 1]));
+                let inset = (0.04 * (bx - ax) as f64) as i32 + 3;
+                let (half_w, half_h) = (w as i32 / 2 + 3, h as i32 / 2 + 2);
+                let boxed = [
+                    ((px - half_w).max(ax + inset), (py - half_h).max(by + inset)),
+                    ((px + half_w).min(bx - inset), (py + half_h).min(ay - inset)),
+                ];
+                root.draw(&Rectangle::new(boxed, grey(v).filled()))?;
+                root.draw(&Text::new(text, (px, py), style))?;
+            }
+        }
     }
-    for (level, colour) in LEVELS {
-        let segs = contour_segments(&ux, &uy, values, level);
-        chart.draw_series(
-            segs.into_iter()
-                .map(|s| PathElement::new(s.to_vec(), colour.stroke_width(2))),
-        )?;
-    }
-    // Full deployment at every IP (PFD = 100 %, hence AD = 100 %): the boundary of that set,
-    // half-way between a full point and its not-full neighbour.
-    let full: Vec<Vec<f64>> = plane
-        .pfd
-        .iter()
-        .map(|row| row.iter().map(|&p| if p >= 100.0 { 1.0 } else { 0.0 }).collect())
-        .collect();
-    let segs = contour_segments(&ux, &uy, &full, 0.5);
-    chart.draw_series(
-        segs.into_iter()
-            .map(|s| PathElement::new(s.to_vec(), FULL.stroke_width(3))),
-    )?;
     // Marked points inside the plotted range, each labelled on white above its circle (below it
     // at the top edge), kept inside the plot.
     let radius = (0.3 * cell).clamp(4.0, 16.0) as i32;
@@ -555,30 +600,35 @@ where
         ))?;
         side.draw(&Text::new(format!("{t}"), (bx1 + 10, y - 7), (FONT, 13)))?;
     }
-    // Legend of the contour lines.
+    // Legend of the contour lines drawn (a level no cell crosses is not listed).
     let mut y = 480;
-    side.draw(&Text::new("contours".to_string(), (bx0 - 10, y), (FONT, 14)))?;
-    y += 26;
-    for (level, colour) in LEVELS {
+    if !contours.is_empty() {
+        side.draw(&Text::new("contours".to_string(), (bx0 - 10, y), (FONT, 14)))?;
+        y += 26;
+    }
+    for c in &contours {
         side.draw(&PathElement::new(
             vec![(bx0 - 10, y + 7), (bx0 + 20, y + 7)],
-            colour.stroke_width(2),
+            c.colour.stroke_width(c.width),
         ))?;
-        side.draw(&Text::new(format!("{level:.0} %"), (bx0 + 28, y), (FONT, 13)))?;
-        y += 24;
+        let lines: Vec<String> = match c.level {
+            Some(level) => vec![format!("{level:.0} %")],
+            None => ["100 %: full", "deployment at", "every IP"]
+                .map(String::from)
+                .to_vec(),
+        };
+        for (k, line) in lines.iter().enumerate() {
+            side.draw(&Text::new(
+                line.clone(),
+                (bx0 + 28, y + 16 * k as i32),
+                (FONT, 13),
+            ))?;
+        }
+        y += if lines.len() > 1 { 60 } else { 24 };
     }
-    side.draw(&PathElement::new(
-        vec![(bx0 - 10, y + 7), (bx0 + 20, y + 7)],
-        FULL.stroke_width(3),
-    ))?;
-    side.draw(&Text::new("100 %: full".to_string(), (bx0 + 28, y), (FONT, 13)))?;
-    side.draw(&Text::new(
-        "deployment at".to_string(),
-        (bx0 + 28, y + 16),
-        (FONT, 13),
-    ))?;
-    side.draw(&Text::new("every IP".to_string(), (bx0 + 28, y + 32), (FONT, 13)))?;
-    y += 60;
+    if !contours.is_empty() && contours.last().is_some_and(|c| c.level.is_some()) {
+        y += 12;
+    }
     if plane.meets.is_some() {
         side.draw(&Rectangle::new(
             [(bx0 - 8, y), (bx0 + 18, y + 16)],
@@ -637,6 +687,29 @@ mod tests {
         a.points = 1;
         a.max = 0.1;
         assert_eq!(axis_note(&a), "= 0.1");
+    }
+
+    #[test]
+    fn legend_lists_only_the_contours_some_cell_crosses() {
+        let x = [0.0, 1.0, 2.0];
+        let y = [0.0, 1.0];
+        let levels = |f: &[Vec<f64>], pfd: &[Vec<f64>]| -> Vec<Option<f64>> {
+            contour_layers(&x, &y, f, pfd).iter().map(|c| c.level).collect()
+        };
+        // 40 .. 60: only the 50 % level is crossed; no point is full.
+        let f = vec![vec![40.0, 50.0, 60.0]; 2];
+        let none = vec![vec![0.0; 3]; 2];
+        assert_eq!(levels(&f, &none), [Some(50.0)]);
+        // 20 .. 100 with full points: 25, 50, 75 and the full-deployment boundary.
+        let f = vec![vec![20.0, 60.0, 100.0]; 2];
+        let pfd = vec![vec![0.0, 10.0, 100.0]; 2];
+        assert_eq!(levels(&f, &pfd), [Some(25.0), Some(50.0), Some(75.0), None]);
+        // Everything full: no contour at all (the boundary would be outside the grid).
+        let f = vec![vec![100.0; 3]; 2];
+        assert!(levels(&f, &f).is_empty());
+        // A level touched only at a corner (a zero-length segment) is not drawn.
+        let f = vec![vec![10.0, 20.0, 25.0], vec![10.0, 20.0, 20.0]];
+        assert!(levels(&f, &none).is_empty(), "{:?}", levels(&f, &none));
     }
 
     #[test]

@@ -1,6 +1,7 @@
 //! Figure helpers: registers the embedded DejaVu Sans font with plotters' pure-Rust (ab_glyph)
 //! text path, so figures render text on machines without any system fonts.
 
+use plotters::style::RGBColor;
 use std::sync::Once;
 
 /// Font family name used by every figure.
@@ -92,9 +93,107 @@ pub fn axis_formatter(lo: f64, hi: f64) -> impl Fn(&f64) -> String {
     }
 }
 
+/// Marker drawn along a curve.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Marker {
+    None,
+    Circle,
+    Triangle,
+    Square,
+    Cross,
+}
+
+/// The look of one curve of a line plot: colour, dash pattern (dash and gap in pixels; `None`:
+/// solid) and marker, so that curves differ in more than their colour (also printed in grey).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LineStyle {
+    pub colour: RGBColor,
+    pub dash: Option<(u32, u32)>,
+    pub marker: Marker,
+}
+
+/// Colours of successive curves.
+pub const PALETTE: [RGBColor; 8] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+    RGBColor(255, 127, 14),
+    RGBColor(140, 86, 75),
+    RGBColor(23, 190, 207),
+    RGBColor(127, 127, 127),
+];
+
+const DASHES: [Option<(u32, u32)>; 4] = [None, Some((12, 6)), Some((3, 5)), Some((22, 6))];
+const MARKERS: [Marker; 5] = [
+    Marker::None,
+    Marker::Circle,
+    Marker::Triangle,
+    Marker::Square,
+    Marker::Cross,
+];
+
+/// The style of the `i`-th curve of a line plot: the first solid without markers, the next ones
+/// dashed, dotted, long-dashed, each with its own marker; the first 8 all differ in colour, dash
+/// and marker from one another... (colours repeat after 8, dash-and-marker pairs after 20).
+pub fn line_style(i: usize) -> LineStyle {
+    LineStyle {
+        colour: PALETTE[i % PALETTE.len()],
+        dash: DASHES[i % DASHES.len()],
+        marker: MARKERS[i % MARKERS.len()],
+    }
+}
+
+/// Points at every `spacing` along a polyline (pixel coordinates), the first at `phase`: where
+/// to draw a curve's markers evenly whatever the spacing of its samples.
+pub fn along(points: &[(f64, f64)], spacing: f64, phase: f64) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    if spacing <= 0.0 {
+        return out;
+    }
+    let mut next = phase.max(0.0);
+    let mut run = 0.0;
+    for w in points.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let d = (b.0 - a.0).hypot(b.1 - a.1);
+        if !d.is_finite() {
+            continue;
+        }
+        while next <= run + d && d > 0.0 {
+            let t = (next - run) / d;
+            out.push((a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1)));
+            next += spacing;
+        }
+        run += d;
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn curve_styles_differ_beyond_colour() {
+        for i in 0..20 {
+            for j in 0..i {
+                let (a, b) = (line_style(i), line_style(j));
+                assert!((a.dash, a.marker) != (b.dash, b.marker), "{i} {j}");
+            }
+        }
+        // The massless and bead models of `long --model both` (curves 0 and 1).
+        let (m, b) = (line_style(0), line_style(1));
+        assert!(m.colour != b.colour && m.dash != b.dash && m.marker != b.marker);
+    }
+
+    #[test]
+    fn markers_are_spaced_along_the_curve() {
+        let pts = [(0.0, 0.0), (10.0, 0.0), (10.0, 0.0), (10.0, 30.0)];
+        let m = along(&pts, 10.0, 5.0);
+        assert_eq!(m, [(5.0, 0.0), (10.0, 5.0), (10.0, 15.0), (10.0, 25.0)]);
+        assert!(along(&pts, 0.0, 0.0).is_empty());
+        assert!(along(&pts[..1], 10.0, 0.0).is_empty());
+    }
 
     #[test]
     fn tick_labels_are_compact() {

@@ -33,10 +33,12 @@ use crate::mission::{deprecation_note, kebab_keys};
 use crate::outln;
 use crate::output::OutputArgs;
 use crate::output::{csv_bytes, OutputGuard};
-use crate::plot::FONT;
+use crate::plot::{along, line_style, LineStyle, Marker, FONT};
 use crate::units::{parse, Dim};
 use anyhow::Result;
+
 use plotters::coord::Shift;
+use plotters::element::{DashedPathElement, DynElement};
 use plotters::prelude::*;
 use serde::{Deserialize, Deserializer, Serialize};
 use std::path::{Path, PathBuf};
@@ -1008,17 +1010,55 @@ where
         .label_style((FONT, 15))
         .axis_desc_style((FONT, 16))
         .draw()?;
+    // Each curve in its own colour, dash pattern and markers (evenly spaced along the drawn
+    // curve, staggered between curves so that coinciding curves still show theirs).
+    let n = curves.len().max(1) as f64;
     for (i, c) in curves.iter().enumerate() {
-        let color = PALETTE[i % PALETTE.len()];
-        chart
-            .draw_series(LineSeries::new(c.points.iter().copied(), color.stroke_width(2)))?
-            .label(c.label.clone())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(3)));
+        let style = line_style(i);
+        let stroke = style.colour.stroke_width(2);
+        let pts: Vec<(f64, f64)> = c
+            .points
+            .iter()
+            .copied()
+            .filter(|(x, y)| x.is_finite() && y.is_finite())
+            .collect();
+        let series = match style.dash {
+            None => chart.draw_series(LineSeries::new(pts.iter().copied(), stroke))?,
+            Some((dash, gap)) => {
+                chart.draw_series(DashedLineSeries::new(pts.iter().copied(), dash, gap, stroke))?
+            }
+        };
+        let series = series.label(c.label.clone());
+        // The legend's sample: a stretch of the line with the marker in its middle.
+        let fill = style.colour.filled();
+        let glyph = move |at: (i32, i32)| EmptyElement::at(at) + legend_line(style);
+        match style.marker {
+            Marker::None => series.legend(glyph),
+            Marker::Circle => series.legend(move |at| glyph(at) + Circle::new((18, 0), 4, fill)),
+            Marker::Triangle => series.legend(move |at| glyph(at) + TriangleMarker::new((18, 0), 6, fill)),
+            Marker::Square => series.legend(move |at| glyph(at) + Rectangle::new([(14, -4), (22, 4)], fill)),
+            Marker::Cross => {
+                series.legend(move |at| glyph(at) + Cross::new((18, 0), 5, style.colour.stroke_width(2)))
+            }
+        };
+        let px: Vec<(f64, f64)> = pts
+            .iter()
+            .map(|p| {
+                let (x, y) = chart.backend_coord(p);
+                (x as f64, y as f64)
+            })
+            .collect();
+        for (x, y) in along(&px, MARKER_SPACING, MARKER_SPACING * (i as f64 + 0.5) / n) {
+            if let Some(m) = marker::<DB>(style, (x.round() as i32, y.round() as i32)) {
+                root.draw(&m)?;
+            }
+        }
     }
     if curves.len() > 1 || curves.iter().any(|c| !c.label.is_empty()) {
         chart
             .configure_series_labels()
             .position(SeriesLabelPosition::UpperRight)
+            .legend_area_size(44)
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
             .label_font((FONT, 15))
@@ -1028,17 +1068,30 @@ where
     Ok(())
 }
 
-/// Colours of successive curves.
-pub(crate) const PALETTE: [RGBColor; 8] = [
-    RGBColor(31, 119, 180),
-    RGBColor(214, 39, 40),
-    RGBColor(44, 160, 44),
-    RGBColor(148, 103, 189),
-    RGBColor(255, 127, 14),
-    RGBColor(140, 86, 75),
-    RGBColor(23, 190, 207),
-    RGBColor(127, 127, 127),
-];
+/// Pixels between two markers along a curve.
+const MARKER_SPACING: f64 = 90.0;
+
+/// The marker of `style` centred at `at` (pixels); `None` for a curve without markers.
+fn marker<'a, DB: DrawingBackend + 'a>(
+    style: LineStyle,
+    at: (i32, i32),
+) -> Option<DynElement<'a, DB, (i32, i32)>> {
+    let e = EmptyElement::at(at);
+    let fill = style.colour.filled();
+    Some(match style.marker {
+        Marker::None => return None,
+        Marker::Circle => (e + Circle::new((0, 0), 4, fill)).into_dyn(),
+        Marker::Triangle => (e + TriangleMarker::new((0, 0), 6, fill)).into_dyn(),
+        Marker::Square => (e + Rectangle::new([(-4, -4), (4, 4)], fill)).into_dyn(),
+        Marker::Cross => (e + Cross::new((0, 0), 5, style.colour.stroke_width(2))).into_dyn(),
+    })
+}
+
+/// The line of a curve's legend sample, 36 pixels from its anchor.
+fn legend_line(style: LineStyle) -> DashedPathElement<std::vec::IntoIter<(i32, i32)>, u32> {
+    let (dash, gap) = style.dash.unwrap_or((1000, 1));
+    DashedPathElement::new(vec![(0, 0), (36, 0)], dash, gap, style.colour.stroke_width(2))
+}
 
 #[cfg(test)]
 mod tests {

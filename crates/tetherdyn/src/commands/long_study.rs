@@ -340,7 +340,8 @@ fn figures(out: &mut OutputGuard, study: &Study, rows: &[StudyRow], svg: bool) -
         let name = format!("r_time_m{i}");
         track(&name);
         let title = format!(
-            "Deployment at various speeds: m~ = {m}, Lf = {} km, h0 = {} km, e = {e0}",
+            "Deployment at various speeds ({} model): m~ = {m}, Lf = {} km, h0 = {} km, e = {e0}",
+            study.base.model.name(),
             study.base.final_length_m / 1e3,
             h0 / 1e3
         );
@@ -387,7 +388,8 @@ fn figures(out: &mut OutputGuard, study: &Study, rows: &[StudyRow], svg: bool) -
             format!("e = {e0}")
         };
         let title = format!(
-            "R against deployed length: L'0 = {v} m/s, {fixed}, h0 = {} km",
+            "R against deployed length ({} model): L'0 = {v} m/s, {fixed}, h0 = {} km",
+            study.base.model.name(),
             h0 / 1e3
         );
         save_plot(

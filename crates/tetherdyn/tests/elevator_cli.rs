@@ -125,6 +125,46 @@ fn compare_lists_every_material() {
     );
 }
 
+/// The `warning:` lines on stderr of a successful run.
+fn warnings(args: &[&str]) -> Vec<String> {
+    let out = run(args);
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(out.status.success(), "{err}");
+    err.lines()
+        .filter(|l| l.starts_with("warning: "))
+        .map(String::from)
+        .collect()
+}
+
+#[test]
+fn compare_warns_about_each_material_not_drawn() {
+    // Earth: steel (taper ratio 7e48) is left out of the figure, and said so in one line.
+    let w = warnings(&["--compare"]);
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(
+        w[0].starts_with("warning: compare: steel not drawn in taper_profile.png: its taper ratio 7.30e48"),
+        "{w:?}"
+    );
+    // At safety factor 10 only fullerene is drawn: one line for each of the other five, steel's
+    // area ratio overflowing; --json keeps them on stderr.
+    let w = warnings(&["--compare", "--safety-factor", "10", "--json"]);
+    let names: Vec<&str> = w
+        .iter()
+        .map(|l| l["warning: compare: ".len()..].split(' ').next().unwrap())
+        .collect();
+    assert_eq!(
+        names,
+        ["steel", "kevlar", "spectra", "graphite", "graphite-whisker"],
+        "{w:?}"
+    );
+    assert!(w[0].contains("overflows"), "{w:?}");
+    // Mars: every built-in material is drawn.
+    assert!(warnings(&["--compare", "--body", "mars"]).is_empty());
+    // The selected material is always drawn; without --compare none is requested beyond it.
+    assert!(warnings(&["--compare", "--material", "steel"]).is_empty());
+    assert!(warnings(&["--safety-factor", "10"]).is_empty());
+}
+
 fn assert_input_error(args: &[&str], field: &str) {
     let dir = tempfile::tempdir().unwrap();
     let out_dir = dir.path().join("out");

@@ -328,6 +328,7 @@ pub fn run(args: Args) -> Result<()> {
     }
     // Files are prepared in memory first; the folder is created only when everything is valid.
     let mut written: Vec<PathBuf> = Vec::new();
+    let left_out: Vec<String>;
     {
         let profile = el::taper_profile(&body, &material, sf, top_radius_m, args.points)
             .map_err(|e| input(e.to_string()))?;
@@ -344,7 +345,8 @@ pub fn run(args: Args) -> Result<()> {
             .collect();
         let profile_csv = csv_bytes(rows)?;
         let compare_csv = compare.as_ref().map(|c| csv_bytes(c.iter())).transpose()?;
-        let curves = figure_curves(&body, &material, sf, top_radius_m, args.points.min(801))?;
+        let (curves, not_drawn) = figure_curves(&body, &material, sf, top_radius_m, args.points.min(801))?;
+        left_out = not_drawn;
 
         let dir = out_dir(args.out.as_deref(), "elevator")?;
         let title = format!("Constant-stress taper, {}, safety factor {}", body.name, sf);
@@ -368,6 +370,12 @@ pub fn run(args: Args) -> Result<()> {
         }
     }
 
+    // Every compared material is in the figure, or said here why not (it stays in the table).
+    if args.compare {
+        for why in &left_out {
+            crate::errln!("warning: compare: {why}; its row is in material_comparison.csv")?;
+        }
+    }
     if args.json {
         print_json(
             &body,
@@ -585,37 +593,75 @@ fn print_text(
     Ok(())
 }
 
-/// (label, points (altitude_km, area_ratio)) for the selected material and the built-in ones whose
-/// taper ratio stays below 1e13 (steel's 1e49 would flatten every other curve).
+/// Highest taper ratio of a built-in material drawn beside the selected one: steel's 1e49 would
+/// flatten every other curve.
+const MAX_DRAWN_TAPER_RATIO: f64 = 1e13;
+
+/// (label, points (altitude_km, area_ratio)) of one curve of the figure.
 type Curve = (String, Vec<(f64, f64)>);
 
+/// The figure's curves: the selected material and the built-in ones whose taper ratio stays at
+/// most [`MAX_DRAWN_TAPER_RATIO`]; with them, each built-in material left out and why (one
+/// line each, for the `--compare` warning: `<name> not drawn in taper_profile.png: <why>`). The selected material is always drawn, or an error.
 fn figure_curves(
     body: &Body,
     selected: &Material,
     sf: f64,
     top_radius_m: f64,
     n: usize,
-) -> Result<Vec<Curve>> {
+) -> Result<(Vec<Curve>, Vec<String>)> {
     let mut curves = Vec::new();
+    let mut left_out = Vec::new();
     let mut mats: Vec<Material> = Material::builtin();
     if !mats.iter().any(|m| m == selected) {
         mats.push(selected.clone());
     }
     for m in mats {
-        let Ok(tr) = el::taper_ratio(body, &m, sf) else {
-            if &m == selected {
-                return Err(input("taper: area ratio overflows; cannot plot"));
+        let is_selected = &m == selected;
+        let tr = match el::taper_ratio(body, &m, sf) {
+            Ok(tr) => tr,
+            Err(_) if is_selected => return Err(input("taper: area ratio overflows; cannot plot")),
+            Err(_) => {
+                left_out.push(format!(
+                    "{} not drawn in taper_profile.png: its area ratio overflows at safety factor {sf}, no feasible taper",
+                    m.name
+                ));
+                continue;
             }
-            continue;
         };
-        if tr > 1e13 && &m != selected {
+        if tr > MAX_DRAWN_TAPER_RATIO && !is_selected {
+            left_out.push(format!(
+                "{} not drawn in taper_profile.png: its taper ratio {} is above {} and would flatten \
+                 the other curves",
+                m.name,
+                sig(tr, 3),
+                sig(MAX_DRAWN_TAPER_RATIO, 1)
+            ));
             continue;
         }
-        let prof = el::taper_profile(body, &m, sf, top_radius_m, n).map_err(|e| input(e.to_string()))?;
-        let pts = prof.iter().map(|p| (p.altitude_m / 1e3, p.area_ratio)).collect();
+        let prof = match el::taper_profile(body, &m, sf, top_radius_m, n) {
+            Ok(p) => p,
+            Err(e) if is_selected => return Err(input(e.to_string())),
+            Err(e) => {
+                left_out.push(format!("{} not drawn in taper_profile.png: {e}", m.name));
+                continue;
+            }
+        };
+        let pts: Vec<(f64, f64)> = prof.iter().map(|p| (p.altitude_m / 1e3, p.area_ratio)).collect();
+        if !is_selected
+            && pts
+                .iter()
+                .any(|p| !(p.0.is_finite() && p.1.is_finite() && p.1 > 0.0))
+        {
+            left_out.push(format!(
+                "{} not drawn in taper_profile.png: its area ratio leaves the plotted range",
+                m.name
+            ));
+            continue;
+        }
         curves.push((format!("{} (TR {})", m.name, sig(tr, 3)), pts));
     }
-    Ok(curves)
+    Ok((curves, left_out))
 }
 
 fn draw_figure(path: &Path, svg: bool, title: &str, curves: &[Curve], sync_alt_m: f64) -> Result<()> {

@@ -355,7 +355,8 @@ fn figures(out: &mut OutputGuard, study: &Study, rows: &[StudyRow], svg: bool) -
             .collect();
         let name = track(format!("r_vs_time_mass_ratio_{}", short(m)), i);
         let title = format!(
-            "Deployment at various speeds: m~ = {}, Lf = {} km, h0 = {} km, e = {}",
+            "Deployment at various speeds ({} model): m~ = {}, Lf = {} km, h0 = {} km, e = {}",
+            study.base.model.name(),
             short(m),
             short(study.base.final_length_m / 1e3),
             short(h0 / 1e3),
@@ -403,7 +404,8 @@ fn figures(out: &mut OutputGuard, study: &Study, rows: &[StudyRow], svg: bool) -
             format!("e = {}", short(e0))
         };
         let title = format!(
-            "R against deployed length: L'0 = {} m/s, {fixed}, h0 = {} km",
+            "R against deployed length ({} model): L'0 = {} m/s, {fixed}, h0 = {} km",
+            study.base.model.name(),
             short(v),
             short(h0 / 1e3)
         );

@@ -1,0 +1,169 @@
+"""The Python API against the CLI (to the last bit), the dissertation and its own contract."""
+
+import csv
+import math
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import tetherdyn as td
+
+BASE = dict(tension="75mN", mass="17.5kg", speed="4m/s", altitude="1200km", length="2.85km")
+
+
+def test_units_and_si_numbers_give_the_same_mission():
+    a = td.Mission(**BASE)
+    b = td.Mission(tension=0.075, mass=17.5, speed=4, altitude=1.2e6, length=2850.0)
+    assert (a.nd_tension, a.nd_speed) == (b.nd_tension, b.nd_speed)
+    assert a.dimensional["length_m"] == 2850.0
+    # The default mission is this one: one field changes one field.
+    assert td.Mission().nd_tension == a.nd_tension
+    assert td.Mission(tension="50mN").nd_speed == a.nd_speed
+    assert td.Mission(tension="50mN").nd_tension == pytest.approx(a.nd_tension * 50 / 75, rel=1e-12)
+
+
+def test_nondimensional_mission_and_repr():
+    m = td.Mission(nd_tension=2.0, nd_speed=1.5)
+    assert (m.nd_tension, m.nd_speed) == (2.0, 1.5)
+    assert m.dimensional is None
+    assert "T~0=2" in repr(m)
+    assert m.to_dict()["law"] == "constant"
+
+
+@pytest.mark.parametrize(
+    "kwargs, flags",
+    [
+        (dict(tension="2.85km"), ["--tension", "2.85km"]),
+        (dict(mass=-1), ["--mass", "-1"]),
+        (dict(mass="1e308kg"), ["--mass", "1e308kg"]),
+        (dict(law="quadratic"), ["--law", "quadratic"]),
+        (dict(law="sticky"), ["--law", "sticky"]),
+        (dict(nd_tension=2.0, tension="75mN"), ["--nd-tension", "2", "--tension", "75mN"]),
+        (dict(brake="stick-slip", static_friction="50mN"), ["--brake", "stick-slip", "--static-friction", "50mN"]),
+    ],
+)
+def test_bad_input_is_a_value_error_with_the_cli_message(cli, kwargs, flags):
+    with pytest.raises(ValueError) as e:
+        td.Mission(**kwargs)
+    assert str(e.value) == cli.error("map", *flags)
+
+
+def test_bad_options_and_fields():
+    with pytest.raises(ValueError, match=r"^rtol: must be in \[1e-14, 0.1\), got 1e-300$"):
+        td.map(rtol=1e-300)
+    with pytest.raises(ValueError, match="^mission: unknown field 'tension_n'"):
+        td.Mission(tension_n=0.075)
+    with pytest.raises(ValueError, match="^mass: expected a number"):
+        td.Mission(mass=[1, 2])
+    with pytest.raises(ValueError, match="^theta: must be in"):
+        td.deploy(theta=91)
+    with pytest.raises(ValueError, match="^law: prescribed is accepted only by"):
+        td.map(td.Mission(law="prescribed", rate="1m/s"))
+    with pytest.raises(ValueError, match="^ip-step"):
+        td.map(ip_step=0)
+
+
+def test_map_equals_the_cli_to_the_last_bit(cli):
+    r = td.map(td.Mission(**BASE))
+    j, out = cli("map", *sum(([f"--{k}", v] for k, v in BASE.items()), []))
+    for k in ("ad", "pfd", "ad_solid_angle", "pfd_solid_angle", "bands", "band_counts",
+              "did_not_finish", "failed", "grazing", "n_ips", "nd_tension", "nd_speed"):
+        got = getattr(r.mission, k) if k.startswith("nd_") else getattr(r, k)
+        assert got == j[k], k
+    # Per IP: final lengths and stop times as ips.csv has them (theta-major).
+    with open(out / "ips.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert r.final_length.shape == (37, 37) and len(rows) == 1369
+    flat = r.final_length.reshape(-1)
+    stops = r.stop_time_nd.reshape(-1)
+    for i, row in enumerate(rows):
+        assert float(row["theta0_deg"]) == r.theta_deg[i // 37]
+        assert float(row["phi0_deg"]) == r.phi_deg[i % 37]
+        assert float(row["final_length_fraction"]) == flat[i]
+        assert float(row["stop_time_nd"]) == stops[i]
+        assert row["outcome"] == r.outcome.reshape(-1)[i]
+
+
+def test_map_reproduces_table_2_1_row_5():
+    # Table 2.1 (h = 1200 km, Lf = 2.85 km, T0 = 75 mN, mbar = 17.5 kg, L'0 = 4 m/s):
+    # published PFD 18.41 %, AD 68.65 % with the dissertation's constants.
+    r = td.map(td.Mission(**BASE, constants="mantri2007"))
+    assert abs(r.pfd - 18.41) < 0.15
+    assert abs(r.ad - 68.65) < 0.3
+    assert sum(r.bands) == pytest.approx(100.0, abs=1e-9)
+    assert r.outcome.shape == (37, 37)
+    assert set(np.unique(r.outcome)) <= {"stopped", "full", "did_not_finish"}
+    assert "AD" in repr(r) and r.to_dict()["summary"]["n_ips"] == 1369
+
+
+def test_deploy_equals_the_cli_to_the_last_bit(cli):
+    r = td.deploy(td.Mission(**BASE), theta=10, phi=-5)
+    j, out = cli("deploy", "--theta", "10", "--phi", "-5")
+    j.pop("out_dir")
+    assert r.summary == j
+    with open(out / "trajectory.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == len(r.t_nd)
+    for name in ("t_nd", "t_s", "length_m", "theta_deg", "phi_deg", "tension_n"):
+        assert [float(x[name]) for x in rows] == r.series[name].tolist(), name
+    assert r.outcome in ("stopped", "full")
+    assert "DeployResult" in repr(r)
+
+
+def test_deploy_every_law():
+    fb = td.deploy(td.Mission(law="feedback", t_max="4N", mass="20kg", length="20km", altitude="400km"))
+    assert fb.summary["law"] == "feedback"
+    q = td.deploy(td.Mission(law="quadratic", friction_k="0.003"))
+    assert q.summary["law"] == "quadratic"
+    p = td.deploy(td.Mission(law="prescribed", rate="2m/s"))
+    assert p.summary["law"] == "prescribed" and p.outcome == "full"
+    nd = td.deploy(td.Mission(nd_tension=2.0, nd_speed=1.5))
+    assert "t_s" not in nd.series and "t_nd" in nd.series
+
+
+def test_grid_equals_the_cli_to_the_last_bit(cli):
+    g = td.grid(points=4, ip_step=30, log=True)
+    j, _ = cli("grid", "--points", "4", "--ip-step", "30", "--log")
+    pts = j["points"]
+    assert g.ad.shape == (4, 4) and len(pts) == 16
+    for p in pts:
+        i, k = divmod(p["index"], 4)  # T~0 rows, L~'0 columns
+        assert g.nd_tension[i] == p["nd_tension"] and g.nd_speed[k] == p["nd_speed"]
+        assert g.ad[i, k] == p["ad"] and g.pfd[i, k] == p["pfd"]
+        assert g.ad_solid_angle[i, k] == p["ad_solid_angle"]
+    assert "GridResult" in repr(g)
+
+
+def test_results_do_not_depend_on_threads_or_repetition():
+    a = td.map(td.Mission(**BASE), ip_step=10)
+    b = td.map(td.Mission(**BASE), ip_step=10)
+    assert np.array_equal(a.final_length, b.final_length)
+
+
+def test_the_gil_is_released_during_a_computation():
+    ticks = []
+    done = threading.Event()
+
+    def work():
+        td.map(td.Mission(**BASE), ip_step=1)  # 181 x 181 IPs: a fraction of a second
+        done.set()
+
+    t = threading.Thread(target=work)
+    t.start()
+    while not done.is_set():
+        ticks.append(time.perf_counter())
+        time.sleep(0.001)
+    t.join()
+    # With the GIL held for the whole call the loop could not run until the map returned.
+    assert len(ticks) >= 3, len(ticks)
+
+
+def test_mission_file(root):
+    m = td.Mission.from_file(root / "examples/table-2-1-base.toml")
+    assert math.isfinite(m.nd_tension)
+    over = td.Mission.from_file(root / "examples/table-2-1-base.toml", tension="50mN")
+    assert over.nd_tension < m.nd_tension
+    with pytest.raises(ValueError, match="^mission: cannot read"):
+        td.Mission.from_file("/nonexistent.toml")

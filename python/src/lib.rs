@@ -29,6 +29,15 @@ fn value_error(msg: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(compact_numbers(&msg.to_string()))
 }
 
+/// Every IP outcome, in the order of the codes `map` returns.
+const OUTCOMES: [Outcome; 5] = [
+    Outcome::Stopped,
+    Outcome::Full,
+    Outcome::DidNotFinish,
+    Outcome::Held,
+    Outcome::Failed,
+];
+
 /// The field names of a mission, as Python keyword arguments (the CLI's flags in snake_case).
 const MISSION_FIELDS: &[&str] = &[
     "name",
@@ -405,8 +414,13 @@ fn map<'py>(
         "stop_time_nd",
         col(&|r| r.end.stop_time).into_pyarray(py).reshape(shape)?,
     )?;
-    let outcomes: Vec<&str> = sw.ips.iter().map(|r| r.end.outcome.as_str()).collect();
-    arrays.set_item("outcome", outcomes)?;
+    // Outcomes as codes into OUTCOMES (a string per IP would cost more than the map).
+    let codes: Vec<u8> = sw
+        .ips
+        .iter()
+        .map(|r| OUTCOMES.iter().position(|&o| o == r.end.outcome).unwrap_or(0) as u8)
+        .collect();
+    arrays.set_item("outcome_code", codes.into_pyarray(py).reshape(shape)?)?;
     let out = MapOut {
         label: &m.label,
         nd_tension: m.nd.nd_tension,
@@ -491,6 +505,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(grid, m)?)?;
     m.add("IntegrationError", m.py().get_type::<IntegrationError>())?;
     m.add("MISSION_FIELDS", MISSION_FIELDS.to_vec())?;
+    m.add("OUTCOMES", OUTCOMES.map(|o| o.as_str()).to_vec())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

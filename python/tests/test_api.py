@@ -167,3 +167,18 @@ def test_mission_file(root):
     assert over.nd_tension < m.nd_tension
     with pytest.raises(ValueError, match="^mission: cannot read"):
         td.Mission.from_file("/nonexistent.toml")
+
+
+def test_the_worked_example_runs(root, tmp_path):
+    pytest.importorskip("matplotlib")
+    import subprocess
+    import sys
+
+    p = subprocess.run(
+        [sys.executable, str(root / "python/examples/design_space.py"), str(tmp_path)],
+        capture_output=True, text=True,
+    )
+    assert p.returncode == 0, p.stderr
+    assert "PFD 18.41 %" in p.stdout
+    for f in ("ip_map.png", "design_space.png"):
+        assert (tmp_path / f).stat().st_size > 10_000

@@ -43,7 +43,7 @@ __version__ = _core.__version__
 #: The five bands of final length, in the order of ``MapResult.bands``.
 BAND_LABELS = ("[0,25)%", "[25,50)%", "[50,75)%", "[75,100)%", "full")
 
-_OPTION_KEYS = ("rtol", "atol", "eps", "time_limit", "formulation", "method")
+_OUTCOMES = np.array(_core.OUTCOMES)
 
 
 def _options(rtol, atol, eps, time_limit, formulation, method) -> Dict[str, Any]:
@@ -323,7 +323,6 @@ def map(  # noqa: A001 - mirrors the CLI's `map`
         keep_going=keep_going,
     )
     d = json.loads(out)
-    shape = arrays["final_length"].shape
     return MapResult(
         mission=m,
         summary=d["summary"],
@@ -331,7 +330,7 @@ def map(  # noqa: A001 - mirrors the CLI's `map`
         phi_deg=arrays["phi_deg"],
         final_length=arrays["final_length"],
         stop_time_nd=arrays["stop_time_nd"],
-        outcome=np.array(arrays["outcome"], dtype=object).reshape(shape),
+        outcome=_OUTCOMES[arrays["outcome_code"]],
         ip_grid=d["ip_grid"],
         options=d["options"],
     )

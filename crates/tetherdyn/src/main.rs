@@ -3,15 +3,18 @@
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
 mod accepts;
+mod case;
 mod commands;
 mod error;
 mod figures;
 mod heatmap;
+mod lineplot;
 mod mission;
 mod numargs;
 mod output;
 mod plot;
 mod progress;
+mod ranges;
 mod units;
 
 /// Space tether deployment dynamics: simulate, map and design tether deployments

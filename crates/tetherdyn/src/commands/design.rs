@@ -13,100 +13,21 @@ use crate::heatmap::{subgrid_figures, Mark};
 use crate::input_bail;
 use crate::mission::{constants_line, fmt_num, MissionArgs};
 use crate::numargs::{IpArgs, NumArgs};
+use crate::outln;
 use crate::output::OutputArgs;
-use crate::output::{csv_bytes, num, num_sig, out_dir, short, write_atomic};
-use crate::units::{parse, Dim};
-use crate::{out, outln};
+use crate::output::{num, num_sig, out_dir, short, write_atomic};
+use crate::ranges::{print_subgrid, shown, subgrid_csv, RangeArgs, RangesOut};
 use anyhow::Result;
 use serde::Serialize;
 use tetherdyn_analysis::design::{
     design, evaluate_sweep, linspace, nd_ranges, subgrid, zoom_axis, Deployer, DesignOptions, Evaluation,
-    IdentifyInput, OperatingRanges, Parameter, Range, Recommendation, SubGrid, Target,
+    IdentifyInput, Parameter, Range, Recommendation, SubGrid, Target,
 };
 use tetherdyn_analysis::sweep::SweepOptions;
 
 /// Points per axis of the operating-box grid.
 const SPACE_POINTS: usize = 13;
 use tetherdyn_models::short::{DimMission, TensionLaw};
-
-/// Flags shared by `design` and `identify`: operating ranges and the target.
-#[derive(clap::Args, Debug, Clone, Default)]
-#[command(next_help_heading = "Operating ranges and target")]
-pub struct RangeArgs {
-    /// Operating range of the deployer friction T0 as MIN,MAX [default: 50mN,200mN].
-    #[arg(long, value_name = "MIN,MAX")]
-    pub tension_range: Option<String>,
-    /// Operating range of the initial separation velocity L'0 as MIN,MAX [default: 3m/s,6m/s].
-    #[arg(long, value_name = "MIN,MAX")]
-    pub speed_range: Option<String>,
-    /// Operating range of the effective mass mbar as MIN,MAX (design default: mbar as given;
-    /// identify default: 10kg,17.5kg).
-    #[arg(long, value_name = "MIN,MAX")]
-    pub mass_range: Option<String>,
-    /// Target: percentage of full deployment at least X [default: 100].
-    #[arg(
-        long,
-        value_name = "X",
-        conflicts_with = "target_ad",
-        allow_negative_numbers = true
-    )]
-    pub target_pfd: Option<f64>,
-    /// Target: average deployment at least X percent (instead of a PFD target).
-    #[arg(long, value_name = "X", allow_negative_numbers = true)]
-    pub target_ad: Option<f64>,
-}
-
-/// Parses "A,B" with units into an SI range, checked (finite, > 0, MIN <= MAX).
-pub fn parse_range(field: &str, text: &str, dim: Dim) -> Result<Range> {
-    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
-    if parts.len() != 2 {
-        let eg = match dim {
-            Dim::Force => "50mN,200mN",
-            Dim::Speed => "3m/s,6m/s",
-            _ => "10kg,17.5kg",
-        };
-        input_bail!("{field}: expected MIN,MAX (e.g. {eg}), got '{text}'");
-    }
-    let v = |s: &str| parse(s, dim).map_err(|e| input(format!("{field}: {e}")));
-    let (a, b) = (v(parts[0])?, v(parts[1])?);
-    if a <= 0.0 || b <= 0.0 {
-        input_bail!("{field}: values must be > 0, got '{text}'");
-    }
-    if a > b {
-        input_bail!("{field}: MIN must not exceed MAX, got '{text}'");
-    }
-    Ok(Range::new(a, b))
-}
-
-impl RangeArgs {
-    /// The operating ranges; `default_mass` when no mass range is given.
-    pub fn ranges(&self, default_mass: Range) -> Result<OperatingRanges> {
-        let mut r = OperatingRanges::dissertation(default_mass);
-        if let Some(t) = &self.tension_range {
-            r.tension_n = parse_range("tension-range", t, Dim::Force)?;
-        }
-        if let Some(t) = &self.speed_range {
-            r.speed_m_s = parse_range("speed-range", t, Dim::Speed)?;
-        }
-        if let Some(t) = &self.mass_range {
-            r.mass_kg = parse_range("mass-range", t, Dim::Mass)?;
-        }
-        r.validate().map_err(|e| input(e.to_string()))?;
-        Ok(r)
-    }
-
-    /// The target (PFD >= 100 % by default), checked to lie in [0, 100].
-    pub fn target(&self) -> Result<Target> {
-        let t = match (self.target_pfd, self.target_ad) {
-            (Some(_), Some(_)) => input_bail!("target-ad: give either --target-pfd or --target-ad"),
-            (_, Some(p)) => Target::Ad { percent: p },
-            (Some(p), None) => Target::Pfd { percent: p },
-            (None, None) => Target::default(),
-        };
-        t.validate().map_err(|e| input(e.to_string()))?;
-        Ok(t)
-    }
-}
 
 /// What `design --help` says about the search (the assumption behind the bisection).
 const SEARCH_HELP: &str = "\
@@ -137,11 +58,6 @@ pub struct Args {
     pub num: NumArgs,
     #[command(flatten)]
     pub output: OutputArgs,
-}
-
-/// A value in the unit the CLI shows for a parameter (T0 in mN, mbar in kg, L'0 in m/s).
-pub fn shown(p: Parameter, si: f64) -> (f64, &'static str) {
-    p.shown(si)
 }
 
 /// A parameter change in display units.
@@ -229,24 +145,6 @@ impl RecommendationOut {
     }
 }
 
-/// Ranges in display units.
-#[derive(Serialize)]
-pub struct RangesOut {
-    pub tension_mn: [f64; 2],
-    pub mass_kg: [f64; 2],
-    pub speed_ms: [f64; 2],
-}
-
-impl RangesOut {
-    pub fn from(r: &OperatingRanges) -> Self {
-        RangesOut {
-            tension_mn: [r.tension_n.min * 1e3, r.tension_n.max * 1e3],
-            mass_kg: [r.mass_kg.min, r.mass_kg.max],
-            speed_ms: [r.speed_m_s.min, r.speed_m_s.max],
-        }
-    }
-}
-
 /// `--json` and design.json.
 #[derive(Serialize)]
 struct DesignOut<'a> {
@@ -267,58 +165,6 @@ struct DesignOut<'a> {
     space_subgrid: &'a SubGrid,
     recommendations: Vec<RecommendationOut>,
     runtime_s: f64,
-}
-
-/// One row of subgrid.csv.
-#[derive(Serialize)]
-pub struct SubGridRow {
-    pub nd_tension: f64,
-    pub nd_speed: f64,
-    pub ad: f64,
-    pub pfd: f64,
-    pub did_not_finish: usize,
-    pub meets_target: bool,
-}
-
-/// subgrid.csv bytes.
-pub fn subgrid_csv(sg: &SubGrid) -> Result<Vec<u8>> {
-    csv_bytes(sg.points.iter().map(|p| SubGridRow {
-        nd_tension: p.nd_tension,
-        nd_speed: p.nd_speed,
-        ad: p.ad,
-        pfd: p.pfd,
-        did_not_finish: p.did_not_finish,
-        meets_target: p.meets,
-    }))
-}
-
-/// Prints AD and PFD tables of a sub-grid: T~0 by rows (largest on top, as in the figures),
-/// L~'0 by columns; `*` marks a point meeting the target.
-pub fn print_subgrid(sg: &SubGrid, target: &Target) -> Result<()> {
-    for (name, ad) in [("AD (%)", true), ("PFD (%)", false)] {
-        outln!(
-            "{name}: rows T~0, columns L~'0; * meets {} >= {} %",
-            target.name(),
-            short(target.percent())
-        )?;
-        out!("{:>8} |", "T~0")?;
-        for v in &sg.nd_speed {
-            out!("{:>7}", num_sig(*v, 3, 3))?;
-        }
-        outln!()?;
-        outln!("{}", "-".repeat(10 + 7 * sg.nd_speed.len()))?;
-        for i in (0..sg.nd_tension.len()).rev() {
-            out!("{:>8} |", num_sig(sg.nd_tension[i], 3, 3))?;
-            for j in 0..sg.nd_speed.len() {
-                let p = sg.at(i, j);
-                let v = if ad { p.ad } else { p.pfd };
-                out!("{:>6}{}", num(v, 1), if p.meets { '*' } else { ' ' })?;
-            }
-            outln!()?;
-        }
-        outln!("{:>8}   L~'0", "")?;
-    }
-    Ok(())
 }
 
 fn describe(e: &Evaluation) -> String {

@@ -125,12 +125,12 @@ fn resolve_body(a: &Args) -> Result<(Body, Option<String>)> {
             let table: toml::Table = toml::from_str(&text).map_err(|e| {
                 input(format!(
                     "{prefix}needs {} (SI numbers, name optional): {}",
-                    super::long::BODY_KEYS,
+                    crate::case::BODY_KEYS,
                     e.message().replace('\n', " ")
                 ))
             })?;
             let mut renamed = Vec::new();
-            let b = super::long::body_table(table, Some("custom"), &prefix, &mut renamed)?;
+            let b = crate::case::body_table(table, Some("custom"), &prefix, &mut renamed)?;
             note = crate::mission::deprecation_note("body-file", path, &renamed);
             b
         }

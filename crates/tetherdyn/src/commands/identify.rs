@@ -3,7 +3,6 @@
 //! them (Fig. 2.23), the region meeting the target and concrete dimensional designs ranked by
 //! margin, each verified by a direct run (definitions in [`tetherdyn_analysis::design`]).
 
-use super::design::{print_subgrid, subgrid_csv, RangeArgs, RangesOut};
 use crate::error::input;
 use crate::figures::deployment_maps;
 use crate::heatmap::{subgrid_figures, Mark};
@@ -14,6 +13,7 @@ use crate::outln;
 use crate::output::OutputArgs;
 use crate::output::{num, num_sig, short};
 use crate::output::{out_dir, write_atomic};
+use crate::ranges::{print_subgrid, subgrid_csv, RangeArgs, RangesOut};
 use crate::units::{parse, Dim};
 use anyhow::Result;
 use serde::Serialize;

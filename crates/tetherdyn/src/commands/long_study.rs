@@ -6,9 +6,10 @@
 //! fixed parameters plus the lists `mass-ratios`, `speeds`, `eccentricities`, `altitudes`,
 //! `thetas` (arrays of numbers or strings with units).
 
-use super::long::{check_integration, number, quantity, read_case_file, save_plot, CaseArgs, Curve};
+use crate::case::{check_integration, number, quantity, read_case_file, CaseArgs};
 use crate::error::input;
 use crate::input_bail;
+use crate::lineplot::{save_plot, Curve};
 use crate::mission::body_constants;
 use crate::outln;
 use crate::output::{csv_bytes, num, num_sig, short, OutputGuard};

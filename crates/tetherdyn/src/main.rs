@@ -7,6 +7,7 @@ mod case;
 mod commands;
 mod error;
 mod figures;
+mod grid_store;
 mod heatmap;
 mod lineplot;
 mod mission;

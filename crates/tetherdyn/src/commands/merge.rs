@@ -3,7 +3,7 @@
 //! hold every summary as bit patterns). Refuses mismatched grids, overlapping, missing or
 //! unfinished shards. The merged folder is itself a complete grid run (manifest and checkpoint).
 
-use super::grid::{
+use crate::grid_store::{
     encode_line, print_report, read_checkpoint, read_manifest, refuse_used_out, spec_difference,
     total_runtime, warn_did_not_finish, write_outputs, RunInfo, CHECKPOINT, MANIFEST,
 };
@@ -131,7 +131,7 @@ pub fn run(args: Args) -> Result<()> {
 
     let dir = out_dir(args.out.as_deref(), "merge")?;
     let whole = Shard::default();
-    let manifest = super::grid::Manifest::new(&spec, whole)?;
+    let manifest = crate::grid_store::Manifest::new(&spec, whole)?;
     write_atomic(
         &dir.join(MANIFEST),
         serde_json::to_string_pretty(&manifest)?.as_bytes(),

@@ -11,6 +11,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict};
 use serde::Serialize;
 use tetherdyn_analysis::deploy::{deploy as deploy_run, DeployError};
+use tetherdyn_analysis::elevator::{self as el, ElevatorRequest};
 use tetherdyn_analysis::error::compact_numbers;
 use tetherdyn_analysis::grid::{compute_points, Axis, GridSpec};
 use tetherdyn_analysis::mission::{constants_line, MissionInput, Resolved};
@@ -496,6 +497,85 @@ fn grid<'py>(
     Ok((json(&spec)?, arrays))
 }
 
+/// Space-elevator sizing (chapter 3): the sizing as JSON (with the body and material used) and
+/// the taper profile's columns as numpy arrays.
+#[pyfunction]
+#[pyo3(signature = (fields, points=501))]
+fn elevator<'py>(
+    py: Python<'py>,
+    fields: &Bound<'py, PyDict>,
+    points: usize,
+) -> PyResult<(String, Bound<'py, PyDict>)> {
+    let mut req = ElevatorRequest::default();
+    for (k, v) in fields.iter() {
+        let key: String = k.extract()?;
+        if v.is_none() {
+            continue;
+        }
+        let q = || quantity(&v, &key);
+        match key.as_str() {
+            "body" => req.body = Some(text(&v, &key)?),
+            "gm" => req.gm = Some(q()?),
+            "radius" => req.radius = Some(q()?),
+            "rotation_period" => req.rotation_period = Some(q()?),
+            "material" => req.material = Some(text(&v, &key)?),
+            "strength" => req.strength = Some(q()?),
+            "density" => req.density = Some(q()?),
+            "safety_factor" => req.safety_factor = Some(number(&v, &key)?),
+            "top_radius" => req.top_radius = Some(q()?),
+            "payload" => req.payload = Some(q()?),
+            "anchor_tension" => req.anchor_tension = Some(q()?),
+            other => {
+                return Err(value_error(format!(
+                    "elevator: unknown field '{other}' (allowed: body, gm, radius, rotation_period, \
+                     material, strength, density, safety_factor, top_radius, payload, anchor_tension)"
+                )))
+            }
+        }
+    }
+    if !(2..=100_000).contains(&points) {
+        return Err(value_error(format!(
+            "points: must be in [2, 100000] (got {points})"
+        )));
+    }
+    let r = req.resolve().map_err(value_error)?;
+    let inp = &r.input;
+    let sizing = el::size(inp).map_err(value_error)?;
+    let profile = el::taper_profile(
+        &inp.body,
+        &inp.material,
+        inp.safety_factor,
+        inp.top_radius_m,
+        points,
+    )
+    .map_err(value_error)?;
+    #[derive(Serialize)]
+    struct Out<'a> {
+        body: &'a str,
+        material: &'a str,
+        strength_pa: f64,
+        density_kg_m3: f64,
+        safety_factor: f64,
+        top_radius_default: bool,
+        sizing: &'a el::Sizing,
+    }
+    let out = Out {
+        body: &inp.body.name,
+        material: &inp.material.name,
+        strength_pa: inp.material.strength_pa,
+        density_kg_m3: inp.material.density_kg_m3,
+        safety_factor: inp.safety_factor,
+        top_radius_default: r.top_default,
+        sizing: &sizing,
+    };
+    let cols = PyDict::new(py);
+    let col = |f: &dyn Fn(&el::ProfilePoint) -> f64| -> Vec<f64> { profile.iter().map(f).collect() };
+    cols.set_item("radius_m", col(&|p| p.radius_m).into_pyarray(py))?;
+    cols.set_item("altitude_m", col(&|p| p.altitude_m).into_pyarray(py))?;
+    cols.set_item("area_ratio", col(&|p| p.area_ratio).into_pyarray(py))?;
+    Ok((json(&out)?, cols))
+}
+
 /// The extension module.
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -503,6 +583,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(deploy, m)?)?;
     m.add_function(wrap_pyfunction!(map, m)?)?;
     m.add_function(wrap_pyfunction!(grid, m)?)?;
+    m.add_function(wrap_pyfunction!(elevator, m)?)?;
     m.add("IntegrationError", m.py().get_type::<IntegrationError>())?;
     m.add("MISSION_FIELDS", MISSION_FIELDS.to_vec())?;
     m.add("OUTCOMES", OUTCOMES.map(|o| o.as_str()).to_vec())?;

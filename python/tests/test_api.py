@@ -182,3 +182,37 @@ def test_the_worked_example_runs(root, tmp_path):
     assert "PFD 18.41 %" in p.stdout
     for f in ("ip_map.png", "design_space.png"):
         assert (tmp_path / f).stat().st_size > 10_000
+
+
+def test_elevator_equals_the_cli(cli):
+    e = td.elevator(material="kevlar", safety_factor=2)
+    j, out = cli("elevator", "--material", "kevlar", "--safety-factor", "2")
+    for k in ("taper_ratio", "tether_mass_kg", "counterweight_mass_kg", "mass_ratio", "anchor_tension_n",
+              "base_area_m2", "working_strength_pa", "taper_bracket"):
+        assert e.sizing[k] == j[k], k
+    assert e.sizing["synchronous_radius_m"] / 1e3 == j["synchronous_radius_km"]
+    assert len(e.radius_m) == 501 and e.area_ratio[0] == 1.0
+    # The taper formula, eq. (3.1), from the material data: ln TR = (rho g R / sigma_w) * bracket.
+    assert "kevlar" in repr(e).lower()
+    with pytest.raises(ValueError) as err:
+        td.elevator(material="unobtainium")
+    assert str(err.value) == cli.error("elevator", "--material", "unobtainium")
+    with pytest.raises(ValueError, match="^safety-factor: must be at least 1"):
+        td.elevator(safety_factor=0.5)
+    with pytest.raises(ValueError, match="^payload: give payload or anchor-tension, not both"):
+        td.elevator(payload="1t", anchor_tension="10kN")
+
+
+def test_elevator_reproduces_the_fullerene_taper_ratio():
+    # Dissertation Table 3.1: fullerene, safety factor 1, taper ratio 1.7 (2.8 at safety factor 2).
+    # The closed form (3.1), evaluated here from the material data and the modern Earth (WGS 84
+    # GM and equatorial radius, sidereal day): ln TR = rho / sigma_w * [GM (1/R - 1/rs)
+    # - w^2 (rs^2 - R^2) / 2] at the synchronous radius rs = (GM / w^2)^(1/3).
+    e = td.elevator(body="earth", material="fullerene")
+    gm, r, w = 3.986004418e14, 6378137.0, 2 * math.pi / 86164.0905
+    rs = (gm / w**2) ** (1 / 3)
+    potential = gm * (1 / r - 1 / rs) - 0.5 * w**2 * (rs**2 - r**2)
+    ln_tr = e.density_kg_m3 / e.strength_pa * potential
+    assert e.taper_ratio == pytest.approx(math.exp(ln_tr), rel=1e-9)
+    assert round(e.taper_ratio, 1) == 1.7
+    assert round(td.elevator(material="fullerene", safety_factor=2).taper_ratio, 1) == 2.8

@@ -35,6 +35,8 @@ __all__ = [
     "deploy",
     "map",
     "grid",
+    "elevator",
+    "ElevatorResult",
     "BAND_LABELS",
 ]
 
@@ -378,3 +380,71 @@ def grid(
     return GridResult(spec=json.loads(spec), **{k: arrays[k] for k in (
         "nd_tension", "nd_speed", "ad", "pfd", "ad_solid_angle", "pfd_solid_angle",
         "did_not_finish", "grazing")})
+
+
+@dataclass
+class ElevatorResult:
+    """Space-elevator sizing (chapter 3): ``sizing`` (taper ratio, masses, tensions, radii in SI,
+    as ``tetherdyn_analysis::elevator::Sizing``; the CLI's ``elevator --json`` has the same
+    numbers, lengths there in km), the body and material used, and the taper profile
+    (``radius_m``, ``altitude_m``, ``area_ratio`` = A(r)/A(R))."""
+
+    body: str
+    material: str
+    strength_pa: float
+    density_kg_m3: float
+    safety_factor: float
+    sizing: Dict[str, Any]
+    radius_m: np.ndarray
+    altitude_m: np.ndarray
+    area_ratio: np.ndarray
+
+    @property
+    def taper_ratio(self) -> float:
+        """A(rs)/A(R), eq. (3.1)."""
+        return self.sizing["taper_ratio"]
+
+    def to_dict(self) -> Dict[str, Any]:
+        return {
+            "body": self.body, "material": self.material, "strength_pa": self.strength_pa,
+            "density_kg_m3": self.density_kg_m3, "safety_factor": self.safety_factor,
+            "sizing": dict(self.sizing), "radius_m": self.radius_m.tolist(),
+            "altitude_m": self.altitude_m.tolist(), "area_ratio": self.area_ratio.tolist(),
+        }
+
+    def __repr__(self) -> str:
+        return (
+            f"ElevatorResult({self.material} on {self.body}, safety factor {self.safety_factor:g}: "
+            f"taper ratio {self.taper_ratio:.6g}, tether {self.sizing['tether_mass_kg']:.4g} kg)"
+        )
+
+
+def elevator(
+    *,
+    body: Optional[str] = None,
+    material: Optional[str] = None,
+    strength: Any = None,
+    density: Any = None,
+    safety_factor: Optional[float] = None,
+    top_radius: Any = None,
+    payload: Any = None,
+    anchor_tension: Any = None,
+    gm: Any = None,
+    radius: Any = None,
+    rotation_period: Any = None,
+    points: int = 501,
+) -> ElevatorResult:
+    """Sizes a space elevator like ``tetherdyn elevator``: body (earth, mantri2007, mars, moon;
+    ``gm``, ``radius``, ``rotation_period`` override it), material by name or ``strength`` and
+    ``density``, ``safety_factor`` (default 1), ``top_radius`` (default the balance radius) and
+    ``payload`` (default 1 t) or ``anchor_tension``."""
+    fields = dict(body=body, material=material, strength=strength, density=density,
+                  safety_factor=safety_factor, top_radius=top_radius, payload=payload,
+                  anchor_tension=anchor_tension, gm=gm, radius=radius, rotation_period=rotation_period)
+    out, cols = _core.elevator({k: v for k, v in fields.items() if v is not None}, points=points)
+    d = json.loads(out)
+    return ElevatorResult(
+        body=d["body"], material=d["material"], strength_pa=d["strength_pa"],
+        density_kg_m3=d["density_kg_m3"], safety_factor=d["safety_factor"], sizing=d["sizing"],
+        radius_m=cols["radius_m"], altitude_m=cols["altitude_m"], area_ratio=cols["area_ratio"],
+    )

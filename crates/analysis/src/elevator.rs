@@ -434,3 +434,190 @@ pub fn integrate(f: impl Fn(f64) -> f64, a: f64, b: f64) -> (f64, bool) {
     }
     (total, converged)
 }
+
+/// An elevator sizing as the user gives it (the CLI's flags, the Python keywords): every field
+/// optional, quantities as text with a unit or a bare SI number. [`ElevatorRequest::resolve`]
+/// validates it into an [`ElevatorInput`] with one-line errors naming the field.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ElevatorRequest {
+    /// Body by name (earth, mantri2007, mars, moon) [default: earth].
+    pub body: Option<String>,
+    /// A body given in full (a body file), instead of `body`.
+    pub custom_body: Option<Body>,
+    /// Override of the body's gravitational parameter (m^3/s^2).
+    pub gm: Option<String>,
+    /// Override of the body's equatorial radius.
+    pub radius: Option<String>,
+    /// Override of the body's sidereal rotation period.
+    pub rotation_period: Option<String>,
+    /// Material by name [default: fullerene, unless `strength` and `density` give a custom one].
+    pub material: Option<String>,
+    /// Ultimate tensile strength (overrides the material's).
+    pub strength: Option<String>,
+    /// Density (overrides the material's).
+    pub density: Option<String>,
+    /// Safety factor (>= 1) [default: 1].
+    pub safety_factor: Option<f64>,
+    /// Radius of the tether top [default: the balance radius].
+    pub top_radius: Option<String>,
+    /// Payload mass the anchor tension holds at the surface [default: 1 t].
+    pub payload: Option<String>,
+    /// Anchor tension, instead of `payload`.
+    pub anchor_tension: Option<String>,
+}
+
+/// A validated elevator request.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ResolvedElevator {
+    /// The sizing input.
+    pub input: ElevatorInput,
+    /// Whether the top radius is the default balance radius.
+    pub top_default: bool,
+}
+
+impl ElevatorRequest {
+    /// Validates the request (body, material, safety factor, top radius, anchor).
+    pub fn resolve(&self) -> Result<ResolvedElevator, crate::InputError> {
+        use crate::error::input;
+        use crate::mission::q;
+        use crate::units::Dim;
+        let mut body = match &self.custom_body {
+            Some(b) => b.clone(),
+            None => {
+                let name = self.body.as_deref().unwrap_or("earth");
+                Body::by_name(name).ok_or_else(|| {
+                    input(format!(
+                        "body: unknown '{name}' (allowed: {})",
+                        Body::NAMES.join(", ")
+                    ))
+                })?
+            }
+        };
+        let mut custom = false;
+        if let Some(t) = &self.gm {
+            body.gm_m3_s2 = q("gm", t, Dim::GravitationalParameter)?;
+            custom = true;
+        }
+        if let Some(t) = &self.radius {
+            body.radius_m = q("radius", t, Dim::Length)?;
+            custom = true;
+        }
+        if let Some(t) = &self.rotation_period {
+            body.rotation_period_s = q("rotation-period", t, Dim::Duration)?;
+            custom = true;
+        }
+        if custom && self.custom_body.is_none() {
+            body.name = format!("{} (modified)", body.name);
+        }
+        if !(body.gm_m3_s2.is_finite() && body.gm_m3_s2 > 0.0) {
+            return Err(input(format!(
+                "gm: must be positive (got {} m3/s2)",
+                body.gm_m3_s2
+            )));
+        }
+        if !(body.radius_m.is_finite() && body.radius_m > 0.0) {
+            return Err(input(format!(
+                "radius: must be positive (got {} m)",
+                body.radius_m
+            )));
+        }
+        if !(body.rotation_period_s.is_finite() && body.rotation_period_s != 0.0) {
+            return Err(input(format!(
+                "rotation-period: must be non-zero (got {} s)",
+                body.rotation_period_s
+            )));
+        }
+        validate_body(&body).map_err(|e| input(e.to_string()))?;
+
+        let mut m = match &self.material {
+            Some(n) => Material::by_name(n).ok_or_else(|| {
+                input(format!(
+                    "material: unknown '{n}' (allowed: {})",
+                    Material::NAMES.join(", ")
+                ))
+            })?,
+            None => match (&self.strength, &self.density) {
+                (Some(_), Some(_)) => Material::new("custom", f64::NAN, f64::NAN, "command line"),
+                (Some(_), None) => {
+                    return Err(input("density: required with --strength (or give --material)"))
+                }
+                (None, Some(_)) => {
+                    return Err(input("strength: required with --density (or give --material)"))
+                }
+                (None, None) => Material::fullerene(),
+            },
+        };
+        if let Some(t) = &self.strength {
+            m.strength_pa = q("strength", t, Dim::Stress)?;
+            if self.material.is_some() {
+                m.name = format!("{} (modified)", m.name);
+            }
+        }
+        if let Some(t) = &self.density {
+            m.density_kg_m3 = q("density", t, Dim::Density)?;
+            if self.material.is_some() && !m.name.ends_with("(modified)") {
+                m.name = format!("{} (modified)", m.name);
+            }
+        }
+        if !(m.strength_pa.is_finite() && m.strength_pa > 0.0) {
+            return Err(input(format!(
+                "strength: must be positive (got {} Pa)",
+                m.strength_pa
+            )));
+        }
+        if !(m.density_kg_m3.is_finite() && m.density_kg_m3 > 0.0) {
+            return Err(input(format!(
+                "density: must be positive (got {} kg/m3)",
+                m.density_kg_m3
+            )));
+        }
+
+        let sf = self.safety_factor.unwrap_or(1.0);
+        if !(sf.is_finite() && sf >= 1.0) {
+            return Err(input(format!("safety-factor: must be at least 1 (got {sf})")));
+        }
+        let rs = body.synchronous_radius_m();
+        let (top_radius_m, top_default) = match &self.top_radius {
+            Some(t) => (q("top-radius", t, Dim::Length)?, false),
+            None => (balance_radius_m(&body).map_err(|e| input(e.to_string()))?, true),
+        };
+        let top_max = MAX_TOP_RADIUS_SYNCHRONOUS * rs;
+        if !(top_radius_m.is_finite() && top_radius_m > rs && top_radius_m <= top_max) {
+            return Err(input(format!(
+                "top-radius: must be above the synchronous radius {:.1} km and at most {} synchronous radii \
+                 ({:.0} km) (got {} km)",
+                rs / 1e3,
+                MAX_TOP_RADIUS_SYNCHRONOUS,
+                top_max / 1e3,
+                crate::numfmt::sig(top_radius_m / 1e3, 6)
+            )));
+        }
+        let anchor = match (&self.payload, &self.anchor_tension) {
+            (Some(_), Some(_)) => {
+                return Err(input("payload: give payload or anchor-tension, not both"));
+            }
+            (_, Some(t)) => Anchor::TensionN(q("anchor-tension", t, Dim::Force)?),
+            (Some(p), None) => Anchor::PayloadKg(q("payload", p, Dim::Mass)?),
+            (None, None) => Anchor::PayloadKg(1000.0),
+        };
+        match anchor {
+            Anchor::TensionN(x) if x <= 0.0 => {
+                return Err(input(format!("anchor-tension: must be positive (got {x} N)")))
+            }
+            Anchor::PayloadKg(x) if x <= 0.0 => {
+                return Err(input(format!("payload: must be positive (got {x} kg)")))
+            }
+            _ => {}
+        }
+        Ok(ResolvedElevator {
+            input: ElevatorInput {
+                body,
+                material: m,
+                safety_factor: sf,
+                top_radius_m,
+                anchor,
+            },
+            top_default,
+        })
+    }
+}

@@ -6,13 +6,14 @@ use crate::error::input;
 use crate::mission::body_constants;
 use crate::outln;
 use crate::output::{csv_bytes, num, num_sig, out_dir, short, sig, write_atomic, write_figure_atomic};
-use crate::units::{parse, Dim};
 use anyhow::{anyhow, Result};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
-use tetherdyn_analysis::elevator::{self as el, Anchor, ElevatorInput, Sizing};
+use tetherdyn_analysis::elevator::{
+    self as el, Anchor, ElevatorInput, ElevatorRequest, ResolvedElevator, Sizing,
+};
 use tetherdyn_models::body::Body;
 use tetherdyn_models::material::Material;
 
@@ -110,14 +111,10 @@ struct ProfileRow {
     tension_n: f64,
 }
 
-fn qty(flag: &str, text: &str, dim: Dim) -> Result<f64> {
-    parse(text, dim).map_err(|e| input(format!("{flag}: {e}")))
-}
-
 /// The body (and the body file's deprecation note, printed once the run goes on).
-fn resolve_body(a: &Args) -> Result<(Body, Option<String>)> {
+fn request(a: &Args) -> Result<(ElevatorRequest, Option<String>)> {
     let mut note = None;
-    let mut body = match &a.body_file {
+    let custom_body = match &a.body_file {
         Some(path) => {
             let text = std::fs::read_to_string(path)
                 .map_err(|e| input(format!("body-file: cannot read {}: {e}", path.display())))?;
@@ -132,94 +129,27 @@ fn resolve_body(a: &Args) -> Result<(Body, Option<String>)> {
             let mut renamed = Vec::new();
             let b = crate::case::body_table(table, Some("custom"), &prefix, &mut renamed)?;
             note = crate::mission::deprecation_note("body-file", path, &renamed);
-            b
+            Some(b)
         }
-        None => Body::by_name(&a.body).ok_or_else(|| {
-            input(format!(
-                "body: unknown '{}' (allowed: {})",
-                a.body,
-                Body::NAMES.join(", ")
-            ))
-        })?,
+        None => None,
     };
-    let mut custom = false;
-    if let Some(t) = &a.gm {
-        body.gm_m3_s2 = qty("gm", t, Dim::GravitationalParameter)?;
-        custom = true;
-    }
-    if let Some(t) = &a.radius {
-        body.radius_m = qty("radius", t, Dim::Length)?;
-        custom = true;
-    }
-    if let Some(t) = &a.rotation_period {
-        body.rotation_period_s = qty("rotation-period", t, Dim::Duration)?;
-        custom = true;
-    }
-    if custom && a.body_file.is_none() {
-        body.name = format!("{} (modified)", body.name);
-    }
-    if !(body.gm_m3_s2.is_finite() && body.gm_m3_s2 > 0.0) {
-        return Err(input(format!(
-            "gm: must be positive (got {} m3/s2)",
-            body.gm_m3_s2
-        )));
-    }
-    if !(body.radius_m.is_finite() && body.radius_m > 0.0) {
-        return Err(input(format!(
-            "radius: must be positive (got {} m)",
-            body.radius_m
-        )));
-    }
-    if !(body.rotation_period_s.is_finite() && body.rotation_period_s != 0.0) {
-        return Err(input(format!(
-            "rotation-period: must be non-zero (got {} s)",
-            body.rotation_period_s
-        )));
-    }
-    el::validate_body(&body).map_err(|e| input(e.to_string()))?;
-    Ok((body, note))
-}
-
-fn resolve_material(a: &Args) -> Result<Material> {
-    let mut m = match &a.material {
-        Some(n) => Material::by_name(n).ok_or_else(|| {
-            input(format!(
-                "material: unknown '{n}' (allowed: {})",
-                Material::NAMES.join(", ")
-            ))
-        })?,
-        None => match (&a.strength, &a.density) {
-            (Some(_), Some(_)) => Material::new("custom", f64::NAN, f64::NAN, "command line"),
-            (Some(_), None) => return Err(input("density: required with --strength (or give --material)")),
-            (None, Some(_)) => return Err(input("strength: required with --density (or give --material)")),
-            (None, None) => Material::fullerene(),
+    Ok((
+        ElevatorRequest {
+            body: Some(a.body.clone()),
+            custom_body,
+            gm: a.gm.clone(),
+            radius: a.radius.clone(),
+            rotation_period: a.rotation_period.clone(),
+            material: a.material.clone(),
+            strength: a.strength.clone(),
+            density: a.density.clone(),
+            safety_factor: Some(a.safety_factor),
+            top_radius: a.top_radius.clone(),
+            payload: a.payload.clone(),
+            anchor_tension: a.anchor_tension.clone(),
         },
-    };
-    if let Some(t) = &a.strength {
-        m.strength_pa = qty("strength", t, Dim::Stress)?;
-        if a.material.is_some() {
-            m.name = format!("{} (modified)", m.name);
-        }
-    }
-    if let Some(t) = &a.density {
-        m.density_kg_m3 = qty("density", t, Dim::Density)?;
-        if a.material.is_some() && !m.name.ends_with("(modified)") {
-            m.name = format!("{} (modified)", m.name);
-        }
-    }
-    if !(m.strength_pa.is_finite() && m.strength_pa > 0.0) {
-        return Err(input(format!(
-            "strength: must be positive (got {} Pa)",
-            m.strength_pa
-        )));
-    }
-    if !(m.density_kg_m3.is_finite() && m.density_kg_m3 > 0.0) {
-        return Err(input(format!(
-            "density: must be positive (got {} kg/m3)",
-            m.density_kg_m3
-        )));
-    }
-    Ok(m)
+        note,
+    ))
 }
 
 fn compare_row(body: &Body, m: &Material, sf: f64, top_radius_m: f64, anchor: Anchor) -> Result<CompareRow> {
@@ -253,58 +183,25 @@ fn compare_row(body: &Body, m: &Material, sf: f64, top_radius_m: f64, anchor: An
 pub fn run(args: Args) -> Result<()> {
     crate::output::check_given(args.out.as_deref())?;
     // --- validate and compute everything before touching the file system ---
-    let (body, note) = resolve_body(&args)?;
-    let material = resolve_material(&args)?;
-    let sf = args.safety_factor;
-    if !(sf.is_finite() && sf >= 1.0) {
-        return Err(input(format!("safety-factor: must be at least 1 (got {sf})")));
-    }
+    let (req, note) = request(&args)?;
+    let ResolvedElevator {
+        input: inp,
+        top_default,
+    } = req.resolve()?;
+    let (body, material, sf, top_radius_m, anchor) = (
+        inp.body.clone(),
+        inp.material.clone(),
+        inp.safety_factor,
+        inp.top_radius_m,
+        inp.anchor,
+    );
+    let rs = body.synchronous_radius_m();
     if !(2..=MAX_POINTS).contains(&args.points) {
         return Err(input(format!(
             "points: must be in [2, {MAX_POINTS}] (got {})",
             args.points
         )));
     }
-    let rs = body.synchronous_radius_m();
-    let (top_radius_m, top_default) = match &args.top_radius {
-        Some(t) => (qty("top-radius", t, Dim::Length)?, false),
-        None => (
-            el::balance_radius_m(&body).map_err(|e| input(e.to_string()))?,
-            true,
-        ),
-    };
-    let top_max = el::MAX_TOP_RADIUS_SYNCHRONOUS * rs;
-    if !(top_radius_m.is_finite() && top_radius_m > rs && top_radius_m <= top_max) {
-        return Err(input(format!(
-            "top-radius: must be above the synchronous radius {:.1} km and at most {} synchronous radii \
-             ({:.0} km) (got {} km)",
-            rs / 1e3,
-            el::MAX_TOP_RADIUS_SYNCHRONOUS,
-            top_max / 1e3,
-            sig(top_radius_m / 1e3, 6)
-        )));
-    }
-    let anchor = match (&args.payload, &args.anchor_tension) {
-        (_, Some(t)) => Anchor::TensionN(qty("anchor-tension", t, Dim::Force)?),
-        (Some(p), None) => Anchor::PayloadKg(qty("payload", p, Dim::Mass)?),
-        (None, None) => Anchor::PayloadKg(1000.0),
-    };
-    match anchor {
-        Anchor::TensionN(x) if x <= 0.0 => {
-            return Err(input(format!("anchor-tension: must be positive (got {x} N)")))
-        }
-        Anchor::PayloadKg(x) if x <= 0.0 => {
-            return Err(input(format!("payload: must be positive (got {x} kg)")))
-        }
-        _ => {}
-    }
-    let inp = ElevatorInput {
-        body: body.clone(),
-        material: material.clone(),
-        safety_factor: sf,
-        top_radius_m,
-        anchor,
-    };
     let sizing = el::size(&inp).map_err(|e| input(e.to_string()))?;
     let tr1 = el::taper_ratio(&body, &material, 1.0).ok();
     let tr2 = el::taper_ratio(&body, &material, 2.0).ok();

@@ -81,7 +81,10 @@ pub trait LaneProblem<const N: usize, const W: usize, const E: usize> {
 /// Tolerances and limits of a batch run (the same for every job).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BatchOptions {
+    /// Relative tolerance of the local error estimate (scaled by the larger of |y| at the step's
+    /// two ends, per component).
     pub rtol: f64,
+    /// Absolute tolerance of the local error estimate, in the units of the state.
     pub atol: f64,
     /// First trial step of every trajectory.
     pub h_init: f64,
@@ -97,7 +100,10 @@ pub struct BatchOptions {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum BatchEnd {
     /// Terminal event `index` occurred.
-    Event { index: usize },
+    Event {
+        /// Index of the event that fired, among the problem's `E` event functions.
+        index: usize,
+    },
     /// `t_end` reached without an event.
     #[default]
     EndTime,
@@ -112,10 +118,15 @@ pub enum BatchEnd {
 /// The end of one batched trajectory.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LaneOutcome<const N: usize> {
+    /// Time at which the trajectory ended (the event time, `t_end`, or the end of the last accepted step).
     pub t: f64,
+    /// State at `t` (from the dense output when an event ended the trajectory).
     pub y: [f64; N],
+    /// Why the trajectory ended.
     pub end: BatchEnd,
+    /// Accepted steps.
     pub accepted: u32,
+    /// Rejected step attempts.
     pub rejected: u32,
     /// Closest approach to zero of event 0 at an extremum the in-step search refined (infinite
     /// when none): how near the trajectory came to grazing that event.

@@ -6,6 +6,7 @@
 //! [`solve`] integrates to an end time or a terminal [`Event`]; [`Stepper`] gives step-by-step
 //! access with each method's own dense output. [`problems`] holds test problems with known
 //! solutions.
+#![warn(missing_docs)]
 
 pub mod crossing;
 pub mod problems;

@@ -115,7 +115,10 @@ pub enum Termination {
     /// Reached `t_end`.
     EndTime,
     /// A terminal event fired (index into the event slice).
-    Event { index: usize },
+    Event {
+        /// Index of the event that fired, into the event slice.
+        index: usize,
+    },
     /// `Options::max_steps` attempts were used up.
     MaxSteps,
     /// The step size fell below the resolution of `t`.

@@ -1,5 +1,6 @@
 //! Tether dynamics models and the environment they live in. Each model states its equations in its
 //! doc comments with the dissertation's equation numbers (P. Mantri, 2007).
+#![warn(missing_docs)]
 
 pub mod body;
 pub mod long;

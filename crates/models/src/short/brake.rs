@@ -28,7 +28,11 @@ pub enum Brake {
     Locking,
     /// A friction brake with static friction T~s: holds while T~dem <= T~s, slides when it exceeds
     /// it. `None` = the sliding friction at rest, T~0 of the law.
-    StickSlip { nd_static_friction: Option<f64> },
+    StickSlip {
+        /// Static friction T~s, nondimensional like the tension (T / (mbar Lf Omega^2)); `None`
+        /// takes the law's tension at rest, T~0.
+        nd_static_friction: Option<f64>,
+    },
 }
 
 impl Brake {

@@ -15,6 +15,7 @@ use tetherdyn_numerics::OdeSystem;
 /// The Cartesian short-tether system with a given tension law.
 #[derive(Debug, Clone, Copy)]
 pub struct Cartesian {
+    /// The deployer's tension law T~(L~, L~').
     pub law: TensionLaw,
 }
 

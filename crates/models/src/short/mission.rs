@@ -7,10 +7,14 @@ use serde::{Deserialize, Serialize};
 /// Invalid mission parameters; names the field and the allowed range.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum MissionError {
+    /// A parameter lies outside its allowed range (or is not finite).
     #[error("{field}: must be {allowed}, got {value}")]
     OutOfRange {
+        /// Name of the offending parameter (e.g. `mass`, `nd-speed`).
         field: &'static str,
+        /// The allowed range, in words.
         allowed: &'static str,
+        /// The value given, in the parameter's own unit (SI or nondimensional).
         value: f64,
     },
 }

@@ -34,7 +34,9 @@ pub enum Formulation {
 /// An initial position (IP): in-plane angle theta0 and out-of-plane angle phi0, in radians.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct InitialPosition {
+    /// In-plane angle theta(0) from the local vertical, in rad.
     pub theta0_rad: f64,
+    /// Out-of-plane angle phi(0), in rad.
     pub phi0_rad: f64,
 }
 

@@ -39,18 +39,35 @@ use tetherdyn_numerics::OdeSystem;
 #[serde(tag = "profile", rename_all = "snake_case")]
 pub enum LengthProfile {
     /// L~ = l0 + rate t~ (rate >= 0; 0 is a fixed length).
-    ConstantRate { l0: f64, rate: f64 },
+    ConstantRate {
+        /// Length L~0 at t~ = 0, nondimensional (L/Lf), > 0.
+        l0: f64,
+        /// Deployment rate v~ = L' / (Omega Lf), nondimensional, >= 0.
+        rate: f64,
+    },
     /// L~ = l0 exp(c t~), i.e. L~' = c L~.
-    Exponential { l0: f64, c: f64 },
+    Exponential {
+        /// Length L~0 at t~ = 0, nondimensional (L/Lf), > 0.
+        l0: f64,
+        /// Growth rate c (L' = c Omega L), nondimensional, > 0.
+        c: f64,
+    },
     /// Piecewise-linear through (t_i, l_i); t strictly increasing, l > 0.
-    Table { t: Vec<f64>, l: Vec<f64> },
+    Table {
+        /// Knot times t~_i, nondimensional (Omega t), strictly increasing.
+        t: Vec<f64>,
+        /// Lengths L~_i at the knots, nondimensional (L/Lf), > 0; as many as `t`.
+        l: Vec<f64>,
+    },
 }
 
 /// Invalid profile parameters; names the field.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{field}: {message}")]
 pub struct ProfileError {
+    /// Name of the offending parameter as the CLI spells it (e.g. `start-length`, `length-table`).
     pub field: &'static str,
+    /// What is wrong with it.
     pub message: String,
 }
 
@@ -193,6 +210,7 @@ impl LengthProfile {
 /// The prescribed-length system, state [theta, phi, theta', phi'] (eqs. 2.8, 2.9).
 #[derive(Debug, Clone, Copy)]
 pub struct Prescribed<'a> {
+    /// The length law L~(t~) the deployer follows.
     pub profile: &'a LengthProfile,
     /// Table piece to use (see [`LengthProfile::eval`]); `None` for the analytic laws.
     pub segment: Option<usize>,

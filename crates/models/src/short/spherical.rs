@@ -13,6 +13,7 @@ use tetherdyn_numerics::OdeSystem;
 /// The spherical short-tether system with a given tension law.
 #[derive(Debug, Clone, Copy)]
 pub struct Spherical {
+    /// The deployer's tension law T~(L~, L~').
     pub law: TensionLaw,
 }
 

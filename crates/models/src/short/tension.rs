@@ -26,16 +26,31 @@ use serde::{Deserialize, Serialize};
 #[serde(tag = "law", rename_all = "lowercase")]
 pub enum TensionLaw {
     /// Constant deployer friction (the dissertation's model).
-    Constant { nd_tension: f64 },
+    Constant {
+        /// T~0 = T0 / (mbar Lf Omega^2), nondimensional (eq. 2.10).
+        nd_tension: f64,
+    },
     /// Friction plus a term in speed squared (SEDS-type deployer, Carroll AIAA 93-4764).
-    Quadratic { nd_tension: f64, nd_k: f64 },
+    Quadratic {
+        /// T~0 = T0 / (mbar Lf Omega^2), nondimensional: the tension at rest.
+        nd_tension: f64,
+        /// k~ = k Lf / mbar, nondimensional coefficient of L~'^2 (k in N s^2/m^2).
+        nd_k: f64,
+    },
     /// Closed-loop control of the Rupp type, saturated; a brake cannot push (nd_min >= 0).
     Feedback {
+        /// Gain a on the length error L~ - L~c, nondimensional (the loop's stiffness).
         a: f64,
+        /// Gain b on the rate L~', nondimensional (the loop's damping).
         b: f64,
+        /// Gain c on the length L~, nondimensional (c = 3 balances the gravity gradient on the
+        /// local vertical).
         c: f64,
+        /// Commanded length L~c = Lc / Lf, nondimensional, in (0, 1].
         nd_commanded_length: f64,
+        /// Lower saturation limit T~min of the tension, nondimensional, >= 0.
         nd_min: f64,
+        /// Upper saturation limit T~max of the tension, nondimensional, >= T~min.
         nd_max: f64,
     },
 }
@@ -44,8 +59,11 @@ pub enum TensionLaw {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{field}: must be {allowed}, got {value}")]
 pub struct LawError {
+    /// Name of the offending parameter as the CLI spells it (e.g. `nd-tension`, `t-min`).
     pub field: &'static str,
+    /// The allowed range, in words.
     pub allowed: &'static str,
+    /// The value given.
     pub value: f64,
 }
 

@@ -32,8 +32,11 @@ pub const MAX_SWITCHES: usize = 100_000;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum BrakePhase {
+    /// The tether pays out under the friction law.
     Sliding,
+    /// The brake holds the tether at a fixed length L~hold (T~dem between 0 and T~s).
     Held,
+    /// The tether is slack (T~dem would be negative): the bodies fly free inside |r~| = L~hold.
     Slack,
 }
 use BrakePhase as Phase;
@@ -41,8 +44,12 @@ use BrakePhase as Phase;
 /// A stick-slip run: its end, work counters and every phase change (time, phase entered).
 #[derive(Debug, Clone, PartialEq)]
 pub struct StickSlipRun {
+    /// How the run ended, with its final length (L~hold for a held or slack end).
     pub end: DeployEnd,
+    /// Work counters summed over all segments.
     pub stats: Stats,
+    /// Every phase entered, as (time t~, nondimensional (Omega t); phase), starting with the
+    /// start phase at t~ = 0.
     pub switches: Vec<(f64, BrakePhase)>,
 }
 

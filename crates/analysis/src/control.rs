@@ -33,12 +33,19 @@ use tetherdyn_numerics::{solve, Direction, Event, Method, Options, Stats, Termin
 /// One output point of a run, in spherical variables (nondimensional; angles in radians).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Sample {
+    /// Time t~ = Omega t, nondimensional.
     pub t: f64,
+    /// Length L~ = L/Lf, nondimensional.
     pub length: f64,
+    /// Deployment rate L~' = L' / (Omega Lf), nondimensional.
     pub length_rate: f64,
+    /// In-plane angle theta from the local vertical, in rad.
     pub theta: f64,
+    /// Out-of-plane angle phi, in rad.
     pub phi: f64,
+    /// In-plane rate theta' = d theta / dt~, in rad per unit t~.
     pub theta_rate: f64,
+    /// Out-of-plane rate phi' = d phi / dt~, in rad per unit t~.
     pub phi_rate: f64,
     /// Tension T~ acting (feedback: after saturation; prescribed: the required one, unclipped).
     pub tension: f64,
@@ -47,9 +54,16 @@ pub struct Sample {
 /// A named event with its time and the length and rate there.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ControlEvent {
+    /// The event's name: feedback runs `length_reached`, `full`, `collapsed`, `saturated_min`
+    /// (`slack` when T~min = 0), `saturated_max`, `length_rate_zero`, `time_limit`; prescribed
+    /// runs `slack`, `taut`, `full` (module docs); [`crate::deploy`] adds `held`, `slides` and
+    /// `slack` for the stick-slip brake.
     pub name: &'static str,
+    /// Time t~ of the event, nondimensional (Omega t).
     pub t: f64,
+    /// Length L~ = L/Lf at the event, nondimensional.
     pub length: f64,
+    /// Deployment rate L~' at the event, nondimensional (units of Omega Lf).
     pub length_rate: f64,
 }
 
@@ -100,15 +114,21 @@ impl FeedbackSettings {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ControlEnd {
+    /// The controller brought the length to L~c: |L~ - L~c| <= `length_tol` · L~c and
+    /// |L~'| <= `speed_tol`.
     LengthReached,
+    /// L~ reached 1: the tether ran out before the controller stopped it.
     Full,
+    /// L~ fell below eps/2: the controller reeled the tether in.
     Collapsed,
+    /// None of the above within the time limit.
     DidNotFinish,
     /// The integration failed (see [`crate::sweep::Outcome::Failed`]).
     Failed,
 }
 
 impl ControlEnd {
+    /// Name used in CSV and JSON (`integration_failed` for [`ControlEnd::Failed`]).
     pub fn as_str(&self) -> &'static str {
         match self {
             ControlEnd::LengthReached => "length_reached",
@@ -125,16 +145,20 @@ impl ControlEnd {
 pub struct Libration {
     /// Window length (t~).
     pub window: f64,
+    /// Largest |theta| in the window, in rad.
     pub theta_max_abs_rad: f64,
+    /// Largest |phi| in the window, in rad.
     pub phi_max_abs_rad: f64,
-    /// Largest |L~ - L~c| / L~c and |L~'| in the window.
+    /// Largest |L~ - L~c| / L~c in the window (a fraction of L~c).
     pub length_error_max: f64,
+    /// Largest |L~'| in the window, nondimensional (units of Omega Lf).
     pub length_rate_max_abs: f64,
 }
 
 /// Result of a feedback run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FeedbackRun {
+    /// How the run ended.
     pub end: ControlEnd,
     /// Time of the end event (t~), before the settle window.
     pub t_end: f64,
@@ -142,12 +166,16 @@ pub struct FeedbackRun {
     pub at_end: Sample,
     /// Non-terminal and terminal events in time order.
     pub events: Vec<ControlEvent>,
-    /// Largest |theta| and |phi| during the deployment (up to `t_end`).
+    /// Largest |theta| during the deployment (up to `t_end`), in rad.
     pub theta_max_abs_rad: f64,
+    /// Largest |phi| during the deployment (up to `t_end`), in rad.
     pub phi_max_abs_rad: f64,
     /// Largest tension T~ during the deployment.
     pub tension_max: f64,
+    /// Residual libration over the settle window; `None` unless the run ended `length_reached`
+    /// and the settle time is > 0.
     pub libration: Option<Libration>,
+    /// Work counters of the deployment and the settle window together.
     #[serde(skip)]
     pub stats: Stats,
 }
@@ -485,6 +513,7 @@ pub enum PrescribedEnd {
 }
 
 impl PrescribedEnd {
+    /// Name used in CSV and JSON.
     pub fn as_str(&self) -> &'static str {
         match self {
             PrescribedEnd::Full => "full",
@@ -497,13 +526,18 @@ impl PrescribedEnd {
 /// Result of a prescribed run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PrescribedRun {
+    /// How the run ended.
     pub end: PrescribedEnd,
+    /// The last output point, with its required tension.
     pub at_end: Sample,
     /// `slack` / `taut` (and `full`) events in time order.
     pub events: Vec<ControlEvent>,
-    /// Smallest and largest required tension T~ over the output points and located events.
+    /// Smallest required tension T~ over the output points and located events, nondimensional
+    /// (negative: slack).
     pub tension_min: f64,
+    /// Largest required tension T~ over the output points and located events, nondimensional.
     pub tension_max: f64,
+    /// Work counters summed over the table's segments.
     #[serde(skip)]
     pub stats: Stats,
 }

@@ -19,75 +19,130 @@ use tetherdyn_models::short::{Formulation, InitialPosition, TensionLaw};
 /// One row of the time-series CSV.
 #[derive(Debug, Clone, Serialize)]
 pub struct TrajectoryRow {
+    /// Time t~ = Omega t, nondimensional.
     pub t_nd: f64,
+    /// Time t, in s (dimensional missions only).
     pub t_s: Option<f64>,
+    /// Deployed length L~ = L/Lf, nondimensional.
     pub length_frac: f64,
+    /// Deployed length L, in m (dimensional missions only).
     pub length_m: Option<f64>,
+    /// Deployment rate L~' = L' / (Omega Lf), nondimensional.
     pub length_rate_nd: f64,
+    /// Deployment rate L', in m/s (dimensional missions only).
     pub length_rate_m_s: Option<f64>,
+    /// In-plane angle theta from the local vertical, in degrees.
     pub theta_deg: f64,
+    /// Out-of-plane angle phi, in degrees.
     pub phi_deg: f64,
+    /// In-plane rate theta' = d theta / dt~, in rad per unit t~ (i.e. in units of Omega).
     pub theta_rate_nd: f64,
+    /// Out-of-plane rate phi' = d phi / dt~, in rad per unit t~ (i.e. in units of Omega).
     pub phi_rate_nd: f64,
-    /// Tension acting (friction and feedback laws) or required (prescribed law, unclipped).
+    /// Tension T~ = T / (mbar Lf Omega^2), nondimensional: acting (friction and feedback laws,
+    /// stick-slip brake) or required (prescribed law, unclipped).
     pub tension_nd: f64,
+    /// The same tension T, in N (dimensional missions only).
     pub tension_n: Option<f64>,
 }
 
 /// An event in the report, with dimensional values where the mission has them.
 #[derive(Debug, Clone, Serialize)]
 pub struct DeployEvent {
+    /// The event's name (see [`ControlEvent::name`]).
     pub name: &'static str,
+    /// Time t~ of the event, nondimensional (Omega t).
     pub t_nd: f64,
+    /// Time of the event, in s (dimensional missions only).
     pub t_s: Option<f64>,
+    /// Length L~ = L/Lf at the event, nondimensional.
     pub length_fraction: f64,
+    /// Length at the event, in m (dimensional missions only).
     pub length_m: Option<f64>,
+    /// Deployment rate L' at the event, in m/s (dimensional missions only).
     pub length_rate_m_s: Option<f64>,
 }
 
+/// A feedback run's residual libration over the settle window after `length_reached`
+/// ([`Libration`] in report units).
 #[derive(Debug, Clone, Serialize)]
 pub struct LibrationSummary {
+    /// Length of the settle window, in orbits (t~ / 2 pi).
     pub window_orbits: f64,
+    /// Largest |theta| in the window, in degrees.
     pub theta_max_abs_deg: f64,
+    /// Largest |phi| in the window, in degrees.
     pub phi_max_abs_deg: f64,
+    /// Largest |L - Lc| / Lc in the window, as a fraction of the commanded length Lc.
     pub length_error_max_fraction_of_lc: f64,
+    /// Largest |L'| in the window, in m/s (dimensional missions only).
     pub length_rate_max_abs_m_s: Option<f64>,
+    /// Largest |L~'| in the window, nondimensional (units of Omega Lf).
     pub length_rate_max_abs_nd: f64,
 }
 
+/// The report of one deployment: outcome, final state, extremes, events and work counters, with
+/// dimensional values (the `Option`s) where the mission has them.
 #[derive(Debug, Clone, Serialize)]
 pub struct DeploySummary {
+    /// How the run ended, named as by [`crate::sweep::Outcome::as_str`] (friction laws),
+    /// [`ControlEnd::as_str`](crate::control::ControlEnd::as_str) (feedback) or
+    /// [`PrescribedEnd::as_str`](crate::control::PrescribedEnd::as_str) (prescribed length).
     pub outcome: &'static str,
+    /// The deployer law: `constant`, `quadratic`, `feedback` or `prescribed`.
     pub law: &'static str,
     /// The brake at L' = 0: locking or stick-slip (events held / slides / slack).
     pub brake: &'static str,
+    /// Final length L at the end event, in m (dimensional missions only).
     pub final_length_m: Option<f64>,
+    /// Final length L~ = L/Lf at the end event, nondimensional.
     pub final_length_fraction: f64,
+    /// Deployment rate L' at the end event, in m/s (dimensional missions only).
     pub final_speed_m_s: Option<f64>,
+    /// Deployment rate L~' at the end event, nondimensional (units of Omega Lf).
     pub final_speed_nd: f64,
+    /// Time of the end event, in s (dimensional missions only).
     pub stop_time_s: Option<f64>,
+    /// Time t~ of the end event, nondimensional (Omega t).
     pub stop_time_nd: f64,
+    /// Time of the end event, in orbits (t~ / 2 pi).
     pub stop_time_orbits: f64,
+    /// The mission's T~0, nondimensional (eq. 2.10; T~min for the feedback law).
     pub nd_tension: f64,
+    /// The mission's L~'0 = L'0 / (Omega Lf), nondimensional (eq. 2.10).
     pub nd_speed: f64,
+    /// Initial in-plane angle theta0, in degrees.
     pub theta0_deg: f64,
+    /// Initial out-of-plane angle phi0, in degrees.
     pub phi0_deg: f64,
-    /// Largest |theta| and |phi| up to the end event.
+    /// Largest |theta| up to the end event, in degrees.
     pub theta_max_abs_deg: f64,
+    /// Largest |phi| up to the end event, in degrees.
     pub phi_max_abs_deg: f64,
+    /// Smallest tension over the time series, in N (dimensional missions only).
     pub tension_min_n: Option<f64>,
+    /// Largest tension over the time series, in N (dimensional missions only).
     pub tension_max_n: Option<f64>,
+    /// Smallest tension T~ over the time series, nondimensional (negative: slack).
     pub tension_min_nd: f64,
+    /// Largest tension T~ over the time series, nondimensional.
     pub tension_max_nd: f64,
-    /// First `slack` event (prescribed: required tension < 0; feedback with T_min = 0: command < 0).
+    /// Time of the first `slack` event, in s (prescribed: required tension < 0; feedback with
+    /// T_min = 0: command < 0); dimensional missions only.
     pub slack_time_s: Option<f64>,
+    /// Time t~ of the first `slack` event, nondimensional; `None` when the tether never went slack.
     pub slack_time_nd: Option<f64>,
+    /// The run's events in time order (none for the friction laws with the locking brake).
     pub events: Vec<DeployEvent>,
     /// Feedback runs: libration over the settle window after length_reached.
     pub libration_after: Option<LibrationSummary>,
+    /// Accepted integration steps.
     pub steps: u32,
+    /// Rejected integration steps.
     pub rejected_steps: u32,
+    /// Evaluations of the equations' right-hand side.
     pub rhs_evaluations: usize,
+    /// Formulation integrated; `None` for the prescribed law (its own 4-state form).
     pub formulation: Option<Formulation>,
 }
 

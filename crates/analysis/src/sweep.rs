@@ -22,10 +22,14 @@ const BLOCK: usize = 128;
 /// Invalid sweep settings; names the field and the allowed range.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SweepError {
+    /// A setting lies outside its allowed range (or is not finite).
     #[error("{field}: must be {allowed}, got {value}")]
     OutOfRange {
+        /// Name of the offending setting as the CLI spells it (e.g. `rtol`, `ip-step`).
         field: &'static str,
+        /// The allowed range, in words.
         allowed: &'static str,
+        /// The value given, in the setting's own unit (degrees for the IP grid).
         value: f64,
     },
 }
@@ -45,10 +49,15 @@ fn check(ok: bool, field: &'static str, allowed: &'static str, value: f64) -> Re
 /// The grid of initial positions: theta0 (rows) and phi0 (columns), in degrees.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct IpGrid {
+    /// Smallest in-plane angle theta0, in degrees (>= -90).
     pub theta_min_deg: f64,
+    /// Largest in-plane angle theta0, in degrees (<= 90); reached when the step divides the range.
     pub theta_max_deg: f64,
+    /// Smallest out-of-plane angle phi0, in degrees (>= -90).
     pub phi_min_deg: f64,
+    /// Largest out-of-plane angle phi0, in degrees (<= 90); reached when the step divides the range.
     pub phi_max_deg: f64,
+    /// Spacing of both axes, in degrees, in (0, 180].
     pub step_deg: f64,
 }
 
@@ -207,6 +216,7 @@ impl IpGrid {
 /// Numerical settings of a sweep.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SweepOptions {
+    /// Form of the equations to integrate (Cartesian, the default, or spherical).
     pub formulation: Formulation,
     /// Relative tolerance of the adaptive integrator.
     pub rtol: f64,
@@ -230,8 +240,10 @@ pub struct SweepOptions {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "lowercase")]
 pub enum MethodName {
+    /// Dormand–Prince 5(4), [`Method::Dopri5`] (the default).
     #[default]
     Dopri5,
+    /// Dormand–Prince 8(5,3), [`Method::Dop853`].
     Dop853,
 }
 
@@ -260,7 +272,6 @@ impl Default for SweepOptions {
 }
 
 impl SweepOptions {
-    /// Checks tolerances, eps and the time limit.
     /// Sets the formulation by name: `cartesian` (the orbital frame) or `spherical` (eqs. 2.7-2.9).
     pub fn set_formulation(&mut self, name: &str) -> Result<(), crate::InputError> {
         self.formulation = match name {
@@ -289,6 +300,7 @@ impl SweepOptions {
         Ok(())
     }
 
+    /// Checks tolerances, eps, the time limit and a stick-slip brake's static friction.
     pub fn validate(&self) -> Result<(), SweepError> {
         // Tolerances below these cannot be met in double precision (the step size underflows or
         // the step budget is spent), and eps below 1e-12 overflows the first derivatives.
@@ -362,6 +374,7 @@ impl Outcome {
 /// The end of one deployment, nondimensional.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct DeployEnd {
+    /// How the deployment ended.
     pub outcome: Outcome,
     /// Final length L~ = L/Lf (at the event; at the time limit for did-not-finish).
     pub final_fraction: f64,
@@ -600,6 +613,7 @@ pub struct Summary {
     /// finite tolerance. Counted, and in their bands as computed.
     #[serde(default)]
     pub grazing: usize,
+    /// Number of IPs (ends) summarised.
     pub n_ips: usize,
     /// Stick-slip brake: runs held by the brake at the time limit (counted in their length band).
     #[serde(default)]
@@ -706,16 +720,22 @@ pub fn summarize_weighted(ends: &[DeployEnd], weights: Option<&[f64]>) -> Summar
 /// One IP's result.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct IpResult {
+    /// In-plane initial angle theta0, in degrees.
     pub theta0_deg: f64,
+    /// Out-of-plane initial angle phi0, in degrees.
     pub phi0_deg: f64,
+    /// How the deployment from this IP ended.
     pub end: DeployEnd,
 }
 
 /// A whole sweep: per-IP results (theta-major) and the summary.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Sweep {
+    /// The grid of initial positions swept.
     pub grid: IpGrid,
+    /// One result per IP, theta-major (as [`IpGrid::points`]).
     pub ips: Vec<IpResult>,
+    /// AD, PFD and the band counts over all IPs (solid-angle metrics on the grid).
     pub summary: Summary,
     /// Trajectories actually integrated (fewer than IPs when the mirror symmetry was used).
     pub trajectories: usize,

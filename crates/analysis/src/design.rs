@@ -40,10 +40,14 @@ use tetherdyn_models::short::{DimMission, TensionLaw};
 /// Invalid design input; names the field and the allowed range.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum DesignError {
+    /// An input lies outside its allowed range (or is not finite).
     #[error("{field}: must be {allowed}, got {value}")]
     OutOfRange {
+        /// Name of the offending input as the CLI spells it (e.g. `tension-range`, `target-pfd`).
         field: &'static str,
+        /// The allowed range, in words.
         allowed: &'static str,
+        /// The value given, in the input's own unit (SI, percent or a count).
         value: f64,
     },
 }
@@ -68,7 +72,10 @@ pub enum Deployer {
     #[default]
     Constant,
     /// T = T0 + k L'^2, k in N s^2/m^2; k~ = k Lf / mbar.
-    Quadratic { k_n_s2_per_m2: f64 },
+    Quadratic {
+        /// Coefficient k of the speed-squared term, in N s^2/m^2 (>= 0).
+        k_n_s2_per_m2: f64,
+    },
 }
 
 impl Deployer {
@@ -118,14 +125,18 @@ impl Deployer {
     }
 }
 
-/// A closed interval [min, max] in the SI unit of its field.
+/// A closed interval [min, max] in the unit of its field (SI in [`OperatingRanges`],
+/// nondimensional in [`NdRanges`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Range {
+    /// Lower end.
     pub min: f64,
+    /// Upper end (>= `min`).
     pub max: f64,
 }
 
 impl Range {
+    /// The interval [min, max] (not checked).
     pub fn new(min: f64, max: f64) -> Self {
         Range { min, max }
     }
@@ -150,8 +161,11 @@ impl Range {
 /// Operating ranges of the three design parameters, SI.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct OperatingRanges {
+    /// Deployer friction tension T0, in N.
     pub tension_n: Range,
+    /// Effective mass mbar, in kg.
     pub mass_kg: Range,
+    /// Initial separation velocity L'0, in m/s.
     pub speed_m_s: Range,
 }
 
@@ -178,8 +192,16 @@ impl OperatingRanges {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "metric", rename_all = "lowercase")]
 pub enum Target {
-    Pfd { percent: f64 },
-    Ad { percent: f64 },
+    /// PFD (share of IPs that deploy fully) at least `percent`.
+    Pfd {
+        /// Required PFD, in percent, in [0, 100].
+        percent: f64,
+    },
+    /// AD (mean of min(L/Lf, 1) over the IPs) at least `percent`.
+    Ad {
+        /// Required AD, in percent, in [0, 100].
+        percent: f64,
+    },
 }
 
 impl Default for Target {
@@ -240,7 +262,9 @@ impl Target {
 /// Numerical settings of the design tools.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct DesignOptions {
+    /// The IPs of every sweep.
     pub grid: IpGrid,
+    /// Numerical settings of every sweep.
     pub sweep: SweepOptions,
     /// Bisection tolerance as a fraction of the operating-range width (single changes) or of the
     /// normalised ray length (combined change).
@@ -296,13 +320,19 @@ impl DesignOptions {
 /// One direct run: a dimensional mission, its nondimensional point and its AD/PFD.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Evaluation {
+    /// The mission run (SI units).
     pub mission: DimMission,
+    /// T~0 = T0 / (mbar Lf Omega^2), nondimensional (eq. 2.10).
     pub nd_tension: f64,
+    /// L~'0 = L'0 / (Omega Lf), nondimensional (eq. 2.10).
     pub nd_speed: f64,
     /// k~ of the quadratic law; `None` for constant friction.
     pub nd_k: Option<f64>,
+    /// Average deployment AD, in percent.
     pub ad: f64,
+    /// Percentage of full deployment PFD, in percent.
     pub pfd: f64,
+    /// IP runs that reached neither event within the time limit.
     pub did_not_finish: usize,
     /// IP runs whose integration failed ([`crate::sweep::Outcome::Failed`]).
     #[serde(default)]
@@ -345,9 +375,13 @@ pub fn evaluate(m: &DimMission, deployer: &Deployer, target: &Target, opts: &Des
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Parameter {
+    /// Initial separation velocity L'0, m/s (raising it helps deployment).
     Speed,
+    /// Deployer friction tension T0, N (lowering it helps deployment).
     Tension,
+    /// Effective mass mbar, kg (raising it helps deployment).
     Mass,
+    /// A change of several parameters at once (the best combined change).
     Combined,
 }
 
@@ -436,11 +470,13 @@ pub const SINGLE: [Parameter; 3] = [Parameter::Speed, Parameter::Tension, Parame
 /// The change of one parameter.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ParamChange {
+    /// The parameter changed (a single one, never `Combined`).
     pub parameter: Parameter,
     /// Current value, SI (`unit_si`).
     pub from_si: f64,
     /// Recommended value, SI.
     pub to_si: f64,
+    /// SI unit of `from_si` and `to_si` ([`Parameter::unit_si`]).
     pub unit_si: String,
     /// |to - from| / operating-range width.
     pub normalised: f64,
@@ -488,6 +524,7 @@ impl MonotonicityCheck {
 /// One recommendation of [`design`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Recommendation {
+    /// The parameter changed, or `Combined` for the best combined change.
     pub parameter: Parameter,
     /// Whether the target can be met inside the operating range(s).
     pub reachable: bool,
@@ -511,8 +548,11 @@ pub struct Recommendation {
 /// Everything [`design`] found.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct DesignReport {
+    /// Direct run of the mission as given.
     pub start: Evaluation,
+    /// The deployment target.
     pub target: Target,
+    /// The operating ranges the changes stay inside (SI).
     pub ranges: OperatingRanges,
     /// Single-parameter recommendations (speed, tension, mass) and then the combined one.
     pub recommendations: Vec<Recommendation>,
@@ -1140,22 +1180,31 @@ pub fn zoom_axis(centre: f64, factor: f64, n: usize) -> Vec<f64> {
 /// One point of a nondimensional sub-grid.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SubGridPoint {
+    /// T~0 of the point, nondimensional.
     pub nd_tension: f64,
+    /// L~'0 of the point, nondimensional.
     pub nd_speed: f64,
+    /// Average deployment AD, in percent.
     pub ad: f64,
+    /// Percentage of full deployment PFD, in percent.
     pub pfd: f64,
+    /// IP runs that reached neither event within the time limit.
     pub did_not_finish: usize,
     /// IP runs whose integration failed.
     #[serde(default)]
     pub failed: usize,
+    /// Whether the point meets the target.
     pub meets: bool,
 }
 
 /// AD and PFD over (T~0 rows) x (L~'0 columns), row-major, as in the dissertation's figures.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SubGrid {
+    /// T~0 values of the rows, nondimensional.
     pub nd_tension: Vec<f64>,
+    /// L~'0 values of the columns, nondimensional.
     pub nd_speed: Vec<f64>,
+    /// One point per (row, column), row-major.
     pub points: Vec<SubGridPoint>,
 }
 
@@ -1200,11 +1249,17 @@ pub fn subgrid(
 /// Input of [`identify`]: the mission parameters, the deployer and the operating ranges.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct IdentifyInput {
+    /// Orbital altitude h of the centre of mass, in m.
     pub altitude_m: f64,
+    /// Tether length Lf, in m.
     pub length_m: f64,
+    /// The central body.
     pub body: Body,
+    /// The deployer's tension law (dimensional).
     pub deployer: Deployer,
+    /// Operating ranges of T0, mbar and L'0 (SI).
     pub ranges: OperatingRanges,
+    /// The deployment target.
     pub target: Target,
 }
 
@@ -1217,7 +1272,9 @@ pub struct IdentifyOptions {
     pub n_speed: usize,
     /// At most this many designs are returned.
     pub max_designs: usize,
+    /// The IPs of every sweep.
     pub grid: IpGrid,
+    /// Numerical settings of every sweep.
     pub sweep: SweepOptions,
 }
 
@@ -1245,11 +1302,15 @@ pub struct NdRanges {
 /// A concrete dimensional design found by [`identify`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Design {
+    /// Deployer friction tension T0, in N (rounded to 0.01 mN).
     pub tension_n: f64,
+    /// Effective mass mbar, in kg (rounded to 1 g).
     pub mass_kg: f64,
+    /// Initial separation velocity L'0, in m/s (rounded to 1 mm/s).
     pub speed_m_s: f64,
-    /// The sub-grid point it realises.
+    /// T~0 of the sub-grid point it realises, nondimensional.
     pub grid_nd_tension: f64,
+    /// L~'0 of the sub-grid point it realises, nondimensional.
     pub grid_nd_speed: f64,
     /// Distance to the nearest failing sub-grid point, normalised coordinates (module notes).
     pub margin: f64,
@@ -1261,8 +1322,11 @@ pub struct Design {
 /// close did the ranges get" when no design meets the target.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BestPoint {
+    /// Deployer friction tension T0 of the realising design, in N (rounded to 0.01 mN).
     pub tension_n: f64,
+    /// Effective mass mbar of the realising design, in kg (rounded to 1 g).
     pub mass_kg: f64,
+    /// Initial separation velocity L'0 of the realising design, in m/s (rounded to 1 mm/s).
     pub speed_m_s: f64,
     /// The sub-grid point and its AD/PFD.
     pub grid: SubGridPoint,
@@ -1294,7 +1358,9 @@ impl IdentifyReport {
 /// Everything [`identify`] found.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct IdentifyReport {
+    /// The nondimensional ranges spanned by the operating ranges (eq. 2.10).
     pub nd_ranges: NdRanges,
+    /// AD and PFD over the nondimensional ranges.
     pub subgrid: SubGrid,
     /// Sub-grid points meeting the target.
     pub n_meeting: usize,

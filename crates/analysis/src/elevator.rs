@@ -41,18 +41,31 @@ pub enum ElevatorError {
     BadBody(String),
     /// The synchronous orbit lies inside the body: no elevator can stand.
     #[error("body: synchronous radius {rs_km:.1} km is not above the surface radius {radius_km:.1} km")]
-    SynchronousInsideBody { rs_km: f64, radius_km: f64 },
+    SynchronousInsideBody {
+        /// Synchronous radius rs, in km.
+        rs_km: f64,
+        /// The body's surface (equatorial) radius R, in km.
+        radius_km: f64,
+    },
     /// The counterweight must sit beyond synchronous orbit to pull outward.
     #[error("top radius: must be above the synchronous radius {rs_km:.1} km (got {top_km:.1} km)")]
-    TopRadiusBelowSynchronous { top_km: f64, rs_km: f64 },
+    TopRadiusBelowSynchronous {
+        /// The top radius given, in km.
+        top_km: f64,
+        /// Synchronous radius rs, in km.
+        rs_km: f64,
+    },
     /// The top radius is capped at [`MAX_TOP_RADIUS_SYNCHRONOUS`] synchronous radii.
     #[error(
         "top radius: must be at most {max_synchronous} synchronous radii ({max_km:.0} km; far beyond any \
          body's Hill sphere, where this one-body model stops meaning anything), got {top_km:.1} km"
     )]
     TopRadiusTooHigh {
+        /// The top radius given, in km.
         top_km: f64,
+        /// The largest top radius accepted, in km.
         max_km: f64,
+        /// The same limit in synchronous radii ([`MAX_TOP_RADIUS_SYNCHRONOUS`]).
         max_synchronous: f64,
     },
     /// Anchor tension or payload must be positive and finite.
@@ -62,7 +75,10 @@ pub enum ElevatorError {
     #[error(
         "taper: area ratio exp({ln_ratio:.0}) overflows; use a stronger material or a lower safety factor"
     )]
-    Overflow { ln_ratio: f64 },
+    Overflow {
+        /// ln A(r)/A(R) of the ratio that overflows (ln TR when the tether mass overflows).
+        ln_ratio: f64,
+    },
 }
 
 /// What holds the tether down at the anchor.
@@ -78,19 +94,24 @@ pub enum Anchor {
 /// Inputs of one elevator sizing.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ElevatorInput {
+    /// The central body (GM, equatorial radius, rotation period).
     pub body: Body,
+    /// The tether material (strength sigma, density rho).
     pub material: Material,
     /// Divides the material strength: sigma_w = sigma / sf (>= 1).
     pub safety_factor: f64,
     /// Radius of the counterweight (tether top), m; must exceed the synchronous radius.
     pub top_radius_m: f64,
+    /// What holds the tether down: the anchor tension T0 or a payload mass.
     pub anchor: Anchor,
 }
 
 /// One sizing's results; all SI, units in the names.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Sizing {
+    /// Synchronous radius rs = (GM / omega^2)^(1/3), m (from the body's centre).
     pub synchronous_radius_m: f64,
+    /// Radius of the counterweight (tether top) r_t, m (from the body's centre).
     pub top_radius_m: f64,
     /// sigma / sf, Pa.
     pub working_strength_pa: f64,
@@ -109,8 +130,9 @@ pub struct Sizing {
     pub taper_ratio: f64,
     /// A(r_top)/A(R).
     pub top_area_ratio: f64,
+    /// Anchor tension T0, N (given, or payload · g_eff).
     pub anchor_tension_n: f64,
-    /// T0 / g_eff.
+    /// T0 / g_eff, kg.
     pub payload_mass_kg: f64,
     /// GM/R^2 - omega^2 R, m/s^2.
     pub effective_surface_gravity_m_s2: f64,
@@ -133,7 +155,9 @@ pub struct Sizing {
 /// One point of the taper profile.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct ProfilePoint {
+    /// Radius r from the body's centre, m.
     pub radius_m: f64,
+    /// Altitude r - R above the surface, m.
     pub altitude_m: f64,
     /// A(r)/A(R).
     pub area_ratio: f64,

@@ -27,22 +27,41 @@ pub const MAX_ND: f64 = 1e6;
 /// Invalid grid settings or inconsistent grid data; the message names the field.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum GridError {
+    /// A grid setting lies outside its allowed range.
     #[error("{field}: must be {allowed}, got {value}")]
     OutOfRange {
+        /// The CLI flag of the offending setting (e.g. `nd-tension-range`, `speed-points`).
         field: &'static str,
+        /// The allowed range, in words.
         allowed: &'static str,
+        /// The value given, as text (a range as `MIN,MAX`).
         value: String,
     },
+    /// The IP grid or the sweep options of the spec are invalid.
     #[error(transparent)]
     Sweep(#[from] SweepError),
+    /// Assembling a grid: one grid point came twice.
     #[error("grid point {index} is given twice")]
-    Duplicate { index: usize },
+    Duplicate {
+        /// Index of the point (row-major, see the module docs).
+        index: usize,
+    },
+    /// Assembling a grid: a point's index is not below the number of grid points.
     #[error("grid point {index} is outside the grid of {total} points")]
-    OutOfGrid { index: usize, total: usize },
+    OutOfGrid {
+        /// Index of the point given.
+        index: usize,
+        /// Number of points of the grid.
+        total: usize,
+    },
+    /// Assembling a grid: some points were not given.
     #[error("{missing} of {total} grid points are missing (first: {first})")]
     Incomplete {
+        /// How many points are missing.
         missing: usize,
+        /// Number of points of the grid.
         total: usize,
+        /// Index of the first missing point.
         first: usize,
     },
 }
@@ -58,8 +77,11 @@ fn bad(field: &'static str, allowed: &'static str, value: impl ToString) -> Grid
 /// One axis of the grid: `points` values from `min` to `max`, linearly or logarithmically spaced.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Axis {
+    /// First value, in the axis's quantity (nondimensional T~0 or L~'0 in a [`GridSpec`]).
     pub min: f64,
+    /// Last value, same unit as `min`; equal to `min` on a one-point axis.
     pub max: f64,
+    /// Number of values, in [1, [`MAX_AXIS_POINTS`]].
     pub points: usize,
     /// Logarithmic spacing (equal ratios) instead of linear.
     pub log: bool,
@@ -146,6 +168,7 @@ pub struct GridSpec {
     pub nd_speed: Axis,
     /// The IPs of every grid point's sweep.
     pub ip_grid: IpGrid,
+    /// Numerical settings of every sweep (tolerances, eps, time limit, brake).
     pub options: SweepOptions,
     /// k~ = k Lf / mbar of the quadratic law T~ = T~0 + k~ L~'^2, the same at every grid point;
     /// `None` = constant friction (the dissertation's model).
@@ -179,11 +202,15 @@ impl Default for GridSpec {
 /// One point of the grid.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct GridPoint {
+    /// Row-major index, `i_tension * speed.points + i_speed`.
     pub index: usize,
-    /// Row (T~0) and column (L~'0).
+    /// Row (T~0 axis index).
     pub i_tension: usize,
+    /// Column (L~'0 axis index).
     pub i_speed: usize,
+    /// T~0 = T0 / (mbar Lf Omega^2) of the point, nondimensional.
     pub nd_tension: f64,
+    /// L~'0 = L'0 / (Omega Lf) of the point, nondimensional.
     pub nd_speed: f64,
 }
 
@@ -325,7 +352,9 @@ pub fn compute_points(spec: &GridSpec, indices: &[usize], progress: &(dyn Fn(usi
 /// A complete grid: one summary per grid point, in index order.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct GridResult {
+    /// The grid computed.
     pub spec: GridSpec,
+    /// One IP-sweep summary per grid point, in index order (row-major).
     pub summaries: Vec<Summary>,
 }
 
@@ -403,7 +432,9 @@ pub fn run_grid(
 /// Shard `k` of `n` (1 <= k <= n): the grid points with `index % n == k - 1`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Shard {
+    /// This shard's number, 1-based (1 <= k <= n).
     pub k: usize,
+    /// Number of shards the grid is split into (1 <= n <= 100000).
     pub n: usize,
 }
 

@@ -24,6 +24,8 @@
 //! assert!((map.summary.pfd - 18.41).abs() < 0.15); // published: PFD 18.41 %, AD 68.65 %
 //! assert!((map.summary.ad - 68.65).abs() < 0.3);
 //! ```
+#![warn(missing_docs)]
+
 pub mod brake;
 pub mod control;
 pub mod deploy;

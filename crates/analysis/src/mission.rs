@@ -227,13 +227,18 @@ pub fn one_line(s: &str) -> String {
 /// when one was given.
 #[derive(Debug, Clone)]
 pub struct Resolved {
+    /// The dimensional mission (SI units); `None` when the mission was given nondimensionally.
     pub dim: Option<DimMission>,
+    /// The nondimensional point (T~0, L~'0) of eq. 2.10; for the feedback law T~0 is its minimum
+    /// tension T~min.
     pub nd: NdMission,
+    /// The deployer's tension law, nondimensional.
     pub law: TensionLaw,
     /// Short human description for titles and tables.
     pub label: String,
     /// The prescribed length law (law prescribed; then `law` is unused). Only
-    /// [`MissionArgs::resolve_for_deploy`] returns one.
+    /// [`MissionInput::resolve`] returns one ([`MissionInput::resolve_sweepable`] refuses it; in the
+    /// CLI, `MissionArgs::resolve_for_deploy`).
     pub prescribed: Option<LengthProfile>,
     /// End conditions of feedback runs (defaults unless given).
     pub feedback: FeedbackSettings,

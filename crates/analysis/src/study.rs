@@ -10,7 +10,10 @@ pub enum DimFriction {
     /// T = T0.
     Constant,
     /// T = T0 + k L'^2 with k in N s^2/m^2.
-    Quadratic { k_n_s2_m2: f64 },
+    Quadratic {
+        /// Coefficient k of the speed-squared term, in N s^2/m^2.
+        k_n_s2_m2: f64,
+    },
 }
 
 impl DimFriction {
@@ -32,19 +35,31 @@ impl DimFriction {
 /// One row of a study: the mission, its nondimensional point and the sweep summary.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StudyRow {
+    /// Deployer friction tension T0, in mN.
     pub tension_mn: f64,
+    /// Effective mass mbar, in kg.
     pub mass_kg: f64,
+    /// Initial separation velocity L'0, in m/s.
     pub speed_ms: f64,
+    /// Orbital altitude h, in km.
     pub altitude_km: f64,
+    /// Tether length Lf, in km.
     pub length_km: f64,
+    /// T~0 = T0 / (mbar Lf Omega^2), nondimensional (eq. 2.10).
     pub nd_tension: f64,
+    /// L~'0 = L'0 / (Omega Lf), nondimensional (eq. 2.10).
     pub nd_speed: f64,
+    /// Average deployment AD, in percent.
     pub ad: f64,
+    /// Percentage of full deployment PFD, in percent.
     pub pfd: f64,
-    /// AD and PFD weighted by the solid angle of each IP's initial directions.
+    /// AD weighted by the solid angle of each IP's initial directions, in percent.
     pub ad_solid_angle: f64,
+    /// PFD weighted by the solid angle of each IP's initial directions, in percent.
     pub pfd_solid_angle: f64,
+    /// Runs that reached neither event within the time limit.
     pub did_not_finish: usize,
+    /// The mission's full sweep summary (bands, counts).
     pub summary: Summary,
 }
 
@@ -111,10 +126,15 @@ pub fn run_study_braked(
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Parameter {
+    /// Deployer friction tension T0, N.
     Tension,
+    /// Effective mass mbar, kg.
     Mass,
+    /// Initial separation velocity L'0, m/s.
     Speed,
+    /// Orbital altitude h, m.
     Altitude,
+    /// Tether length Lf, m.
     Length,
 }
 
@@ -140,10 +160,15 @@ pub fn one_at_a_time(base: &DimMission, vary: &[(Parameter, Vec<f64>)]) -> Vec<(
 /// A published row of Table 2.1 (h = 1200 km, Lf = 2.85 km, 1369 IPs).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PublishedRow {
+    /// Deployer friction tension T0, in mN.
     pub tension_mn: f64,
+    /// Effective mass mbar, in kg.
     pub mass_kg: f64,
+    /// Initial separation velocity L'0, in m/s.
     pub speed_ms: f64,
+    /// Published average deployment AD, in percent.
     pub ad: f64,
+    /// Published percentage of full deployment PFD, in percent.
     pub pfd: f64,
 }
 

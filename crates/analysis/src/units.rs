@@ -6,13 +6,21 @@ use std::fmt;
 /// The physical dimension a flag expects; each knows its accepted unit suffixes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Dim {
+    /// Force, N (`N`, `mN`, `uN`/`µN`, `kN`).
     Force,
+    /// Mass, kg (`kg`, `g`, `t`).
     Mass,
+    /// Speed, m/s (`m/s`, `cm/s`, `mm/s`, `km/s`, `km/h`).
     Speed,
+    /// Length, m (`m`, `km`, `cm`, `mm`).
     Length,
+    /// Duration, s (`s`, `min`, `h`, `d`, `yr` of 365.25 d).
     Duration,
+    /// Stress (strength), Pa (`Pa`, `kPa`, `MPa`, `GPa`).
     Stress,
+    /// Density, kg/m³ (`kg/m3`, `g/cm3`, with or without `^`).
     Density,
+    /// Linear density, kg/m (`kg/m`, `g/m`, `kg/km`).
     LinearDensity,
     /// Cross-section, m².
     Area,

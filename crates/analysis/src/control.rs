@@ -518,7 +518,7 @@ impl PrescribedEnd {
         match self {
             PrescribedEnd::Full => "full",
             PrescribedEnd::EndTime => "end_time",
-            PrescribedEnd::Failed => "failed",
+            PrescribedEnd::Failed => "integration_failed",
         }
     }
 }

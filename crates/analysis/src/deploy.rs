@@ -475,3 +475,18 @@ pub fn deploy(
         marker,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::control::{ControlEnd, PrescribedEnd};
+    use crate::sweep::Outcome;
+
+    /// `deploy` refuses a run by the name "integration_failed": every law's failed end must
+    /// carry it (a prescribed run reported "failed" and so passed as a result).
+    #[test]
+    fn every_law_names_a_failed_integration_alike() {
+        assert_eq!(Outcome::Failed.as_str(), "integration_failed");
+        assert_eq!(ControlEnd::Failed.as_str(), "integration_failed");
+        assert_eq!(PrescribedEnd::Failed.as_str(), "integration_failed");
+    }
+}

@@ -173,6 +173,12 @@ fn bad_input_is_one_line_exit_2_and_no_files() {
     assert_input_error(&["map", "--rtol", "2", "--out", o], "rtol", &out);
     assert_input_error(&["map", "--nd-tension", "1", "--out", o], "nd-speed", &out);
     assert_input_error(&["study", "--vary-mass", "0kg", "--out", o], "vary-mass", &out);
+    // A list value valid as a number but giving an invalid derived quantity names its list.
+    assert_input_error(
+        &["study", "--vary-length", "1e-308,1km", "--out", o],
+        "vary-length: the value 1e-308 m gives an invalid mission: tension: must be such that T~0",
+        &out,
+    );
     // Unknown TOML key and bad file.
     let toml = dir.path().join("m.toml");
     std::fs::write(&toml, "tension = \"75mN\"\nmasss = 3\n").unwrap();

@@ -203,8 +203,18 @@ pub fn run(args: Args) -> Result<()> {
             );
         }
         let cases = one_at_a_time(&base, &vary);
-        for (_, c) in &cases {
-            c.validate().map_err(|e| input(e.to_string()))?;
+        for (p, c) in &cases {
+            // Name the list entry that made the mission invalid, then the derived quantity.
+            c.validate().map_err(|e| {
+                let (flag, value) = match p {
+                    Parameter::Tension => ("vary-tension", format!("{} N", c.tension_n)),
+                    Parameter::Mass => ("vary-mass", format!("{} kg", c.mass_kg)),
+                    Parameter::Speed => ("vary-speed", format!("{} m/s", c.speed_m_s)),
+                    Parameter::Altitude => ("vary-altitude", format!("{} m", c.altitude_m)),
+                    Parameter::Length => ("vary-length", format!("{} m", c.length_m)),
+                };
+                input(format!("{flag}: the value {value} gives an invalid mission: {e}"))
+            })?;
         }
         check_static_friction(m.static_friction_n, cases.iter().map(|(_, c)| c))?;
         let missions: Vec<_> = cases.iter().map(|(_, c)| c.clone()).collect();

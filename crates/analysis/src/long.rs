@@ -1262,3 +1262,196 @@ mod tests {
         );
     }
 }
+
+/// A long-tether case as the user gives it (the CLI's flags and case files, the Python keywords):
+/// every field optional, quantities as text with a unit or a bare SI number; defaults are
+/// [`Case::default`]'s. [`CaseInput::cases`] validates it into one [`Case`] per model.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct CaseInput {
+    /// Total mass m (end bodies plus tether).
+    pub mass: Option<String>,
+    /// Mass ratio m~ = (ma - mb)/m.
+    pub mass_ratio: Option<String>,
+    /// Deployment rate L'0.
+    pub speed: Option<String>,
+    /// Initial deployed length L(0).
+    pub initial_length: Option<String>,
+    /// Final length Lf.
+    pub final_length: Option<String>,
+    /// Altitude of C at the start.
+    pub altitude: Option<String>,
+    /// Eccentricity of C's initial orbit.
+    pub eccentricity: Option<String>,
+    /// Where C starts on an elliptical orbit: perigee or apogee.
+    pub start: Option<String>,
+    /// Initial tether angle theta(0), degrees (a bare number or with deg/°).
+    pub theta: Option<String>,
+    /// Time limit.
+    pub duration: Option<String>,
+    /// Tether linear density lambda.
+    pub linear_density: Option<String>,
+    /// Bead spacing of the bead model.
+    pub bead_spacing: Option<String>,
+    /// Thruster force on A along the tether.
+    pub thrust_a: Option<String>,
+    /// Thruster force on B along the tether.
+    pub thrust_b: Option<String>,
+    /// Escape radius.
+    pub escape_radius: Option<String>,
+    /// Central body by name (earth, mantri2007, mars, moon).
+    pub body: Option<String>,
+    /// A body given in full (a case file's `[body]` table), used when `body` is not given.
+    pub custom_body: Option<Body>,
+    /// Relative tolerance of the DOP853 integrator.
+    pub rtol: Option<String>,
+    /// Most trajectory samples kept per run.
+    pub samples: Option<String>,
+    /// Model: massless (default), bead or both.
+    pub model: Option<String>,
+    /// Tether material by name (stress and safety factor; area = linear density / density).
+    pub material: Option<String>,
+    /// Tether cross-section (with a material: linear density = density x area).
+    pub area: Option<String>,
+}
+
+impl CaseInput {
+    /// The case's fields (model, material and area aside), not yet validated as a whole.
+    pub fn case(&self) -> Result<Case, crate::InputError> {
+        use crate::error::input;
+        use crate::units::{angle_deg, parse, Dim};
+        let quantity = |field: &str, text: &Option<String>, dim: Dim| {
+            text.as_deref()
+                .map(|t| parse(t, dim).map_err(|e| input(format!("{field}: {e}"))))
+                .transpose()
+        };
+        let number = |field: &str, text: &Option<String>| {
+            text.as_deref()
+                .map(|t| match t.trim().parse::<f64>() {
+                    Ok(v) if v.is_finite() => Ok(v),
+                    _ => Err(input(format!("{field}: '{t}' is not a finite number"))),
+                })
+                .transpose()
+        };
+        let mut c = Case::default();
+        if let Some(b) = &self.body {
+            c.body = Body::by_name(b).ok_or_else(|| {
+                input(format!(
+                    "body: unknown '{b}' (allowed: {})",
+                    Body::NAMES.join(", ")
+                ))
+            })?;
+        } else if let Some(b) = &self.custom_body {
+            c.body = b.clone();
+        }
+        if let Some(v) = quantity("mass", &self.mass, Dim::Mass)? {
+            c.mass_kg = v;
+        }
+        if let Some(v) = number("mass-ratio", &self.mass_ratio)? {
+            c.mass_ratio = v;
+        }
+        if let Some(v) = quantity("speed", &self.speed, Dim::Speed)? {
+            c.speed_m_s = v;
+        }
+        if let Some(v) = quantity("initial-length", &self.initial_length, Dim::Length)? {
+            c.initial_length_m = v;
+        }
+        if let Some(v) = quantity("final-length", &self.final_length, Dim::Length)? {
+            c.final_length_m = v;
+        }
+        if let Some(v) = quantity("altitude", &self.altitude, Dim::Length)? {
+            c.altitude_m = v;
+        }
+        if let Some(v) = number("eccentricity", &self.eccentricity)? {
+            c.eccentricity = v;
+        }
+        if let Some(s) = &self.start {
+            c.start = match s.as_str() {
+                "perigee" => Start::Perigee,
+                "apogee" => Start::Apogee,
+                other => {
+                    return Err(input(format!(
+                        "start: unknown '{other}' (allowed: perigee, apogee)"
+                    )))
+                }
+            };
+        }
+        if let Some(t) = &self.theta {
+            let v = angle_deg(t).map_err(|e| input(format!("theta: {e}")))?;
+            c.theta0_rad = v.to_radians();
+        }
+        c.duration_s = quantity("duration", &self.duration, Dim::Duration)?;
+        if let Some(v) = quantity("linear-density", &self.linear_density, Dim::LinearDensity)? {
+            c.linear_density_kg_m = v;
+        }
+        if let Some(v) = quantity("bead-spacing", &self.bead_spacing, Dim::Length)? {
+            c.bead_spacing_m = v;
+        }
+        if let Some(v) = quantity("thrust-a", &self.thrust_a, Dim::Force)? {
+            c.thrust_a_n = v;
+        }
+        if let Some(v) = quantity("thrust-b", &self.thrust_b, Dim::Force)? {
+            c.thrust_b_n = v;
+        }
+        c.escape_radius_m = quantity("escape-radius", &self.escape_radius, Dim::Length)?;
+        if let Some(v) = number("rtol", &self.rtol)? {
+            c.rtol = v;
+        }
+        if let Some(v) = number("samples", &self.samples)? {
+            if !(2.0..=1e7).contains(&v) || v.fract() != 0.0 {
+                return Err(input("samples: must be an integer in [2, 10^7]"));
+            }
+            c.samples = v as usize;
+        }
+        Ok(c)
+    }
+
+    /// The validated cases, one per model (`both`: massless then bead), and the tether's
+    /// cross-section when a material is given.
+    pub fn cases(&self) -> Result<(Vec<Case>, Option<Section>), crate::InputError> {
+        use crate::error::input;
+        let mut base = self.case()?;
+        let material = match self.material.as_deref() {
+            None => None,
+            Some(n) => Some(Material::by_name(n).ok_or_else(|| {
+                input(format!(
+                    "material: unknown '{n}' (allowed: {})",
+                    Material::NAMES.join(", ")
+                ))
+            })?),
+        };
+        let area = self
+            .area
+            .as_deref()
+            .map(|t| crate::units::parse(t, crate::units::Dim::Area).map_err(|e| input(format!("area: {e}"))))
+            .transpose()?;
+        let (section, lambda) = resolve_section(
+            material.as_ref(),
+            area,
+            base.linear_density_kg_m,
+            self.linear_density.is_some(),
+        )
+        .map_err(|e| input(e.0))?;
+        base.linear_density_kg_m = lambda;
+        let kinds = match self.model.as_deref().unwrap_or("massless") {
+            "massless" => vec![ModelKind::Massless],
+            "bead" => vec![ModelKind::Bead],
+            "both" => vec![ModelKind::Massless, ModelKind::Bead],
+            other => {
+                return Err(input(format!(
+                    "model: unknown '{other}' (allowed: massless, bead, both)"
+                )))
+            }
+        };
+        let cases: Vec<Case> = kinds
+            .iter()
+            .map(|&model| Case {
+                model,
+                ..base.clone()
+            })
+            .collect();
+        for c in &cases {
+            c.validate().map_err(|e| input(e.0))?;
+        }
+        Ok((cases, section))
+    }
+}

@@ -10,7 +10,7 @@ use anyhow::Result;
 
 use serde::{Deserialize, Deserializer};
 use std::path::Path;
-use tetherdyn_analysis::long::{Case, Outcome, RunResult, Start};
+use tetherdyn_analysis::long::{Case, CaseInput, Outcome, RunResult};
 use tetherdyn_models::body::Body;
 
 /// A TOML value that is a quantity: a string with a unit or a bare number (SI).
@@ -276,70 +276,37 @@ impl CaseArgs {
         )
     }
 
+    /// The library's case input from these flags (flags over file already applied).
+    pub(crate) fn input(&self, file_body: Option<Body>) -> CaseInput {
+        CaseInput {
+            mass: self.mass.clone(),
+            mass_ratio: self.mass_ratio.clone(),
+            speed: self.speed.clone(),
+            initial_length: self.initial_length.clone(),
+            final_length: self.final_length.clone(),
+            altitude: self.altitude.clone(),
+            eccentricity: self.eccentricity.clone(),
+            start: self.start.clone(),
+            theta: self.theta.clone(),
+            duration: self.duration.clone(),
+            linear_density: self.linear_density.clone(),
+            bead_spacing: self.bead_spacing.clone(),
+            thrust_a: self.thrust_a.clone(),
+            thrust_b: self.thrust_b.clone(),
+            escape_radius: self.escape_radius.clone(),
+            body: self.body.clone(),
+            custom_body: file_body,
+            rtol: self.rtol.clone(),
+            samples: self.samples.clone(),
+            model: None,
+            material: None,
+            area: None,
+        }
+    }
+
     /// Builds the case (not yet validated as a whole).
     pub(crate) fn case(&self, file_body: Option<Body>) -> Result<Case> {
-        let mut c = Case::default();
-        if let Some(b) = &self.body {
-            c.body = body_by_name(b)?;
-        } else if let Some(b) = file_body {
-            c.body = b;
-        }
-        if let Some(v) = quantity("mass", &self.mass, Dim::Mass)? {
-            c.mass_kg = v;
-        }
-        if let Some(v) = number("mass-ratio", &self.mass_ratio)? {
-            c.mass_ratio = v;
-        }
-        if let Some(v) = quantity("speed", &self.speed, Dim::Speed)? {
-            c.speed_m_s = v;
-        }
-        if let Some(v) = quantity("initial-length", &self.initial_length, Dim::Length)? {
-            c.initial_length_m = v;
-        }
-        if let Some(v) = quantity("final-length", &self.final_length, Dim::Length)? {
-            c.final_length_m = v;
-        }
-        if let Some(v) = quantity("altitude", &self.altitude, Dim::Length)? {
-            c.altitude_m = v;
-        }
-        if let Some(v) = number("eccentricity", &self.eccentricity)? {
-            c.eccentricity = v;
-        }
-        if let Some(s) = &self.start {
-            c.start = match s.as_str() {
-                "perigee" => Start::Perigee,
-                "apogee" => Start::Apogee,
-                other => input_bail!("start: unknown '{other}' (allowed: perigee, apogee)"),
-            };
-        }
-        if let Some(t) = &self.theta {
-            let v = crate::units::angle_deg(t).map_err(|e| input(format!("theta: {e}")))?;
-            c.theta0_rad = v.to_radians();
-        }
-        c.duration_s = quantity("duration", &self.duration, Dim::Duration)?;
-        if let Some(v) = quantity("linear-density", &self.linear_density, Dim::LinearDensity)? {
-            c.linear_density_kg_m = v;
-        }
-        if let Some(v) = quantity("bead-spacing", &self.bead_spacing, Dim::Length)? {
-            c.bead_spacing_m = v;
-        }
-        if let Some(v) = quantity("thrust-a", &self.thrust_a, Dim::Force)? {
-            c.thrust_a_n = v;
-        }
-        if let Some(v) = quantity("thrust-b", &self.thrust_b, Dim::Force)? {
-            c.thrust_b_n = v;
-        }
-        c.escape_radius_m = quantity("escape-radius", &self.escape_radius, Dim::Length)?;
-        if let Some(v) = number("rtol", &self.rtol)? {
-            c.rtol = v;
-        }
-        if let Some(v) = number("samples", &self.samples)? {
-            if !(2.0..=1e7).contains(&v) || v.fract() != 0.0 {
-                input_bail!("samples: must be an integer in [2, 10^7]");
-            }
-            c.samples = v as usize;
-        }
-        Ok(c)
+        Ok(self.input(file_body).case()?)
     }
 }
 

@@ -32,16 +32,13 @@ use crate::mission::body_constants;
 use crate::outln;
 use crate::output::OutputArgs;
 use crate::output::{csv_bytes, num, num_sig, short, sig, OutputGuard};
-use crate::units::Dim;
 use anyhow::Result;
 
-use crate::case::{check_integration, quantity, read_case_file, CaseArgs};
+use crate::case::{check_integration, read_case_file, CaseArgs};
 use crate::lineplot::{save_plot, Curve};
 use serde::Serialize;
 use std::path::PathBuf;
-use tetherdyn_analysis::long::{
-    resolve_section, run_case, stress_of, Case, ModelKind, RunResult, Section, Start,
-};
+use tetherdyn_analysis::long::{run_case, stress_of, Case, CaseInput, ModelKind, RunResult, Section, Start};
 use tetherdyn_models::material::Material;
 /// Flags of `tetherdyn long`.
 #[derive(clap::Args)]
@@ -213,15 +210,6 @@ struct CaseEcho<'a> {
     area_from: Option<&'static str>,
 }
 
-fn models(name: Option<&str>) -> Result<Vec<ModelKind>> {
-    Ok(match name.unwrap_or("massless") {
-        "massless" => vec![ModelKind::Massless],
-        "bead" => vec![ModelKind::Bead],
-        "both" => vec![ModelKind::Massless, ModelKind::Bead],
-        other => input_bail!("model: unknown '{other}' (allowed: massless, bead, both)"),
-    })
-}
-
 /// Runs the subcommand.
 pub fn run(args: Args) -> Result<()> {
     crate::output::check_given(args.output.out.as_deref())?;
@@ -252,36 +240,14 @@ pub fn run(args: Args) -> Result<()> {
         None => (CaseArgs::default(), None, None, None, None),
     };
     let spec = args.case.clone().over(file_args);
-    let mut base = spec.case(file_body)?;
-    let material = match args.material.as_deref().or(file_material.as_deref()) {
-        None => None,
-        Some(n) => Some(Material::by_name(n).ok_or_else(|| {
-            input(format!(
-                "material: unknown '{n}' (allowed: {})",
-                Material::NAMES.join(", ")
-            ))
-        })?),
-    };
-    let area = quantity("area", &args.area.clone().or(file_area), Dim::Area)?;
-    let (section, lambda) = resolve_section(
-        material.as_ref(),
-        area,
-        base.linear_density_kg_m,
-        spec.linear_density.is_some(),
-    )
-    .map_err(|e| input(e.0))?;
-    base.linear_density_kg_m = lambda;
-    let kinds = models(args.model.as_deref().or(file_model.as_deref()))?;
-    let cases: Vec<Case> = kinds
-        .iter()
-        .map(|&model| Case {
-            model,
-            ..base.clone()
-        })
-        .collect();
-    for c in &cases {
-        c.validate().map_err(|e| input(e.0))?;
+    let (cases, section) = CaseInput {
+        model: args.model.clone().or(file_model),
+        material: args.material.clone().or(file_material),
+        area: args.area.clone().or(file_area),
+        ..spec.input(file_body)
     }
+    .cases()?;
+    let base = cases[0].clone();
     // Run everything before any output exists.
     let mut results = Vec::new();
     for c in &cases {

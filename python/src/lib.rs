@@ -14,6 +14,7 @@ use tetherdyn_analysis::deploy::{deploy as deploy_run, DeployError};
 use tetherdyn_analysis::elevator::{self as el, ElevatorRequest};
 use tetherdyn_analysis::error::compact_numbers;
 use tetherdyn_analysis::grid::{compute_points, Axis, GridSpec};
+use tetherdyn_analysis::long::{run_case, CaseInput, Outcome as LongOutcome, Sample as LongSample};
 use tetherdyn_analysis::mission::{constants_line, MissionInput, Resolved};
 use tetherdyn_analysis::sweep::{sweep, IpGrid, Outcome, Summary, SweepOptions};
 use tetherdyn_models::short::{DimMission, TensionLaw};
@@ -576,6 +577,83 @@ fn elevator<'py>(
     Ok((json(&out)?, cols))
 }
 
+/// Long-tether deployments (chapter 4), one per model: each run's summary as JSON (the CLI's
+/// `long --json` run fields) and its sampled trajectory as numpy arrays.
+#[pyfunction]
+fn long<'py>(py: Python<'py>, fields: &Bound<'py, PyDict>) -> PyResult<Vec<(String, Bound<'py, PyDict>)>> {
+    let mut c = CaseInput::default();
+    for (k, v) in fields.iter() {
+        let key: String = k.extract()?;
+        if v.is_none() {
+            continue;
+        }
+        let q = || quantity(&v, &key);
+        match key.as_str() {
+            "mass" => c.mass = Some(q()?),
+            "mass_ratio" => c.mass_ratio = Some(q()?),
+            "speed" => c.speed = Some(q()?),
+            "initial_length" => c.initial_length = Some(q()?),
+            "final_length" => c.final_length = Some(q()?),
+            "altitude" => c.altitude = Some(q()?),
+            "eccentricity" => c.eccentricity = Some(q()?),
+            "start" => c.start = Some(text(&v, &key)?),
+            "theta" => c.theta = Some(q()?),
+            "duration" => c.duration = Some(q()?),
+            "linear_density" => c.linear_density = Some(q()?),
+            "bead_spacing" => c.bead_spacing = Some(q()?),
+            "thrust_a" => c.thrust_a = Some(q()?),
+            "thrust_b" => c.thrust_b = Some(q()?),
+            "escape_radius" => c.escape_radius = Some(q()?),
+            "body" => c.body = Some(text(&v, &key)?),
+            "rtol" => c.rtol = Some(q()?),
+            "samples" => c.samples = Some(q()?),
+            "model" => c.model = Some(text(&v, &key)?),
+            "material" => c.material = Some(text(&v, &key)?),
+            "area" => c.area = Some(q()?),
+            other => {
+                return Err(value_error(format!(
+                    "long: unknown field '{other}' (allowed: mass, mass_ratio, speed, initial_length, \
+                     final_length, altitude, eccentricity, start, theta, duration, linear_density, \
+                     bead_spacing, thrust_a, thrust_b, escape_radius, body, rtol, samples, model, \
+                     material, area)"
+                )))
+            }
+        }
+    }
+    let (cases, _section) = c.cases().map_err(value_error)?;
+    let results = py.allow_threads(|| cases.iter().map(run_case).collect::<Vec<_>>());
+    let mut out = Vec::new();
+    for r in results {
+        let r = r.map_err(|e| value_error(e.0))?;
+        if r.outcome == LongOutcome::IntegrationFailed {
+            return Err(IntegrationError::new_err(format!(
+                "{} model: the integration failed at t = {:.6e} s ({} steps; step-size underflow, \
+                 non-finite state or step limit)",
+                r.model.name(),
+                r.event_time_s,
+                r.steps
+            )));
+        }
+        let cols = PyDict::new(py);
+        let col = |f: &dyn Fn(&LongSample) -> f64| -> Vec<f64> { r.samples.iter().map(f).collect() };
+        cols.set_item("t_s", col(&|x| x.t_s).into_pyarray(py))?;
+        cols.set_item("length_m", col(&|x| x.length_m).into_pyarray(py))?;
+        cols.set_item("r_m", col(&|x| x.r_m).into_pyarray(py))?;
+        cols.set_item("nu_rad", col(&|x| x.nu_rad).into_pyarray(py))?;
+        cols.set_item("theta_rad", col(&|x| x.theta_rad).into_pyarray(py))?;
+        cols.set_item("length_rate_m_s", col(&|x| x.length_rate_m_s).into_pyarray(py))?;
+        cols.set_item("altitude_a_m", col(&|x| x.altitude_a_m).into_pyarray(py))?;
+        cols.set_item("altitude_b_m", col(&|x| x.altitude_b_m).into_pyarray(py))?;
+        cols.set_item(
+            "angular_momentum_kg_m2_s",
+            col(&|x| x.angular_momentum_kg_m2_s).into_pyarray(py),
+        )?;
+        cols.set_item("energy_j", col(&|x| x.energy_j).into_pyarray(py))?;
+        out.push((json(&r)?, cols));
+    }
+    Ok(out)
+}
+
 /// The extension module.
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -584,6 +662,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(map, m)?)?;
     m.add_function(wrap_pyfunction!(grid, m)?)?;
     m.add_function(wrap_pyfunction!(elevator, m)?)?;
+    m.add_function(wrap_pyfunction!(long, m)?)?;
     m.add("IntegrationError", m.py().get_type::<IntegrationError>())?;
     m.add("MISSION_FIELDS", MISSION_FIELDS.to_vec())?;
     m.add("OUTCOMES", OUTCOMES.map(|o| o.as_str()).to_vec())?;

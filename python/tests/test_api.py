@@ -216,3 +216,26 @@ def test_elevator_reproduces_the_fullerene_taper_ratio():
     assert e.taper_ratio == pytest.approx(math.exp(ln_tr), rel=1e-9)
     assert round(e.taper_ratio, 1) == 1.7
     assert round(td.elevator(material="fullerene", safety_factor=2).taper_ratio, 1) == 2.8
+
+
+def test_long_equals_the_cli(cli):
+    r = td.long(final_length="3000km", speed="25m/s", model="both")
+    j, _ = cli("long", "--final-length", "3000km", "--speed", "25m/s", "--model", "both")
+    assert [x.model for x in r.runs] == ["massless", "bead"]
+    for run, cj in zip(r.runs, j["runs"]):
+        assert run.outcome == cj["outcome"]
+        assert run.summary["event_time_s"] == cj["event_time_s"]
+        assert run.summary["final_length_m"] / 1e3 == cj["final_length_km"]
+        assert run.summary["steps"] == cj["steps"]
+    m = r.by_model("massless")
+    # Deployment at constant rate from L(0) = 100 m to Lf = 3000 km takes (Lf - L0) / L'0.
+    assert m.summary["full_length_time_s"] == pytest.approx((3000e3 - 100.0) / 25.0, rel=1e-12)
+    assert m.t_s[0] == 0.0 and m.length_m[0] == 100.0
+    # No thrusters: the total angular momentum is conserved (the CLI reports the same drift).
+    assert abs(m.summary["angular_momentum_rel_drift"]) < 1e-8
+    assert "LongRun" in repr(r)
+    with pytest.raises(ValueError) as e:
+        td.long(model="rigid")
+    assert str(e.value) == cli.error("long", "--model", "rigid")
+    with pytest.raises(ValueError, match="^long: unknown field"):
+        td.long(lenght="1km")

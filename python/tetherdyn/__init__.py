@@ -37,6 +37,9 @@ __all__ = [
     "grid",
     "elevator",
     "ElevatorResult",
+    "long",
+    "LongRun",
+    "LongResult",
     "BAND_LABELS",
 ]
 
@@ -448,3 +451,79 @@ def elevator(
         density_kg_m3=d["density_kg_m3"], safety_factor=d["safety_factor"], sizing=d["sizing"],
         radius_m=cols["radius_m"], altitude_m=cols["altitude_m"], area_ratio=cols["area_ratio"],
     )
+
+
+@dataclass
+class LongRun:
+    """One long-tether run (chapter 4): ``summary`` (``tetherdyn_analysis::long::RunResult`` in SI:
+    outcome, event_time_s, final_length_m, r_min_m, theta_max_rad, tension, ...) and the sampled
+    trajectory in ``series`` (t_s, length_m, r_m, nu_rad, theta_rad, length_rate_m_s,
+    altitude_a_m, altitude_b_m, angular_momentum_kg_m2_s, energy_j)."""
+
+    summary: Dict[str, Any]
+    series: Dict[str, np.ndarray]
+
+    @property
+    def model(self) -> str:
+        return self.summary["model"]
+
+    @property
+    def outcome(self) -> str:
+        return self.summary["outcome"]
+
+    def __getattr__(self, name: str) -> Any:
+        series = self.__dict__.get("series", {})
+        if name in series:
+            return series[name]
+        summary = self.__dict__.get("summary", {})
+        if name in summary:
+            return summary[name]
+        raise AttributeError(name)
+
+    def to_dict(self) -> Dict[str, Any]:
+        return {"summary": dict(self.summary), "series": {k: v.tolist() for k, v in self.series.items()}}
+
+    def __repr__(self) -> str:
+        s = self.summary
+        return (
+            f"LongRun({s['model']}: {s['outcome']} after {s['event_time_s'] / 86400:.4g} d, "
+            f"L = {s['final_length_m'] / 1e3:.6g} km, {len(self.series['t_s'])} samples)"
+        )
+
+
+@dataclass
+class LongResult:
+    """The runs of one ``long`` call: one per model (``model="both"``: massless, then bead).
+    Attributes not found here are the first run's (``r.outcome``, ``r.t_s``, ...)."""
+
+    runs: List[LongRun]
+
+    def by_model(self, model: str) -> LongRun:
+        for r in self.runs:
+            if r.model == model:
+                return r
+        raise KeyError(model)
+
+    def __getattr__(self, name: str) -> Any:
+        runs = self.__dict__.get("runs")
+        if runs:
+            return getattr(runs[0], name)
+        raise AttributeError(name)
+
+    def to_dict(self) -> Dict[str, Any]:
+        return {"runs": [r.to_dict() for r in self.runs]}
+
+    def __repr__(self) -> str:
+        return "LongResult(" + "; ".join(repr(r) for r in self.runs) + ")"
+
+
+def long(**fields: Any) -> LongResult:  # noqa: A001 - mirrors the CLI's `long`
+    """Deploys a long tether from high orbit like ``tetherdyn long``: keywords are its flags in
+    snake_case (``mass``, ``mass_ratio``, ``speed``, ``initial_length``, ``final_length``,
+    ``altitude``, ``eccentricity``, ``start``, ``theta``, ``duration``, ``linear_density``,
+    ``bead_spacing``, ``thrust_a``, ``thrust_b``, ``escape_radius``, ``body``, ``rtol``,
+    ``samples``, ``model`` = massless | bead | both, ``material``, ``area``); quantities are
+    strings with units or SI numbers. Raises ``ValueError`` for bad input and
+    ``IntegrationError`` when an integration fails."""
+    runs = _core.long({k: v for k, v in fields.items() if v is not None})
+    return LongResult([LongRun(json.loads(summary), dict(series)) for summary, series in runs])

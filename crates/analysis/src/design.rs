@@ -1659,3 +1659,113 @@ mod tests {
         assert_eq!(Parameter::Mass.fmt_shown(17.5), "17.5 kg");
     }
 }
+
+/// Parses "MIN,MAX" with units (e.g. `50mN,200mN`) into an SI range for `field`: finite, > 0 and
+/// MIN <= MAX.
+pub fn parse_range(field: &str, text: &str, dim: crate::units::Dim) -> Result<Range, crate::InputError> {
+    use crate::error::input;
+    use crate::units::Dim;
+    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
+    if parts.len() != 2 {
+        let eg = match dim {
+            Dim::Force => "50mN,200mN",
+            Dim::Speed => "3m/s,6m/s",
+            _ => "10kg,17.5kg",
+        };
+        return Err(input(format!(
+            "{field}: expected MIN,MAX (e.g. {eg}), got '{text}'"
+        )));
+    }
+    let v = |s: &str| crate::units::parse(s, dim).map_err(|e| input(format!("{field}: {e}")));
+    let (a, b) = (v(parts[0])?, v(parts[1])?);
+    if a <= 0.0 || b <= 0.0 {
+        return Err(input(format!("{field}: values must be > 0, got '{text}'")));
+    }
+    if a > b {
+        return Err(input(format!("{field}: MIN must not exceed MAX, got '{text}'")));
+    }
+    Ok(Range::new(a, b))
+}
+
+/// The operating ranges and the target as the user gives them (`design` and `identify`): ranges
+/// as "MIN,MAX" text with units, targets in percent.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct RangeRequest {
+    /// Range of T0, e.g. "50mN,200mN" [default: the dissertation's].
+    pub tension_range: Option<String>,
+    /// Range of L'0, e.g. "3m/s,6m/s" [default: the dissertation's].
+    pub speed_range: Option<String>,
+    /// Range of mbar, e.g. "10kg,17.5kg" [default: the caller's].
+    pub mass_range: Option<String>,
+    /// Target PFD in percent [default: 100].
+    pub target_pfd: Option<f64>,
+    /// Target AD in percent (instead of a PFD target).
+    pub target_ad: Option<f64>,
+}
+
+impl RangeRequest {
+    /// The validated operating ranges; `default_mass` when no mass range is given.
+    pub fn ranges(&self, default_mass: Range) -> Result<OperatingRanges, crate::InputError> {
+        use crate::units::Dim;
+        let mut r = OperatingRanges::dissertation(default_mass);
+        if let Some(t) = &self.tension_range {
+            r.tension_n = parse_range("tension-range", t, Dim::Force)?;
+        }
+        if let Some(t) = &self.speed_range {
+            r.speed_m_s = parse_range("speed-range", t, Dim::Speed)?;
+        }
+        if let Some(t) = &self.mass_range {
+            r.mass_kg = parse_range("mass-range", t, Dim::Mass)?;
+        }
+        r.validate().map_err(|e| crate::error::input(e.to_string()))?;
+        Ok(r)
+    }
+
+    /// The validated target (PFD >= 100 % by default).
+    pub fn target(&self) -> Result<Target, crate::InputError> {
+        use crate::error::input;
+        let t = match (self.target_pfd, self.target_ad) {
+            (Some(_), Some(_)) => return Err(input("target-ad: give either --target-pfd or --target-ad")),
+            (_, Some(p)) => Target::Ad { percent: p },
+            (Some(p), None) => Target::Pfd { percent: p },
+            (None, None) => Target::default(),
+        };
+        t.validate().map_err(|e| input(e.to_string()))?;
+        Ok(t)
+    }
+}
+
+/// Checks that mission `m` can be designed (dimensional, a passive law, a stick-slip brake's
+/// static friction at least every T0 the design runs) and returns its dimensional mission,
+/// deployer, operating ranges and target.
+pub fn design_inputs(
+    m: &crate::mission::Resolved,
+    req: &RangeRequest,
+) -> Result<(DimMission, Deployer, OperatingRanges, Target), crate::InputError> {
+    use crate::error::input;
+    let Some(dim) = m.dim.clone() else {
+        return Err(input(
+            "mission: design needs a dimensional mission (tension, mass, speed, altitude, length), \
+             not nd-tension/nd-speed",
+        ));
+    };
+    let Some(deployer) = Deployer::from_law(&m.law, dim.mass_kg, dim.length_m) else {
+        return Err(input(
+            "law: design works with the passive laws constant and quadratic",
+        ));
+    };
+    let ranges = req.ranges(Range::new(dim.mass_kg, dim.mass_kg))?;
+    let target = req.target()?;
+    if let Some(f) = m.static_friction_n {
+        // Design lowers T0 from the start (moved into the range first): the largest T0 it runs.
+        let t0 = dim.tension_n.clamp(ranges.tension_n.min, ranges.tension_n.max);
+        if f < t0 {
+            return Err(input(format!(
+                "static-friction: must be >= the largest T0 design runs ({} mN, the start moved into tension-range), got {} mN",
+                crate::mission::fmt_num(t0 * 1e3),
+                crate::mission::fmt_num(f * 1e3)
+            )));
+        }
+    }
+    Ok((dim, deployer, ranges, target))
+}

@@ -1,14 +1,11 @@
 //! What `design` and `identify` share: the operating-range flags and the target, ranges in
 //! display units, and the sub-grid's CSV and text tables.
 
-use crate::error::input;
-use crate::input_bail;
 use crate::output::{csv_bytes, num, num_sig, short};
-use crate::units::{parse, Dim};
 use crate::{out, outln};
 use anyhow::Result;
 use serde::Serialize;
-use tetherdyn_analysis::design::{OperatingRanges, Parameter, Range, SubGrid, Target};
+use tetherdyn_analysis::design::{OperatingRanges, Parameter, Range, RangeRequest, SubGrid, Target};
 
 /// Flags shared by `design` and `identify`: operating ranges and the target.
 #[derive(clap::Args, Debug, Clone, Default)]
@@ -37,55 +34,26 @@ pub struct RangeArgs {
     pub target_ad: Option<f64>,
 }
 
-/// Parses "A,B" with units into an SI range, checked (finite, > 0, MIN <= MAX).
-pub fn parse_range(field: &str, text: &str, dim: Dim) -> Result<Range> {
-    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
-    if parts.len() != 2 {
-        let eg = match dim {
-            Dim::Force => "50mN,200mN",
-            Dim::Speed => "3m/s,6m/s",
-            _ => "10kg,17.5kg",
-        };
-        input_bail!("{field}: expected MIN,MAX (e.g. {eg}), got '{text}'");
-    }
-    let v = |s: &str| parse(s, dim).map_err(|e| input(format!("{field}: {e}")));
-    let (a, b) = (v(parts[0])?, v(parts[1])?);
-    if a <= 0.0 || b <= 0.0 {
-        input_bail!("{field}: values must be > 0, got '{text}'");
-    }
-    if a > b {
-        input_bail!("{field}: MIN must not exceed MAX, got '{text}'");
-    }
-    Ok(Range::new(a, b))
-}
-
 impl RangeArgs {
+    /// The flags as the library's range request.
+    pub fn request(&self) -> RangeRequest {
+        RangeRequest {
+            tension_range: self.tension_range.clone(),
+            speed_range: self.speed_range.clone(),
+            mass_range: self.mass_range.clone(),
+            target_pfd: self.target_pfd,
+            target_ad: self.target_ad,
+        }
+    }
+
     /// The operating ranges; `default_mass` when no mass range is given.
     pub fn ranges(&self, default_mass: Range) -> Result<OperatingRanges> {
-        let mut r = OperatingRanges::dissertation(default_mass);
-        if let Some(t) = &self.tension_range {
-            r.tension_n = parse_range("tension-range", t, Dim::Force)?;
-        }
-        if let Some(t) = &self.speed_range {
-            r.speed_m_s = parse_range("speed-range", t, Dim::Speed)?;
-        }
-        if let Some(t) = &self.mass_range {
-            r.mass_kg = parse_range("mass-range", t, Dim::Mass)?;
-        }
-        r.validate().map_err(|e| input(e.to_string()))?;
-        Ok(r)
+        Ok(self.request().ranges(default_mass)?)
     }
 
     /// The target (PFD >= 100 % by default), checked to lie in [0, 100].
     pub fn target(&self) -> Result<Target> {
-        let t = match (self.target_pfd, self.target_ad) {
-            (Some(_), Some(_)) => input_bail!("target-ad: give either --target-pfd or --target-ad"),
-            (_, Some(p)) => Target::Ad { percent: p },
-            (Some(p), None) => Target::Pfd { percent: p },
-            (None, None) => Target::default(),
-        };
-        t.validate().map_err(|e| input(e.to_string()))?;
-        Ok(t)
+        Ok(self.request().target()?)
     }
 }
 

@@ -20,8 +20,8 @@ use crate::ranges::{print_subgrid, shown, subgrid_csv, RangeArgs, RangesOut};
 use anyhow::Result;
 use serde::Serialize;
 use tetherdyn_analysis::design::{
-    design, evaluate_sweep, linspace, nd_ranges, subgrid, zoom_axis, Deployer, DesignOptions, Evaluation,
-    IdentifyInput, Parameter, Range, Recommendation, SubGrid, Target,
+    design, design_inputs, evaluate_sweep, linspace, nd_ranges, subgrid, zoom_axis, DesignOptions,
+    Evaluation, IdentifyInput, Parameter, Recommendation, SubGrid, Target,
 };
 use tetherdyn_analysis::sweep::SweepOptions;
 
@@ -181,17 +181,7 @@ pub fn run(args: Args) -> Result<()> {
     crate::output::check_given(args.output.out.as_deref())?;
     let start_time = std::time::Instant::now();
     let m = args.mission.resolve()?;
-    let Some(dim) = m.dim.clone() else {
-        input_bail!(
-            "mission: design needs a dimensional mission (tension, mass, speed, altitude, length), \
-             not nd-tension/nd-speed"
-        );
-    };
-    let Some(deployer) = Deployer::from_law(&m.law, dim.mass_kg, dim.length_m) else {
-        input_bail!("law: design works with the passive laws constant and quadratic");
-    };
-    let ranges = args.ranges.ranges(Range::new(dim.mass_kg, dim.mass_kg))?;
-    let target = args.ranges.target()?;
+    let (dim, deployer, ranges, target) = design_inputs(&m, &args.ranges.request())?;
     let zoom = args.zoom.unwrap_or(1.25);
     if !(zoom.is_finite() && zoom > 1.0 && zoom <= 100.0) {
         input_bail!("zoom: must be in (1, 100], got {zoom}");
@@ -199,17 +189,6 @@ pub fn run(args: Args) -> Result<()> {
     let n_sub = args.subgrid_points.unwrap_or(9);
     if !(1..=41).contains(&n_sub) {
         input_bail!("subgrid-points: must be in [1, 41], got {n_sub}");
-    }
-    if let Some(f) = m.static_friction_n {
-        // Design lowers T0 from the start (moved into the range first): the largest T0 it runs.
-        let t0 = dim.tension_n.clamp(ranges.tension_n.min, ranges.tension_n.max);
-        if f < t0 {
-            input_bail!(
-                "static-friction: must be >= the largest T0 design runs ({} mN, the start moved into tension-range), got {} mN",
-                fmt_num(t0 * 1e3),
-                fmt_num(f * 1e3)
-            );
-        }
     }
     let opts = DesignOptions {
         grid: args.ips.grid()?,

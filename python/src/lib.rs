@@ -11,6 +11,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict};
 use serde::Serialize;
 use tetherdyn_analysis::deploy::{deploy as deploy_run, DeployError};
+use tetherdyn_analysis::design::{design as design_run, design_inputs, DesignOptions, RangeRequest};
 use tetherdyn_analysis::elevator::{self as el, ElevatorRequest};
 use tetherdyn_analysis::error::compact_numbers;
 use tetherdyn_analysis::grid::{compute_points, Axis, GridSpec};
@@ -654,6 +655,68 @@ fn long<'py>(py: Python<'py>, fields: &Bound<'py, PyDict>) -> PyResult<Vec<(Stri
     Ok(out)
 }
 
+/// Mission design (§2.4.1): adjusts a mission's T0, mbar and L'0 inside operating ranges to meet a
+/// target; the library's `DesignReport` as JSON (SI units).
+#[pyfunction]
+#[pyo3(signature = (fields, opts, ranges, ip_step=None, theta_range=None, phi_range=None, keep_going=false))]
+#[allow(clippy::too_many_arguments)]
+fn design<'py>(
+    py: Python<'py>,
+    fields: &Bound<'py, PyDict>,
+    opts: &Bound<'py, PyDict>,
+    ranges: &Bound<'py, PyDict>,
+    ip_step: Option<f64>,
+    theta_range: Option<&Bound<'py, PyAny>>,
+    phi_range: Option<&Bound<'py, PyAny>>,
+    keep_going: bool,
+) -> PyResult<String> {
+    let m = resolved(fields, true)?;
+    let mut req = RangeRequest::default();
+    for (k, v) in ranges.iter() {
+        let key: String = k.extract()?;
+        if v.is_none() {
+            continue;
+        }
+        match key.as_str() {
+            "tension_range" => req.tension_range = Some(range_text(&v, &key)?),
+            "speed_range" => req.speed_range = Some(range_text(&v, &key)?),
+            "mass_range" => req.mass_range = Some(range_text(&v, &key)?),
+            "target_pfd" => req.target_pfd = Some(number(&v, &key)?),
+            "target_ad" => req.target_ad = Some(number(&v, &key)?),
+            other => return Err(value_error(format!("design: unknown field '{other}'"))),
+        }
+    }
+    let (dim, deployer, ranges, target) = design_inputs(&m, &req).map_err(value_error)?;
+    let mut sweep = options(opts)?;
+    sweep.brake = m.brake;
+    let o = DesignOptions {
+        grid: ip_grid(ip_step, theta_range, phi_range)?,
+        sweep,
+        static_friction_n: m.static_friction_n,
+        ..DesignOptions::default()
+    };
+    let rep = py
+        .allow_threads(|| design_run(&dim, &deployer, &ranges, &target, &o))
+        .map_err(value_error)?;
+    check_failures(rep.failed_runs(), 0, "in the design's direct runs", keep_going)?;
+    json(&rep)
+}
+
+/// A range as "MIN,MAX" text: a string as given, or a (min, max) pair of strings or SI numbers.
+fn range_text(v: &Bound<'_, PyAny>, field: &str) -> PyResult<String> {
+    if let Ok(s) = v.extract::<String>() {
+        return Ok(s);
+    }
+    if let Ok((a, b)) = v.extract::<(Bound<'_, PyAny>, Bound<'_, PyAny>)>() {
+        return Ok(format!("{},{}", quantity(&a, field)?, quantity(&b, field)?));
+    }
+    Err(value_error(format!(
+        "{}: expected (min, max) or \"MIN,MAX\", got {}",
+        flag(field),
+        type_name(v)
+    )))
+}
+
 /// The extension module.
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -663,6 +726,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(grid, m)?)?;
     m.add_function(wrap_pyfunction!(elevator, m)?)?;
     m.add_function(wrap_pyfunction!(long, m)?)?;
+    m.add_function(wrap_pyfunction!(design, m)?)?;
     m.add("IntegrationError", m.py().get_type::<IntegrationError>())?;
     m.add("MISSION_FIELDS", MISSION_FIELDS.to_vec())?;
     m.add("OUTCOMES", OUTCOMES.map(|o| o.as_str()).to_vec())?;

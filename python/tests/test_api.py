@@ -239,3 +239,32 @@ def test_long_equals_the_cli(cli):
     assert str(e.value) == cli.error("long", "--model", "rigid")
     with pytest.raises(ValueError, match="^long: unknown field"):
         td.long(lenght="1km")
+
+
+def test_design_equals_the_cli(cli, root):
+    tag = root / "examples/tag-like-2-4-1.toml"
+    r = td.design(td.Mission.from_file(tag), ip_step=15)
+    j, _ = cli("design", "--mission", str(tag), "--ip-step", "15")
+    assert (r.start["ad"], r.start["pfd"]) == (j["ad"], j["pfd"])
+    assert len(r.recommendations) == len(j["recommendations"]) == 4
+    for py, c in zip(r.recommendations, j["recommendations"]):
+        assert py["parameter"] == c["parameter"]
+        assert py["reachable"] == c["reachable"]
+        assert (py["result"]["ad"], py["result"]["pfd"]) == (c["ad"], c["pfd"])
+    comb = r.recommendation("combined")
+    # §2.4.1: the dissertation's advice, "move diagonally down the grid and toward the right":
+    # the combined change raises L'0 and lowers T0 and meets the target.
+    ch = {c["parameter"]: c for c in comb["changes"]}
+    assert ch["speed"]["to_si"] > ch["speed"]["from_si"] and ch["tension"]["to_si"] < ch["tension"]["from_si"]
+    cj = {c["parameter"]: c for c in j["recommendations"][-1]["changes"]}
+    assert ch["speed"]["to_si"] == cj["speed"]["to"]  # m/s in both
+    assert ch["tension"]["to_si"] * 1e3 == cj["tension"]["to"]  # the CLI shows mN
+    assert comb["result"]["meets"]
+    assert "DesignResult" in repr(r)
+    with pytest.raises(ValueError) as e:
+        td.design(td.Mission.from_file(tag), tension_range="200mN,50mN")
+    assert str(e.value) == cli.error("design", "--mission", str(tag), "--tension-range", "200mN,50mN")
+    with pytest.raises(ValueError, match="^mission: design needs a dimensional mission"):
+        td.design(td.Mission(nd_tension=1.0, nd_speed=1.0))
+    same = td.design(td.Mission.from_file(tag), ip_step=15, tension_range=("50mN", 0.2))
+    assert same.report == r.report

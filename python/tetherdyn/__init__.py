@@ -38,6 +38,8 @@ __all__ = [
     "elevator",
     "ElevatorResult",
     "long",
+    "design",
+    "DesignResult",
     "LongRun",
     "LongResult",
     "BAND_LABELS",
@@ -527,3 +529,77 @@ def long(**fields: Any) -> LongResult:  # noqa: A001 - mirrors the CLI's `long`
     ``IntegrationError`` when an integration fails."""
     runs = _core.long({k: v for k, v in fields.items() if v is not None})
     return LongResult([LongRun(json.loads(summary), dict(series)) for summary, series in runs])
+
+
+@dataclass
+class DesignResult:
+    """What ``design`` found (``tetherdyn_analysis::design::DesignReport``, SI units): ``start``
+    (the mission's direct run: ad, pfd, nd_tension, nd_speed, meets), ``target``, ``ranges`` and
+    ``recommendations`` (raise L'0, lower T0, raise mbar, then the combined change; each with
+    ``reachable``, ``changes`` from/to in SI and its verifying ``result``)."""
+
+    mission: Mission
+    report: Dict[str, Any]
+
+    @property
+    def start(self) -> Dict[str, Any]:
+        return self.report["start"]
+
+    @property
+    def recommendations(self) -> List[Dict[str, Any]]:
+        return self.report["recommendations"]
+
+    def recommendation(self, parameter: str) -> Dict[str, Any]:
+        """The recommendation for "speed", "tension", "mass" or "combined"."""
+        for r in self.recommendations:
+            if r["parameter"] == parameter:
+                return r
+        raise KeyError(parameter)
+
+    def to_dict(self) -> Dict[str, Any]:
+        return dict(self.report)
+
+    def __repr__(self) -> str:
+        reach = [r["parameter"] for r in self.recommendations if r["reachable"]]
+        return (
+            f"DesignResult(start AD {self.start['ad']:.2f} %, PFD {self.start['pfd']:.2f} %; "
+            f"target reachable by: {', '.join(reach) or 'none'})"
+        )
+
+
+def design(
+    mission: Optional[Mission] = None,
+    *,
+    tension_range: Any = None,
+    speed_range: Any = None,
+    mass_range: Any = None,
+    target_pfd: Optional[float] = None,
+    target_ad: Optional[float] = None,
+    ip_step: Optional[float] = None,
+    theta_range: Optional[Tuple[float, float]] = None,
+    phi_range: Optional[Tuple[float, float]] = None,
+    rtol: Optional[float] = None,
+    atol: Optional[float] = None,
+    eps: Optional[float] = None,
+    time_limit: Optional[float] = None,
+    formulation: Optional[str] = None,
+    method: Optional[str] = None,
+    keep_going: bool = False,
+) -> DesignResult:
+    """Adjusts a mission until it meets a deployment target, like ``tetherdyn design``: ranges as
+    "MIN,MAX" strings ("50mN,200mN") or (min, max) pairs (strings with units or SI numbers;
+    default the dissertation's T0 [50, 200] mN and L'0 [3, 6] m/s, mbar fixed), target
+    ``target_pfd`` (default 100) or ``target_ad`` in percent."""
+    m = _mission(mission)
+    ranges = dict(tension_range=tension_range, speed_range=speed_range, mass_range=mass_range,
+                  target_pfd=target_pfd, target_ad=target_ad)
+    out = _core.design(
+        m._fields,
+        _options(rtol, atol, eps, time_limit, formulation, method),
+        {k: v for k, v in ranges.items() if v is not None},
+        ip_step=ip_step,
+        theta_range=theta_range,
+        phi_range=phi_range,
+        keep_going=keep_going,
+    )
+    return DesignResult(m, json.loads(out))

@@ -128,8 +128,28 @@ class Mission:
         return f"Mission({self.label}; T~0={self.nd_tension:.6g}, L~'0={self.nd_speed:.6g})"
 
 
+class _Run:
+    """A run with a ``summary`` dict and a ``series`` dict of numpy arrays: attributes not defined
+    on the class are looked up in ``series``, then in ``summary`` (``r.t_s``, ``r.steps``)."""
+
+    summary: Dict[str, Any]
+    series: Dict[str, np.ndarray]
+
+    def __getattr__(self, name: str) -> Any:
+        series = self.__dict__.get("series", {})
+        if name in series:
+            return series[name]
+        summary = self.__dict__.get("summary", {})
+        if name in summary:
+            return summary[name]
+        raise AttributeError(name)
+
+    def to_dict(self) -> Dict[str, Any]:
+        return {"summary": dict(self.summary), "series": {k: v.tolist() for k, v in self.series.items()}}
+
+
 @dataclass
-class DeployResult:
+class DeployResult(_Run):
     """One deployment: ``summary`` (the CLI's ``deploy --json`` without ``out_dir``) and the
     time series as numpy arrays in ``series`` (t_nd, t_s, length_frac, length_m, length_rate_nd,
     length_rate_m_s, theta_deg, phi_deg, theta_rate_nd, phi_rate_nd, tension_nd, tension_n; the
@@ -147,17 +167,6 @@ class DeployResult:
     def final_length_fraction(self) -> float:
         return self.summary["final_length_fraction"]
 
-    def __getattr__(self, name: str) -> Any:
-        series = self.__dict__.get("series", {})
-        if name in series:
-            return series[name]
-        summary = self.__dict__.get("summary", {})
-        if name in summary:
-            return summary[name]
-        raise AttributeError(name)
-
-    def to_dict(self) -> Dict[str, Any]:
-        return {"summary": dict(self.summary), "series": {k: v.tolist() for k, v in self.series.items()}}
 
     def __repr__(self) -> str:
         s = self.summary
@@ -456,7 +465,7 @@ def elevator(
 
 
 @dataclass
-class LongRun:
+class LongRun(_Run):
     """One long-tether run (chapter 4): ``summary`` (``tetherdyn_analysis::long::RunResult`` in SI:
     outcome, event_time_s, final_length_m, r_min_m, theta_max_rad, tension, ...) and the sampled
     trajectory in ``series`` (t_s, length_m, r_m, nu_rad, theta_rad, length_rate_m_s,
@@ -473,17 +482,6 @@ class LongRun:
     def outcome(self) -> str:
         return self.summary["outcome"]
 
-    def __getattr__(self, name: str) -> Any:
-        series = self.__dict__.get("series", {})
-        if name in series:
-            return series[name]
-        summary = self.__dict__.get("summary", {})
-        if name in summary:
-            return summary[name]
-        raise AttributeError(name)
-
-    def to_dict(self) -> Dict[str, Any]:
-        return {"summary": dict(self.summary), "series": {k: v.tolist() for k, v in self.series.items()}}
 
     def __repr__(self) -> str:
         s = self.summary

@@ -1769,3 +1769,147 @@ pub fn design_inputs(
     }
     Ok((dim, deployer, ranges, target))
 }
+
+/// An identification as the user gives it (`identify`): the law (and, from a mission file, h,
+/// Lf, the constants and a design to evaluate) as a [`crate::mission::MissionInput`], overrides of
+/// h, Lf and the constants, the operating ranges and target, and the sub-grid's size.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct IdentifyRequest {
+    /// The deployer law and, when `from_file`, the file's mission.
+    pub mission: crate::mission::MissionInput,
+    /// Whether `mission` came from a mission file: then its h, Lf and constants are the defaults
+    /// and its T0, mbar and L'0 are evaluated as the file's design.
+    pub from_file: bool,
+    /// Orbital altitude h [default: 1200 km, the §2.4.2 mission; or the file's].
+    pub altitude: Option<String>,
+    /// Tether length Lf [default: 3 km; or the file's].
+    pub length: Option<String>,
+    /// Constants set: earth (default; or the file's) or mantri2007.
+    pub constants: Option<String>,
+    /// Operating ranges and target (default mass range [10, 17.5] kg).
+    pub ranges: RangeRequest,
+    /// Sub-grid points per axis, in [2, 61] [default: 15].
+    pub subgrid_points: Option<usize>,
+    /// Designs to report, in [1, 1000] [default: 5].
+    pub designs: Option<usize>,
+}
+
+/// A validated identification: the library's input, the brake, the sub-grid size and the file's
+/// design (moved to this h, Lf and constants) when a mission file was given.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IdentifyPlan {
+    /// The identification input.
+    pub input: IdentifyInput,
+    /// The brake at L' = 0 of the law.
+    pub brake: tetherdyn_models::short::Brake,
+    /// Sub-grid points per axis.
+    pub points: usize,
+    /// Designs to report.
+    pub designs: usize,
+    /// The mission file's own design at this h, Lf and constants, to evaluate.
+    pub file_design: Option<DimMission>,
+    /// The name of the constants set used (earth or mantri2007).
+    pub constants: String,
+}
+
+impl IdentifyRequest {
+    /// Validates the request (law, h, Lf, constants, ranges, target, sizes, brake).
+    pub fn plan(&self) -> Result<IdentifyPlan, crate::InputError> {
+        use crate::error::input;
+        let length = |field: &str, text: &str| -> Result<f64, crate::InputError> {
+            let v = crate::units::parse(text, crate::units::Dim::Length)
+                .map_err(|e| input(format!("{field}: {e}")))?;
+            if v <= 0.0 {
+                return Err(input(format!("{field}: must be > 0, got '{text}'")));
+            }
+            Ok(v)
+        };
+        let mut mi = self.mission.clone();
+        if mi.law.is_none() && mi.friction_k.is_some() {
+            // identify's shorthand: friction-k alone means the quadratic law.
+            mi.law = Some("quadratic".into());
+        }
+        if let Some(c) = &self.constants {
+            mi.constants = Some(c.clone());
+        }
+        let resolved = mi.resolve_sweepable()?;
+        if resolved.static_friction_n.is_some() {
+            return Err(input(
+                "static-friction: identify maps nondimensional ranges, where a fixed force in N is no fixed T~s; give nd-static-friction or leave it at the default (Ts = T0 at every point)",
+            ));
+        }
+        let Some(dim) = resolved.dim else {
+            return Err(input(
+                "mission: identify needs a dimensional mission file (altitude and length)",
+            ));
+        };
+        let Some(deployer) = Deployer::from_law(&resolved.law, dim.mass_kg, dim.length_m) else {
+            return Err(input(
+                "law: identify works with the passive laws constant and quadratic",
+            ));
+        };
+        let file = self.from_file.then_some(dim);
+        let mut altitude_m = file.as_ref().map_or(1.2e6, |d| d.altitude_m);
+        let mut length_m = file.as_ref().map_or(3000.0, |d| d.length_m);
+        if let Some(a) = &self.altitude {
+            altitude_m = length("altitude", a)?;
+        }
+        if let Some(l) = &self.length {
+            length_m = length("length", l)?;
+        }
+        let constants = self.constants.clone().unwrap_or_else(|| {
+            file.as_ref().map_or("earth".to_string(), |d| {
+                if d.body.name == "earth" {
+                    "earth".into()
+                } else {
+                    "mantri2007".into()
+                }
+            })
+        });
+        let body = crate::mission::constants_body(&constants)?;
+        let ranges = self.ranges.ranges(Range::new(10.0, 17.5))?;
+        let target = self.ranges.target()?;
+        let points = self.subgrid_points.unwrap_or(15);
+        if !(2..=61).contains(&points) {
+            return Err(input(format!("subgrid-points: must be in [2, 61], got {points}")));
+        }
+        let designs = self.designs.unwrap_or(5);
+        if !(1..=1000).contains(&designs) {
+            return Err(input(format!("designs: must be in [1, 1000], got {designs}")));
+        }
+        let input_ = IdentifyInput {
+            altitude_m,
+            length_m,
+            body: body.clone(),
+            deployer,
+            ranges,
+            target,
+        };
+        if let tetherdyn_models::short::Brake::StickSlip {
+            nd_static_friction: Some(ts),
+        } = resolved.brake
+        {
+            let top = nd_ranges(&input_).nd_tension.max;
+            if ts < top {
+                return Err(input(format!(
+                    "nd-static-friction: must be >= the largest T~0 of the ranges ({}), got {ts}",
+                    crate::mission::fmt_num(top)
+                )));
+            }
+        }
+        let file_design = file.map(|d| DimMission {
+            altitude_m,
+            length_m,
+            body,
+            ..d
+        });
+        Ok(IdentifyPlan {
+            input: input_,
+            brake: resolved.brake,
+            points,
+            designs,
+            file_design,
+            constants,
+        })
+    }
+}

@@ -159,7 +159,7 @@ impl MissionArgs {
     }
 
     /// The flags over the mission file, and the file's deprecation note.
-    fn input(&self) -> Result<(MissionInput, Option<String>)> {
+    pub fn input(&self) -> Result<(MissionInput, Option<String>)> {
         match &self.mission {
             Some(p) => {
                 let f = MissionInput::from_file(p)?;

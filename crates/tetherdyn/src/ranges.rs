@@ -5,7 +5,7 @@ use crate::output::{csv_bytes, num, num_sig, short};
 use crate::{out, outln};
 use anyhow::Result;
 use serde::Serialize;
-use tetherdyn_analysis::design::{OperatingRanges, Parameter, Range, RangeRequest, SubGrid, Target};
+use tetherdyn_analysis::design::{OperatingRanges, Parameter, RangeRequest, SubGrid, Target};
 
 /// Flags shared by `design` and `identify`: operating ranges and the target.
 #[derive(clap::Args, Debug, Clone, Default)]
@@ -44,16 +44,6 @@ impl RangeArgs {
             target_pfd: self.target_pfd,
             target_ad: self.target_ad,
         }
-    }
-
-    /// The operating ranges; `default_mass` when no mass range is given.
-    pub fn ranges(&self, default_mass: Range) -> Result<OperatingRanges> {
-        Ok(self.request().ranges(default_mass)?)
-    }
-
-    /// The target (PFD >= 100 % by default), checked to lie in [0, 100].
-    pub fn target(&self) -> Result<Target> {
-        Ok(self.request().target()?)
     }
 }
 

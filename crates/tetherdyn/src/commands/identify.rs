@@ -6,20 +6,18 @@
 use crate::error::input;
 use crate::figures::deployment_maps;
 use crate::heatmap::{subgrid_figures, Mark};
-use crate::input_bail;
-use crate::mission::{body_constants, constants_body, fmt_num, DeployerArgs, MissionArgs};
+use crate::mission::{body_constants, fmt_num, DeployerArgs, MissionArgs};
 use crate::numargs::{IpArgs, NumArgs};
 use crate::outln;
 use crate::output::OutputArgs;
 use crate::output::{num, num_sig, short};
 use crate::output::{out_dir, write_atomic};
 use crate::ranges::{print_subgrid, subgrid_csv, RangeArgs, RangesOut};
-use crate::units::{parse, Dim};
 use anyhow::Result;
 use serde::Serialize;
 use std::path::PathBuf;
 use tetherdyn_analysis::design::{
-    evaluate_sweep, identify, Deployer, DesignOptions, IdentifyInput, IdentifyOptions, Range, SubGrid, Target,
+    evaluate_sweep, identify, Deployer, DesignOptions, IdentifyOptions, IdentifyRequest, SubGrid, Target,
 };
 use tetherdyn_analysis::sweep::SweepOptions;
 
@@ -138,14 +136,6 @@ struct IdentifyOut<'a> {
     runtime_s: f64,
 }
 
-fn length(field: &str, text: &str) -> Result<f64> {
-    let v = parse(text, Dim::Length).map_err(|e| input(format!("{field}: {e}")))?;
-    if v <= 0.0 {
-        input_bail!("{field}: must be > 0, got '{text}'");
-    }
-    Ok(v)
-}
-
 /// k in N s^2/m^2 with 6 significant digits (k is typically 1e-3).
 fn fmt_k(k: f64) -> String {
     crate::output::sig_trimmed(k, 6)
@@ -157,89 +147,47 @@ pub fn run(args: Args) -> Result<()> {
     let start_time = std::time::Instant::now();
     // The mission file (if any) supplies h, Lf, constants, the law and its own design; the law
     // flags are resolved exactly as for `design` (flags over the file).
-    let mut deployer_args = args.deployer.clone();
-    if deployer_args.law.is_none() && deployer_args.friction_k.is_some() {
-        // identify's older shorthand: --friction-k alone means the quadratic law.
-        deployer_args.law = Some("quadratic".into());
-    }
-    let resolved = MissionArgs {
+    let (mission, note) = MissionArgs {
         mission: args.mission.clone(),
-        constants: args.constants.clone(),
-        deployer: deployer_args,
+        deployer: args.deployer.clone(),
         ..MissionArgs::default()
     }
-    .resolve()?;
-    if resolved.static_friction_n.is_some() {
-        input_bail!(
-            "static-friction: identify maps nondimensional ranges, where a fixed force in N is no fixed T~s; give nd-static-friction or leave it at the default (Ts = T0 at every point)"
-        );
+    .input()?;
+    let plan = IdentifyRequest {
+        mission,
+        from_file: args.mission.is_some(),
+        altitude: args.altitude.clone(),
+        length: args.length.clone(),
+        constants: args.constants.clone(),
+        ranges: args.ranges.request(),
+        subgrid_points: args.subgrid_points,
+        designs: args.designs,
     }
-    let Some(dim) = resolved.dim else {
-        input_bail!("mission: identify needs a dimensional mission file (altitude and length)");
-    };
-    let Some(deployer) = Deployer::from_law(&resolved.law, dim.mass_kg, dim.length_m) else {
-        input_bail!("law: identify works with the passive laws constant and quadratic");
-    };
-    let file = args.mission.is_some().then_some(dim);
-    let mut altitude_m = file.as_ref().map_or(1.2e6, |d| d.altitude_m);
-    let mut length_m = file.as_ref().map_or(3000.0, |d| d.length_m);
-    if let Some(a) = &args.altitude {
-        altitude_m = length("altitude", a)?;
+    .plan()?;
+    if let Some(note) = note {
+        crate::errln!("{note}")?;
     }
-    if let Some(l) = &args.length {
-        length_m = length("length", l)?;
-    }
-    let constants = args.constants.clone().unwrap_or_else(|| {
-        file.as_ref().map_or("earth".to_string(), |d| {
-            if d.body.name == "earth" {
-                "earth".into()
-            } else {
-                "mantri2007".into()
-            }
-        })
-    });
-    let body = constants_body(&constants)?;
-    let ranges = args.ranges.ranges(Range::new(10.0, 17.5))?;
-    let target = args.ranges.target()?;
-    let n = args.subgrid_points.unwrap_or(15);
-    if !(2..=61).contains(&n) {
-        input_bail!("subgrid-points: must be in [2, 61], got {n}");
-    }
-    let n_designs = args.designs.unwrap_or(5);
-    if !(1..=1000).contains(&n_designs) {
-        input_bail!("designs: must be in [1, 1000], got {n_designs}");
-    }
+    let input_ = plan.input;
+    let (altitude_m, length_m, body, deployer, target, ranges, constants) = (
+        input_.altitude_m,
+        input_.length_m,
+        input_.body.clone(),
+        input_.deployer,
+        input_.target,
+        input_.ranges,
+        plan.constants.clone(),
+    );
     let opts = IdentifyOptions {
-        n_tension: n,
-        n_speed: n,
-        max_designs: n_designs,
+        n_tension: plan.points,
+        n_speed: plan.points,
+        max_designs: plan.designs,
         grid: args.ips.grid()?,
         sweep: SweepOptions {
-            brake: resolved.brake,
+            brake: plan.brake,
             ..args.num.options()?
         },
     };
     args.num.install_threads()?;
-    let input_ = IdentifyInput {
-        altitude_m,
-        length_m,
-        body: body.clone(),
-        deployer,
-        ranges,
-        target,
-    };
-    if let tetherdyn_models::short::Brake::StickSlip {
-        nd_static_friction: Some(ts),
-    } = opts.sweep.brake
-    {
-        let top = tetherdyn_analysis::design::nd_ranges(&input_).nd_tension.max;
-        if ts < top {
-            input_bail!(
-                "nd-static-friction: must be >= the largest T~0 of the ranges ({}), got {ts}",
-                fmt_num(top)
-            );
-        }
-    }
     let rep = identify(&input_, &opts).map_err(|e| input(e.to_string()))?;
     args.num
         .check_failures(rep.failed_runs(), 0, "in the sub-grid or the direct runs")?;
@@ -249,13 +197,10 @@ pub fn run(args: Args) -> Result<()> {
         ..DesignOptions::default()
     };
     // The file's own design, moved to this h, Lf and constants.
-    let file_eval = file.as_ref().map(|d| {
-        let mut m = d.clone();
-        m.altitude_m = altitude_m;
-        m.length_m = length_m;
-        m.body = body.clone();
-        evaluate_sweep(&m, &deployer, &target, &dopts)
-    });
+    let file_eval = plan
+        .file_design
+        .as_ref()
+        .map(|m| evaluate_sweep(m, &deployer, &target, &dopts));
     let runtime = start_time.elapsed().as_secs_f64();
 
     let dir = out_dir(args.output.out.as_deref(), "identify")?;

@@ -11,7 +11,10 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict};
 use serde::Serialize;
 use tetherdyn_analysis::deploy::{deploy as deploy_run, DeployError};
-use tetherdyn_analysis::design::{design as design_run, design_inputs, DesignOptions, RangeRequest};
+use tetherdyn_analysis::design::{
+    design as design_run, design_inputs, evaluate_sweep, identify as identify_run, DesignOptions,
+    IdentifyOptions, IdentifyRequest, RangeRequest,
+};
 use tetherdyn_analysis::elevator::{self as el, ElevatorRequest};
 use tetherdyn_analysis::error::compact_numbers;
 use tetherdyn_analysis::grid::{compute_points, Axis, GridSpec};
@@ -702,6 +705,89 @@ fn design<'py>(
     json(&rep)
 }
 
+/// Mission identification (§2.4.2): designs for a new mission from operating ranges at h and Lf;
+/// the library's `IdentifyReport` as JSON (SI units), with the file's design evaluated when a
+/// mission file was given.
+#[pyfunction]
+#[pyo3(signature = (fields, opts, request, ip_step=None, theta_range=None, phi_range=None, keep_going=false))]
+#[allow(clippy::too_many_arguments)]
+fn identify<'py>(
+    py: Python<'py>,
+    fields: &Bound<'py, PyDict>,
+    opts: &Bound<'py, PyDict>,
+    request: &Bound<'py, PyDict>,
+    ip_step: Option<f64>,
+    theta_range: Option<&Bound<'py, PyAny>>,
+    phi_range: Option<&Bound<'py, PyAny>>,
+    keep_going: bool,
+) -> PyResult<String> {
+    let from_file = fields.get_item("file")?.is_some_and(|f| !f.is_none());
+    let (mission, _note) = mission_input(fields)?;
+    let mut req = IdentifyRequest {
+        mission,
+        from_file,
+        ..IdentifyRequest::default()
+    };
+    for (k, v) in request.iter() {
+        let key: String = k.extract()?;
+        if v.is_none() {
+            continue;
+        }
+        match key.as_str() {
+            "altitude" => req.altitude = Some(quantity(&v, &key)?),
+            "length" => req.length = Some(quantity(&v, &key)?),
+            "constants" => req.constants = Some(text(&v, &key)?),
+            "tension_range" => req.ranges.tension_range = Some(range_text(&v, &key)?),
+            "speed_range" => req.ranges.speed_range = Some(range_text(&v, &key)?),
+            "mass_range" => req.ranges.mass_range = Some(range_text(&v, &key)?),
+            "target_pfd" => req.ranges.target_pfd = Some(number(&v, &key)?),
+            "target_ad" => req.ranges.target_ad = Some(number(&v, &key)?),
+            "subgrid_points" => req.subgrid_points = Some(v.extract()?),
+            "designs" => req.designs = Some(v.extract()?),
+            other => return Err(value_error(format!("identify: unknown field '{other}'"))),
+        }
+    }
+    let plan = req.plan().map_err(value_error)?;
+    let mut sweep = options(opts)?;
+    sweep.brake = plan.brake;
+    let o = IdentifyOptions {
+        n_tension: plan.points,
+        n_speed: plan.points,
+        max_designs: plan.designs,
+        grid: ip_grid(ip_step, theta_range, phi_range)?,
+        sweep,
+    };
+    let rep = py
+        .allow_threads(|| identify_run(&plan.input, &o))
+        .map_err(value_error)?;
+    check_failures(
+        rep.failed_runs(),
+        0,
+        "in the sub-grid or the direct runs",
+        keep_going,
+    )?;
+    let dopts = DesignOptions {
+        grid: o.grid,
+        sweep: o.sweep,
+        ..DesignOptions::default()
+    };
+    let file_design = plan
+        .file_design
+        .as_ref()
+        .map(|m| py.allow_threads(|| evaluate_sweep(m, &plan.input.deployer, &plan.input.target, &dopts).0));
+    #[derive(Serialize)]
+    struct Out<'a> {
+        constants: &'a str,
+        report: &'a tetherdyn_analysis::design::IdentifyReport,
+        file_design: Option<tetherdyn_analysis::design::Evaluation>,
+    }
+    json(&Out {
+        constants: &plan.constants,
+        report: &rep,
+        file_design,
+    })
+}
+
 /// A range as "MIN,MAX" text: a string as given, or a (min, max) pair of strings or SI numbers.
 fn range_text(v: &Bound<'_, PyAny>, field: &str) -> PyResult<String> {
     if let Ok(s) = v.extract::<String>() {
@@ -727,6 +813,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(elevator, m)?)?;
     m.add_function(wrap_pyfunction!(long, m)?)?;
     m.add_function(wrap_pyfunction!(design, m)?)?;
+    m.add_function(wrap_pyfunction!(identify, m)?)?;
     m.add("IntegrationError", m.py().get_type::<IntegrationError>())?;
     m.add("MISSION_FIELDS", MISSION_FIELDS.to_vec())?;
     m.add("OUTCOMES", OUTCOMES.map(|o| o.as_str()).to_vec())?;

@@ -268,3 +268,25 @@ def test_design_equals_the_cli(cli, root):
         td.design(td.Mission(nd_tension=1.0, nd_speed=1.0))
     same = td.design(td.Mission.from_file(tag), ip_step=15, tension_range=("50mN", 0.2))
     assert same.report == r.report
+
+
+def test_identify_equals_the_cli(cli, root):
+    r = td.identify(ip_step=15)
+    j, _ = cli("identify", "--ip-step", "15")
+    assert r.n_meeting == j["n_meeting"] and len(r.designs) == len(j["designs"])
+    for py, c in zip(r.designs, j["designs"]):
+        assert py["tension_n"] * 1e3 == c["tension_mn"] and py["mass_kg"] == c["mass_kg"]
+        assert py["speed_m_s"] == c["speed_ms"]
+        assert (py["verified"]["ad"], py["verified"]["pfd"]) == (c["ad"], c["pfd"])
+    # Every reported design lies in the default operating box and meets PFD >= 100 %.
+    for d in r.designs:
+        assert 0.05 <= d["tension_n"] <= 0.2 and 10 <= d["mass_kg"] <= 17.5 and 3 <= d["speed_m_s"] <= 6
+        assert d["verified"]["pfd"] == 100.0
+    assert r.file_design is None and "IdentifyResult" in repr(r)
+    f = td.identify(td.Mission.from_file(root / "examples/table-2-1-base.toml"), ip_step=15)
+    assert f.file_design is not None
+    jf, _ = cli("identify", "--mission", str(root / "examples/table-2-1-base.toml"), "--ip-step", "15")
+    assert f.file_design["ad"] == jf["file_design"]["ad"]
+    with pytest.raises(ValueError) as e:
+        td.identify(designs=0)
+    assert str(e.value) == cli.error("identify", "--designs", "0")

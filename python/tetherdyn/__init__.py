@@ -40,6 +40,8 @@ __all__ = [
     "long",
     "design",
     "DesignResult",
+    "identify",
+    "IdentifyResult",
     "LongRun",
     "LongResult",
     "BAND_LABELS",
@@ -601,3 +603,81 @@ def design(
         keep_going=keep_going,
     )
     return DesignResult(m, json.loads(out))
+
+
+@dataclass
+class IdentifyResult:
+    """What ``identify`` found (``tetherdyn_analysis::design::IdentifyReport``, SI units):
+    ``designs`` ranked (tension_n, mass_kg, speed_m_s, margin and the verifying ``verified`` run),
+    the ``subgrid`` over the operating box, ``n_meeting``, and the mission file's own design
+    evaluated at this h and Lf (``file_design``, or None)."""
+
+    constants: str
+    report: Dict[str, Any]
+    file_design: Optional[Dict[str, Any]]
+
+    @property
+    def designs(self) -> List[Dict[str, Any]]:
+        return self.report["designs"]
+
+    @property
+    def n_meeting(self) -> int:
+        return self.report["n_meeting"]
+
+    def to_dict(self) -> Dict[str, Any]:
+        return {"constants": self.constants, "report": dict(self.report), "file_design": self.file_design}
+
+    def __repr__(self) -> str:
+        d = self.designs
+        best = (
+            f"best T0 {1e3 * d[0]['tension_n']:.4g} mN, mbar {d[0]['mass_kg']:.4g} kg, "
+            f"L'0 {d[0]['speed_m_s']:.4g} m/s" if d else "no design meets the target"
+        )
+        return f"IdentifyResult({len(d)} designs, {self.n_meeting} sub-grid points meet the target; {best})"
+
+
+def identify(
+    mission: Optional[Mission] = None,
+    *,
+    altitude: Any = None,
+    length: Any = None,
+    constants: Optional[str] = None,
+    tension_range: Any = None,
+    speed_range: Any = None,
+    mass_range: Any = None,
+    target_pfd: Optional[float] = None,
+    target_ad: Optional[float] = None,
+    subgrid_points: Optional[int] = None,
+    designs: Optional[int] = None,
+    ip_step: Optional[float] = None,
+    theta_range: Optional[Tuple[float, float]] = None,
+    phi_range: Optional[Tuple[float, float]] = None,
+    rtol: Optional[float] = None,
+    atol: Optional[float] = None,
+    eps: Optional[float] = None,
+    time_limit: Optional[float] = None,
+    formulation: Optional[str] = None,
+    method: Optional[str] = None,
+    keep_going: bool = False,
+) -> IdentifyResult:
+    """Chooses design parameters for a new mission from operating ranges, like ``tetherdyn
+    identify``: at ``altitude`` (default 1200 km) and ``length`` (default 3 km), T0, mbar and L'0
+    inside the ranges (default T0 [50, 200] mN, mbar [10, 17.5] kg, L'0 [3, 6] m/s) meeting the
+    target (default PFD 100 %). ``mission`` gives the deployer law (``Mission(law="quadratic",
+    friction_k=...)``); a ``Mission.from_file`` also gives h, Lf, the constants and its own design,
+    which is evaluated."""
+    fields = {} if mission is None else _mission(mission)._fields
+    request = dict(altitude=altitude, length=length, constants=constants, tension_range=tension_range,
+                   speed_range=speed_range, mass_range=mass_range, target_pfd=target_pfd,
+                   target_ad=target_ad, subgrid_points=subgrid_points, designs=designs)
+    out = _core.identify(
+        fields,
+        _options(rtol, atol, eps, time_limit, formulation, method),
+        {k: v for k, v in request.items() if v is not None},
+        ip_step=ip_step,
+        theta_range=theta_range,
+        phi_range=phi_range,
+        keep_going=keep_going,
+    )
+    d = json.loads(out)
+    return IdentifyResult(d["constants"], d["report"], d["file_design"])

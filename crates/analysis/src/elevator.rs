@@ -509,12 +509,7 @@ impl ElevatorRequest {
             Some(b) => b.clone(),
             None => {
                 let name = self.body.as_deref().unwrap_or("earth");
-                Body::by_name(name).ok_or_else(|| {
-                    input(format!(
-                        "body: unknown '{name}' (allowed: {})",
-                        Body::NAMES.join(", ")
-                    ))
-                })?
+                crate::fields::body(name)?
             }
         };
         let mut custom = false;
@@ -554,12 +549,7 @@ impl ElevatorRequest {
         validate_body(&body).map_err(|e| input(e.to_string()))?;
 
         let mut m = match &self.material {
-            Some(n) => Material::by_name(n).ok_or_else(|| {
-                input(format!(
-                    "material: unknown '{n}' (allowed: {})",
-                    Material::NAMES.join(", ")
-                ))
-            })?,
+            Some(n) => crate::fields::material(n)?,
             None => match (&self.strength, &self.density) {
                 (Some(_), Some(_)) => Material::new("custom", f64::NAN, f64::NAN, "command line"),
                 (Some(_), None) => {

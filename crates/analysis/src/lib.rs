@@ -32,6 +32,7 @@ pub mod deploy;
 pub mod design;
 pub mod elevator;
 pub mod error;
+pub mod fields;
 pub mod grid;
 pub mod long;
 pub mod mission;

@@ -1318,20 +1318,8 @@ impl CaseInput {
     /// The case's fields (model, material and area aside), not yet validated as a whole.
     pub fn case(&self) -> Result<Case, crate::InputError> {
         use crate::error::input;
-        use crate::units::{angle_deg, parse, Dim};
-        let quantity = |field: &str, text: &Option<String>, dim: Dim| {
-            text.as_deref()
-                .map(|t| parse(t, dim).map_err(|e| input(format!("{field}: {e}"))))
-                .transpose()
-        };
-        let number = |field: &str, text: &Option<String>| {
-            text.as_deref()
-                .map(|t| match t.trim().parse::<f64>() {
-                    Ok(v) if v.is_finite() => Ok(v),
-                    _ => Err(input(format!("{field}: '{t}' is not a finite number"))),
-                })
-                .transpose()
-        };
+        use crate::fields::{number, quantity};
+        use crate::units::{angle_deg, Dim};
         let mut c = Case::default();
         if let Some(b) = &self.body {
             c.body = Body::by_name(b).ok_or_else(|| {
@@ -1412,18 +1400,9 @@ impl CaseInput {
         let mut base = self.case()?;
         let material = match self.material.as_deref() {
             None => None,
-            Some(n) => Some(Material::by_name(n).ok_or_else(|| {
-                input(format!(
-                    "material: unknown '{n}' (allowed: {})",
-                    Material::NAMES.join(", ")
-                ))
-            })?),
+            Some(n) => Some(crate::fields::material(n)?),
         };
-        let area = self
-            .area
-            .as_deref()
-            .map(|t| crate::units::parse(t, crate::units::Dim::Area).map_err(|e| input(format!("area: {e}"))))
-            .transpose()?;
+        let area = crate::fields::quantity("area", &self.area, crate::units::Dim::Area)?;
         let (section, lambda) = resolve_section(
             material.as_ref(),
             area,

@@ -5,11 +5,11 @@
 use crate::error::input;
 use crate::input_bail;
 use crate::mission::{deprecation_note, kebab_keys};
-use crate::units::{parse, Dim};
 use anyhow::Result;
 
 use serde::{Deserialize, Deserializer};
 use std::path::Path;
+pub use tetherdyn_analysis::fields::{number, quantity};
 use tetherdyn_analysis::long::{Case, CaseInput, Outcome, RunResult};
 use tetherdyn_models::body::Body;
 
@@ -206,7 +206,7 @@ pub(crate) fn read_case_file(
     let mut renamed = Vec::new();
     let body = match table.get("body") {
         None => None,
-        Some(toml::Value::String(n)) => Some(body_by_name(n)?),
+        Some(toml::Value::String(n)) => Some(tetherdyn_analysis::fields::body(n)?),
         Some(toml::Value::Table(t)) => Some(body_table(
             t.clone(),
             None,
@@ -220,32 +220,6 @@ pub(crate) fn read_case_file(
 
 fn one_line(e: &impl std::fmt::Display) -> String {
     e.to_string().split_whitespace().collect::<Vec<_>>().join(" ")
-}
-
-pub(crate) fn body_by_name(name: &str) -> Result<Body> {
-    Body::by_name(name).ok_or_else(|| {
-        input(format!(
-            "body: unknown '{name}' (allowed: {})",
-            Body::NAMES.join(", ")
-        ))
-    })
-}
-
-/// Parses an optional quantity of `dim`, naming `field` in errors.
-pub(crate) fn quantity(field: &str, text: &Option<String>, dim: Dim) -> Result<Option<f64>> {
-    text.as_deref()
-        .map(|t| parse(t, dim).map_err(|e| input(format!("{field}: {e}"))))
-        .transpose()
-}
-
-/// Parses an optional plain number.
-pub(crate) fn number(field: &str, text: &Option<String>) -> Result<Option<f64>> {
-    text.as_deref()
-        .map(|t| match t.trim().parse::<f64>() {
-            Ok(v) if v.is_finite() => Ok(v),
-            _ => Err(input(format!("{field}: '{t}' is not a finite number"))),
-        })
-        .transpose()
 }
 
 impl CaseArgs {

@@ -73,7 +73,7 @@ fn list(
     field: &str,
     flag: &Option<String>,
     file: Option<&toml::Value>,
-    item: impl Fn(&str, &Option<String>) -> Result<Option<f64>>,
+    item: impl Fn(&str, &Option<String>) -> std::result::Result<Option<f64>, tetherdyn_analysis::InputError>,
 ) -> Result<Option<Vec<f64>>> {
     let texts: Vec<String> = if let Some(f) = flag {
         f.split(',').map(|s| s.trim().to_string()).collect()
@@ -99,7 +99,7 @@ fn list(
     let vals = texts
         .iter()
         .map(|t| item(field, &Some(t.clone())).map(|v| v.unwrap_or(f64::NAN)))
-        .collect::<Result<Vec<_>>>()?;
+        .collect::<std::result::Result<Vec<_>, _>>()?;
     if vals.len() > 1000 {
         input_bail!("{field}: at most 1000 values");
     }

@@ -195,7 +195,8 @@ fn spherical_of(formulation: Formulation, y: &[f64; 6]) -> [f64; 6] {
     }
 }
 
-fn sample_of(formulation: Formulation, law: &TensionLaw, t: f64, y: &[f64; 6]) -> Sample {
+/// The sample of state `y` (in the formulation's variables) at `t`, with the law's tension.
+pub(crate) fn sample_of(formulation: Formulation, law: &TensionLaw, t: f64, y: &[f64; 6]) -> Sample {
     let s = spherical_of(formulation, y);
     Sample {
         t,

@@ -7,7 +7,7 @@
 //! run's summary. The equations are those of docs/model.md.
 
 use crate::brake::{stick_slip_from, BrakePhase};
-use crate::control::{run_feedback, run_prescribed, ControlEvent, Libration, Sample};
+use crate::control::{run_feedback, run_prescribed, sample_of, ControlEvent, Libration, Sample};
 use crate::error::{input, InputError};
 use crate::mission::Resolved;
 use crate::sweep::{deploy_scalar, deploy_scalar_sampled, SweepOptions};
@@ -269,22 +269,14 @@ pub fn deploy(
             r.switches[k].1
         };
         for (t, y) in &raw {
-            let s = Cartesian::to_spherical(y);
-            let tension = match phase_at(*t) {
-                BrakePhase::Sliding => law.tension(s[0], s[3]),
-                BrakePhase::Held => demanded_tension(y),
-                BrakePhase::Slack => 0.0,
-            };
-            samples.push(Sample {
-                t: *t,
-                length: s[0],
-                length_rate: s[3],
-                theta: s[1],
-                phi: s[2],
-                theta_rate: s[4],
-                phi_rate: s[5],
-                tension,
-            });
+            // The law's tension while sliding; held: the demanded tension the brake supplies.
+            let mut smp = sample_of(Formulation::Cartesian, &law, *t, y);
+            match phase_at(*t) {
+                BrakePhase::Sliding => {}
+                BrakePhase::Held => smp.tension = demanded_tension(y),
+                BrakePhase::Slack => smp.tension = 0.0,
+            }
+            samples.push(smp);
         }
         let events = r
             .switches
@@ -327,20 +319,7 @@ pub fn deploy(
         let (first, _) = deploy_scalar(&m.law, m.nd.nd_speed, ip, &opts, &mut |_, _| {});
         let dt = (first.stop_time / 500.0).max(1e-12);
         let (end, stats) = deploy_scalar_sampled(&m.law, m.nd.nd_speed, ip, &opts, Some(dt), &mut |t, y| {
-            let s = match form {
-                Formulation::Cartesian => Cartesian::to_spherical(y),
-                Formulation::Spherical => *y,
-            };
-            samples.push(Sample {
-                t,
-                length: s[0],
-                length_rate: s[3],
-                theta: s[1],
-                phi: s[2],
-                theta_rate: s[4],
-                phi_rate: s[5],
-                tension: law.tension(s[0], s[3]),
-            })
+            samples.push(sample_of(form, &law, t, y))
         });
         let last = *samples.last().expect("the observer sees the start");
         RunOut {

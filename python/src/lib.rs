@@ -80,6 +80,20 @@ fn flag(field: &str) -> String {
     field.replace('_', "-")
 }
 
+/// Calls `f(key, value)` for each keyword given (a value of None is "not given").
+fn each_given<'py>(
+    d: &Bound<'py, PyDict>,
+    mut f: impl FnMut(&str, &Bound<'py, PyAny>) -> PyResult<()>,
+) -> PyResult<()> {
+    for (k, v) in d.iter() {
+        let key: String = k.extract()?;
+        if !v.is_none() {
+            f(&key, &v)?;
+        }
+    }
+    Ok(())
+}
+
 /// A quantity: a string as given ("75mN"), a number as its shortest round-trip decimal in SI.
 fn quantity(v: &Bound<'_, PyAny>, field: &str) -> PyResult<String> {
     if let Ok(s) = v.extract::<String>() {
@@ -133,16 +147,12 @@ fn type_name(v: &Bound<'_, PyAny>) -> String {
 fn mission_input(fields: &Bound<'_, PyDict>) -> PyResult<(MissionInput, Option<String>)> {
     let mut m = MissionInput::default();
     let mut file = None;
-    for (k, v) in fields.iter() {
-        let key: String = k.extract()?;
-        if v.is_none() {
-            continue;
-        }
-        let q = || quantity(&v, &key);
-        let n = || number(&v, &key);
-        match key.as_str() {
-            "file" => file = Some(std::path::PathBuf::from(text(&v, "mission")?)),
-            "name" => m.name = Some(text(&v, &key)?),
+    each_given(fields, |key, v| {
+        let q = || quantity(v, key);
+        let n = || number(v, key);
+        match key {
+            "file" => file = Some(std::path::PathBuf::from(text(v, "mission")?)),
+            "name" => m.name = Some(text(v, key)?),
             "tension" => m.tension = Some(q()?),
             "mass" => m.mass = Some(q()?),
             "speed" => m.speed = Some(q()?),
@@ -150,8 +160,8 @@ fn mission_input(fields: &Bound<'_, PyDict>) -> PyResult<(MissionInput, Option<S
             "length" => m.length = Some(q()?),
             "nd_tension" => m.nd_tension = Some(n()?),
             "nd_speed" => m.nd_speed = Some(n()?),
-            "constants" => m.constants = Some(text(&v, &key)?),
-            "law" => m.law = Some(text(&v, &key)?),
+            "constants" => m.constants = Some(text(v, key)?),
+            "law" => m.law = Some(text(v, key)?),
             "friction_k" => m.friction_k = Some(q()?),
             "feedback_a" => m.feedback_a = Some(n()?),
             "feedback_b" => m.feedback_b = Some(n()?),
@@ -164,9 +174,9 @@ fn mission_input(fields: &Bound<'_, PyDict>) -> PyResult<(MissionInput, Option<S
             "settle_orbits" => m.settle_orbits = Some(n()?),
             "rate" => m.rate = Some(q()?),
             "exp_c" => m.exp_c = Some(n()?),
-            "length_table" => m.length_table = Some(text(&v, &key)?.into()),
+            "length_table" => m.length_table = Some(text(v, key)?.into()),
             "start_length" => m.start_length = Some(q()?),
-            "brake" => m.brake = Some(text(&v, &key)?),
+            "brake" => m.brake = Some(text(v, key)?),
             "static_friction" => m.static_friction = Some(q()?),
             "nd_static_friction" => m.nd_static_friction = Some(n()?),
             other => {
@@ -176,7 +186,8 @@ fn mission_input(fields: &Bound<'_, PyDict>) -> PyResult<(MissionInput, Option<S
                 )))
             }
         }
-    }
+        Ok(())
+    })?;
     match file {
         Some(p) => {
             let f = MissionInput::from_file(&p).map_err(value_error)?;
@@ -199,25 +210,22 @@ fn resolved(fields: &Bound<'_, PyDict>, sweepable: bool) -> PyResult<Resolved> {
 /// Integrator options from keywords: rtol, atol, eps, time_limit, formulation, method.
 fn options(o: &Bound<'_, PyDict>) -> PyResult<SweepOptions> {
     let mut s = SweepOptions::default();
-    for (k, v) in o.iter() {
-        let key: String = k.extract()?;
-        if v.is_none() {
-            continue;
-        }
-        match key.as_str() {
-            "rtol" => s.rtol = number(&v, &key)?,
-            "atol" => s.atol = number(&v, &key)?,
-            "eps" => s.eps = number(&v, &key)?,
-            "time_limit" => s.t_max = number(&v, &key)?,
-            "formulation" => s.set_formulation(&text(&v, &key)?).map_err(value_error)?,
-            "method" => s.set_method(&text(&v, &key)?).map_err(value_error)?,
+    each_given(o, |key, v| {
+        match key {
+            "rtol" => s.rtol = number(v, key)?,
+            "atol" => s.atol = number(v, key)?,
+            "eps" => s.eps = number(v, key)?,
+            "time_limit" => s.t_max = number(v, key)?,
+            "formulation" => s.set_formulation(&text(v, key)?).map_err(value_error)?,
+            "method" => s.set_method(&text(v, key)?).map_err(value_error)?,
             other => {
                 return Err(value_error(format!(
                     "options: unknown option '{other}' (allowed: rtol, atol, eps, time_limit, formulation, method)"
                 )))
             }
         }
-    }
+        Ok(())
+    })?;
     s.validate().map_err(value_error)?;
     Ok(s)
 }
@@ -512,21 +520,17 @@ fn elevator<'py>(
     points: usize,
 ) -> PyResult<(String, Bound<'py, PyDict>)> {
     let mut req = ElevatorRequest::default();
-    for (k, v) in fields.iter() {
-        let key: String = k.extract()?;
-        if v.is_none() {
-            continue;
-        }
-        let q = || quantity(&v, &key);
-        match key.as_str() {
-            "body" => req.body = Some(text(&v, &key)?),
+    each_given(fields, |key, v| {
+        let q = || quantity(v, key);
+        match key {
+            "body" => req.body = Some(text(v, key)?),
             "gm" => req.gm = Some(q()?),
             "radius" => req.radius = Some(q()?),
             "rotation_period" => req.rotation_period = Some(q()?),
-            "material" => req.material = Some(text(&v, &key)?),
+            "material" => req.material = Some(text(v, key)?),
             "strength" => req.strength = Some(q()?),
             "density" => req.density = Some(q()?),
-            "safety_factor" => req.safety_factor = Some(number(&v, &key)?),
+            "safety_factor" => req.safety_factor = Some(number(v, key)?),
             "top_radius" => req.top_radius = Some(q()?),
             "payload" => req.payload = Some(q()?),
             "anchor_tension" => req.anchor_tension = Some(q()?),
@@ -537,7 +541,8 @@ fn elevator<'py>(
                 )))
             }
         }
-    }
+        Ok(())
+    })?;
     if !(2..=100_000).contains(&points) {
         return Err(value_error(format!(
             "points: must be in [2, 100000] (got {points})"
@@ -586,13 +591,9 @@ fn elevator<'py>(
 #[pyfunction]
 fn long<'py>(py: Python<'py>, fields: &Bound<'py, PyDict>) -> PyResult<Vec<(String, Bound<'py, PyDict>)>> {
     let mut c = CaseInput::default();
-    for (k, v) in fields.iter() {
-        let key: String = k.extract()?;
-        if v.is_none() {
-            continue;
-        }
-        let q = || quantity(&v, &key);
-        match key.as_str() {
+    each_given(fields, |key, v| {
+        let q = || quantity(v, key);
+        match key {
             "mass" => c.mass = Some(q()?),
             "mass_ratio" => c.mass_ratio = Some(q()?),
             "speed" => c.speed = Some(q()?),
@@ -600,7 +601,7 @@ fn long<'py>(py: Python<'py>, fields: &Bound<'py, PyDict>) -> PyResult<Vec<(Stri
             "final_length" => c.final_length = Some(q()?),
             "altitude" => c.altitude = Some(q()?),
             "eccentricity" => c.eccentricity = Some(q()?),
-            "start" => c.start = Some(text(&v, &key)?),
+            "start" => c.start = Some(text(v, key)?),
             "theta" => c.theta = Some(q()?),
             "duration" => c.duration = Some(q()?),
             "linear_density" => c.linear_density = Some(q()?),
@@ -608,11 +609,11 @@ fn long<'py>(py: Python<'py>, fields: &Bound<'py, PyDict>) -> PyResult<Vec<(Stri
             "thrust_a" => c.thrust_a = Some(q()?),
             "thrust_b" => c.thrust_b = Some(q()?),
             "escape_radius" => c.escape_radius = Some(q()?),
-            "body" => c.body = Some(text(&v, &key)?),
+            "body" => c.body = Some(text(v, key)?),
             "rtol" => c.rtol = Some(q()?),
             "samples" => c.samples = Some(q()?),
-            "model" => c.model = Some(text(&v, &key)?),
-            "material" => c.material = Some(text(&v, &key)?),
+            "model" => c.model = Some(text(v, key)?),
+            "material" => c.material = Some(text(v, key)?),
             "area" => c.area = Some(q()?),
             other => {
                 return Err(value_error(format!(
@@ -623,7 +624,8 @@ fn long<'py>(py: Python<'py>, fields: &Bound<'py, PyDict>) -> PyResult<Vec<(Stri
                 )))
             }
         }
-    }
+        Ok(())
+    })?;
     let (cases, _section) = c.cases().map_err(value_error)?;
     let results = py.allow_threads(|| cases.iter().map(run_case).collect::<Vec<_>>());
     let mut out = Vec::new();
@@ -675,20 +677,12 @@ fn design<'py>(
 ) -> PyResult<String> {
     let m = resolved(fields, true)?;
     let mut req = RangeRequest::default();
-    for (k, v) in ranges.iter() {
-        let key: String = k.extract()?;
-        if v.is_none() {
-            continue;
+    each_given(ranges, |key, v| {
+        if !range_field(&mut req, key, v)? {
+            return Err(value_error(format!("design: unknown field '{key}'")));
         }
-        match key.as_str() {
-            "tension_range" => req.tension_range = Some(range_text(&v, &key)?),
-            "speed_range" => req.speed_range = Some(range_text(&v, &key)?),
-            "mass_range" => req.mass_range = Some(range_text(&v, &key)?),
-            "target_pfd" => req.target_pfd = Some(number(&v, &key)?),
-            "target_ad" => req.target_ad = Some(number(&v, &key)?),
-            other => return Err(value_error(format!("design: unknown field '{other}'"))),
-        }
-    }
+        Ok(())
+    })?;
     let (dim, deployer, ranges, target) = design_inputs(&m, &req).map_err(value_error)?;
     let mut sweep = options(opts)?;
     sweep.brake = m.brake;
@@ -728,25 +722,21 @@ fn identify<'py>(
         from_file,
         ..IdentifyRequest::default()
     };
-    for (k, v) in request.iter() {
-        let key: String = k.extract()?;
-        if v.is_none() {
-            continue;
-        }
-        match key.as_str() {
-            "altitude" => req.altitude = Some(quantity(&v, &key)?),
-            "length" => req.length = Some(quantity(&v, &key)?),
-            "constants" => req.constants = Some(text(&v, &key)?),
-            "tension_range" => req.ranges.tension_range = Some(range_text(&v, &key)?),
-            "speed_range" => req.ranges.speed_range = Some(range_text(&v, &key)?),
-            "mass_range" => req.ranges.mass_range = Some(range_text(&v, &key)?),
-            "target_pfd" => req.ranges.target_pfd = Some(number(&v, &key)?),
-            "target_ad" => req.ranges.target_ad = Some(number(&v, &key)?),
+    each_given(request, |key, v| {
+        match key {
+            "altitude" => req.altitude = Some(quantity(v, key)?),
+            "length" => req.length = Some(quantity(v, key)?),
+            "constants" => req.constants = Some(text(v, key)?),
             "subgrid_points" => req.subgrid_points = Some(v.extract()?),
             "designs" => req.designs = Some(v.extract()?),
-            other => return Err(value_error(format!("identify: unknown field '{other}'"))),
+            other => {
+                if !range_field(&mut req.ranges, other, v)? {
+                    return Err(value_error(format!("identify: unknown field '{other}'")));
+                }
+            }
         }
-    }
+        Ok(())
+    })?;
     let plan = req.plan().map_err(value_error)?;
     let mut sweep = options(opts)?;
     sweep.brake = plan.brake;
@@ -786,6 +776,20 @@ fn identify<'py>(
         report: &rep,
         file_design,
     })
+}
+
+/// Sets `key` of the operating ranges and target shared by design and identify; false when `key`
+/// is none of theirs.
+fn range_field(r: &mut RangeRequest, key: &str, v: &Bound<'_, PyAny>) -> PyResult<bool> {
+    match key {
+        "tension_range" => r.tension_range = Some(range_text(v, key)?),
+        "speed_range" => r.speed_range = Some(range_text(v, key)?),
+        "mass_range" => r.mass_range = Some(range_text(v, key)?),
+        "target_pfd" => r.target_pfd = Some(number(v, key)?),
+        "target_ad" => r.target_ad = Some(number(v, key)?),
+        _ => return Ok(false),
+    }
+    Ok(true)
 }
 
 /// A range as "MIN,MAX" text: a string as given, or a (min, max) pair of strings or SI numbers.

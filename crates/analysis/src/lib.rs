@@ -34,5 +34,5 @@ pub mod short;
 pub mod units;
 pub mod validation;
 
-pub use error::InputError;
+pub use error::{Error, ErrorKind, InputError};
 pub use tetherdyn_numerics::RangeError;

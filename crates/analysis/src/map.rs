@@ -180,6 +180,7 @@ pub fn assemble_map(
 
 impl Resumable for MapSpec {
     type Output = IpEnd;
+    type Error = GridError;
 
     fn total(&self) -> usize {
         self.len()
@@ -262,7 +263,10 @@ pub fn run_map<C: Checkpoint<IpEnd>>(
     opts: &ResumeOptions,
     store: &mut C,
     progress: &(dyn Fn(usize) + Sync),
-) -> Result<GridRun<IpEnd>, C::Error> {
+) -> Result<GridRun<IpEnd>, C::Error>
+where
+    C::Error: From<GridError>,
+{
     run_work(spec, shard, resumed, opts, store, progress)
 }
 

@@ -892,7 +892,7 @@ mod tests {
     fn unknown_case_names_are_refused_with_the_list() {
         let e = run(&["table-9".into()], false).unwrap_err();
         assert!(
-            e.0.starts_with("case: unknown 'table-9' (allowed: table-2-1,"),
+            e.to_string().starts_with("case: unknown 'table-9' (allowed: table-2-1,"),
             "{e}"
         );
     }

@@ -7,7 +7,7 @@
 //! every front end reads and writes the same checkpoint files.
 //!
 //! The same machinery runs any work whose points are numbered `0..total` and computed
-//! independently ([`Resumable`]): the (T~0, L~'0) grid ([`GridSpec`], a point's result is its
+//! independently ([`Resumable`]): the (T~0, L~'0) grid ([`crate::short::grid::GridSpec`], a point's result is its
 //! IP-sweep [`Summary`]) and the IP map of either model ([`crate::map::MapSpec`], a point's
 //! result is one IP's end, [`crate::map::IpEnd`]). What a point stores is its [`Stored`] record.
 //!
@@ -15,8 +15,8 @@
 //! [`crate::map`]), a run resumed from any set of finished points gives the same results, bit for
 //! bit, as one that was never interrupted.
 
-use crate::short::grid::{compute_points, GridError, GridSpec, Shard};
-use crate::short::sweep::Summary;
+use crate::error::InputError;
+use crate::short::ip::Summary;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -27,10 +27,12 @@ use std::time::Instant;
 pub trait Resumable {
     /// The result of one point.
     type Output: Clone;
+    /// The work's error: its settings are invalid or a point could not be computed.
+    type Error;
     /// Number of points.
     fn total(&self) -> usize;
     /// Checks the work's settings (called once before any point is computed).
-    fn check(&self) -> Result<(), GridError>;
+    fn check(&self) -> Result<(), Self::Error>;
     /// Points per chunk when [`ResumeOptions::chunk_points`] is 0.
     fn default_chunk(&self) -> usize;
     /// The results of the points `indices` (all `< total()`), `result[k]` of `indices[k]`.
@@ -39,27 +41,78 @@ pub trait Resumable {
         &self,
         indices: &[usize],
         progress: &(dyn Fn(usize) + Sync),
-    ) -> Result<Vec<Self::Output>, GridError>;
+    ) -> Result<Vec<Self::Output>, Self::Error>;
 }
 
-impl Resumable for GridSpec {
-    type Output = Summary;
-    fn total(&self) -> usize {
-        self.len()
+/// Why a resumable run or the assembly of its points failed; the messages are the ones the
+/// front ends show. Each work converts its own error into it ([`Resumable::Error`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum CheckpointError {
+    /// The work's settings are invalid (the message names the field).
+    #[error(transparent)]
+    Input(#[from] InputError),
+    /// Assembling: one point came twice.
+    #[error("grid point {index} is given twice")]
+    Duplicate {
+        /// Index of the point.
+        index: usize,
+    },
+    /// Assembling: a point's index is not below the number of points.
+    #[error("grid point {index} is outside the grid of {total} points")]
+    OutOfGrid {
+        /// Index of the point given.
+        index: usize,
+        /// Number of points.
+        total: usize,
+    },
+    /// Assembling: some points were not given.
+    #[error("{missing} of {total} grid points are missing (first: {first})")]
+    Incomplete {
+        /// How many points are missing.
+        missing: usize,
+        /// Number of points.
+        total: usize,
+        /// Index of the first missing point.
+        first: usize,
+    },
+}
+
+impl From<CheckpointError> for InputError {
+    fn from(e: CheckpointError) -> Self {
+        match e {
+            CheckpointError::Input(e) => e,
+            other => InputError::new(other.to_string()),
+        }
     }
-    fn check(&self) -> Result<(), GridError> {
-        self.validate()
+}
+
+/// Shard `k` of `n` (1 <= k <= n): the points with `index % n == k - 1` (constructors:
+/// [`Shard::new`], [`Shard::from_slurm`] in [`crate::short::grid`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    /// This shard's number, 1-based (1 <= k <= n).
+    pub k: usize,
+    /// Number of shards the grid is split into (1 <= n <= 100000).
+    pub n: usize,
+}
+
+impl Default for Shard {
+    /// The whole grid.
+    fn default() -> Self {
+        Self { k: 1, n: 1 }
     }
-    fn default_chunk(&self) -> usize {
-        self.default_chunk_points()
+}
+
+impl Shard {
+    /// True when grid point `index` belongs to this shard.
+    pub fn contains(&self, index: usize) -> bool {
+        index % self.n == self.k - 1
     }
-    /// Progress in trajectories.
-    fn compute(
-        &self,
-        indices: &[usize],
-        progress: &(dyn Fn(usize) + Sync),
-    ) -> Result<Vec<Summary>, GridError> {
-        Ok(compute_points(self, indices, progress))
+
+    /// This shard's indices of a grid of `total` points, ascending.
+    pub fn indices(&self, total: usize) -> Vec<usize> {
+        (self.k - 1..total).step_by(self.n).collect()
     }
 }
 
@@ -78,7 +131,7 @@ pub struct Finished<T = Summary> {
 /// Where a resumable run keeps its finished points.
 pub trait Checkpoint<T = Summary> {
     /// The store's error; a failed save ends the run with it.
-    type Error: From<GridError>;
+    type Error: From<CheckpointError>;
     /// Saves the points of one finished chunk (called once per chunk, in order, before the next
     /// chunk starts). The run's result holds them too.
     fn save(&mut self, chunk: &[Finished<T>]) -> Result<(), Self::Error>;
@@ -98,8 +151,8 @@ impl<T> Default for MemoryCheckpoint<T> {
 }
 
 impl<T: Clone> Checkpoint<T> for MemoryCheckpoint<T> {
-    type Error = GridError;
-    fn save(&mut self, chunk: &[Finished<T>]) -> Result<(), GridError> {
+    type Error = CheckpointError;
+    fn save(&mut self, chunk: &[Finished<T>]) -> Result<(), CheckpointError> {
         self.points.extend_from_slice(chunk);
         Ok(())
     }
@@ -108,7 +161,7 @@ impl<T: Clone> Checkpoint<T> for MemoryCheckpoint<T> {
 /// How a resumable run proceeds.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct ResumeOptions<'a> {
-    /// Points per chunk (0 = the work's default, e.g. [`GridSpec::default_chunk_points`]): the
+    /// Points per chunk (0 = the work's default, e.g. [`crate::short::grid::GridSpec::default_chunk_points`]): the
     /// unit of work between two saves and two looks at the stop flag.
     pub chunk_points: usize,
     /// When set to true (by a signal handler, another thread, a time limit), the run ends after
@@ -143,18 +196,21 @@ impl<T: Clone> GridRun<T> {
     }
 }
 
-/// Computes the points of `shard` of `spec` that `resumed` does not hold, `opts.chunk_points` at a
-/// time, saving each chunk to `store`; stops early when `opts.stop` is set. Points of `resumed`
-/// outside the grid or the shard are ignored, and the first of each index is kept.
-/// `progress(n)` reports `n` more finished trajectories.
-pub fn run_resumable<C: Checkpoint>(
-    spec: &GridSpec,
+/// Computes the points of `shard` of `spec` (a grid, [`crate::short::grid::GridSpec`]) that
+/// `resumed` does not hold, `opts.chunk_points` at a time, saving each chunk to `store`; stops
+/// early when `opts.stop` is set. Points of `resumed` outside the grid or the shard are ignored,
+/// and the first of each index is kept. `progress(n)` reports `n` more finished trajectories.
+pub fn run_resumable<W: Resumable<Output = Summary>, C: Checkpoint>(
+    spec: &W,
     shard: Shard,
     resumed: Vec<Finished>,
     opts: &ResumeOptions,
     store: &mut C,
     progress: &(dyn Fn(usize) + Sync),
-) -> Result<GridRun, C::Error> {
+) -> Result<GridRun, C::Error>
+where
+    C::Error: From<W::Error>,
+{
     run_work(spec, shard, resumed, opts, store, progress)
 }
 
@@ -167,7 +223,10 @@ pub fn run_work<W: Resumable, C: Checkpoint<W::Output>>(
     opts: &ResumeOptions,
     store: &mut C,
     progress: &(dyn Fn(usize) + Sync),
-) -> Result<GridRun<W::Output>, C::Error> {
+) -> Result<GridRun<W::Output>, C::Error>
+where
+    C::Error: From<W::Error>,
+{
     work.check()?;
     let total = work.total();
     let mut have = vec![false; total];
@@ -217,21 +276,21 @@ pub fn run_work<W: Resumable, C: Checkpoint<W::Output>>(
 
 /// Puts (index, result) pairs of any order into index order: every index of `0..total` exactly
 /// once, else the first index out of range, given twice, or missing is the error.
-pub fn assemble<T>(total: usize, points: impl IntoIterator<Item = (usize, T)>) -> Result<Vec<T>, GridError> {
+pub fn assemble<T>(total: usize, points: impl IntoIterator<Item = (usize, T)>) -> Result<Vec<T>, CheckpointError> {
     let mut slots: Vec<Option<T>> = std::iter::repeat_with(|| None).take(total).collect();
     for (index, s) in points {
         let slot = slots
             .get_mut(index)
-            .ok_or(GridError::OutOfGrid { index, total })?;
+            .ok_or(CheckpointError::OutOfGrid { index, total })?;
         if slot.is_some() {
-            return Err(GridError::Duplicate { index });
+            return Err(CheckpointError::Duplicate { index });
         }
         *slot = Some(s);
     }
     let missing = slots.iter().filter(|s| s.is_none()).count();
     if missing > 0 {
         let first = slots.iter().position(|s| s.is_none()).unwrap_or(0);
-        return Err(GridError::Incomplete {
+        return Err(CheckpointError::Incomplete {
             missing,
             total,
             first,
@@ -386,145 +445,4 @@ pub fn parse_lines<T: Stored>(bytes: &[u8]) -> (Vec<Finished<T>>, usize) {
         }
     }
     (out, dropped)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::short::grid::Axis;
-    use crate::short::sweep::IpGrid;
-
-    fn small() -> GridSpec {
-        GridSpec {
-            nd_tension: Axis {
-                min: 1.0,
-                max: 3.0,
-                points: 3,
-                log: false,
-            },
-            nd_speed: Axis {
-                min: 1.0,
-                max: 2.0,
-                points: 2,
-                log: false,
-            },
-            ip_grid: IpGrid {
-                step_deg: 45.0,
-                ..IpGrid::default()
-            },
-            ..GridSpec::default()
-        }
-    }
-
-    /// A store that asks the run to stop after `after` saves.
-    struct StopAfter<'a> {
-        inner: MemoryCheckpoint,
-        after: usize,
-        stop: &'a AtomicBool,
-    }
-
-    impl Checkpoint for StopAfter<'_> {
-        type Error = GridError;
-        fn save(&mut self, chunk: &[Finished]) -> Result<(), GridError> {
-            self.inner.save(chunk)?;
-            if self.inner.points.len() >= self.after {
-                self.stop.store(true, Ordering::SeqCst);
-            }
-            Ok(())
-        }
-    }
-
-    #[test]
-    fn a_stopped_run_resumed_gives_the_uninterrupted_grid_bit_for_bit() {
-        let spec = small();
-        let shard = Shard::new(1, 1).unwrap();
-        let mut all = MemoryCheckpoint::default();
-        let full = run_resumable(
-            &spec,
-            shard,
-            Vec::new(),
-            &ResumeOptions::default(),
-            &mut all,
-            &|_| {},
-        )
-        .unwrap();
-        assert!(full.is_complete());
-        assert_eq!(full.computed, 6);
-        assert_eq!(all.points.len(), 6);
-
-        let stop = AtomicBool::new(false);
-        let mut first = StopAfter {
-            inner: MemoryCheckpoint::default(),
-            after: 2,
-            stop: &stop,
-        };
-        let opts = ResumeOptions {
-            chunk_points: 1,
-            stop: Some(&stop),
-        };
-        let part = run_resumable(&spec, shard, Vec::new(), &opts, &mut first, &|_| {}).unwrap();
-        assert_eq!((part.computed, part.remaining), (2, 4));
-        assert!(!part.is_complete());
-        // Resume from the stored lines, as a file store would.
-        let text: String = first.inner.points.iter().map(Finished::to_line).collect();
-        let (back, dropped) = parse_lines(text.as_bytes());
-        assert_eq!(dropped, 0);
-        let mut rest = MemoryCheckpoint::default();
-        let done = run_resumable(&spec, shard, back, &ResumeOptions::default(), &mut rest, &|_| {}).unwrap();
-        assert_eq!((done.resumed, done.computed, done.remaining), (2, 4, 0));
-        assert_eq!(rest.points.len(), 4);
-        assert_eq!(done.points(), full.points());
-    }
-
-    #[test]
-    fn lines_round_trip_and_damage_is_dropped() {
-        let spec = small();
-        let mut store = MemoryCheckpoint::default();
-        let run = run_resumable(
-            &spec,
-            Shard::new(2, 3).unwrap(),
-            Vec::new(),
-            &ResumeOptions::default(),
-            &mut store,
-            &|_| {},
-        )
-        .unwrap();
-        assert_eq!(run.done.iter().map(|f| f.index).collect::<Vec<_>>(), vec![1, 4]);
-        let mut text: String = run.done.iter().map(Finished::to_line).collect();
-        // A line with a flipped digit, a duplicate, and a torn last line.
-        let bad = run.done[0].to_line().replacen("\"i\":1", "\"i\":2", 1);
-        text.push_str(&bad);
-        text.push_str(&run.done[0].to_line());
-        text.push_str("{\"i\":5");
-        let (back, dropped) = parse_lines(text.as_bytes());
-        assert_eq!(dropped, 2);
-        assert_eq!(back, run.done);
-    }
-
-    #[test]
-    fn points_outside_the_shard_are_ignored_on_resume() {
-        let spec = small();
-        let mut store = MemoryCheckpoint::default();
-        let all = run_resumable(
-            &spec,
-            Shard::new(1, 1).unwrap(),
-            Vec::new(),
-            &ResumeOptions::default(),
-            &mut store,
-            &|_| {},
-        )
-        .unwrap();
-        let mut s2 = MemoryCheckpoint::default();
-        let r = run_resumable(
-            &spec,
-            Shard::new(1, 2).unwrap(),
-            all.done.clone(),
-            &ResumeOptions::default(),
-            &mut s2,
-            &|_| {},
-        )
-        .unwrap();
-        assert_eq!((r.resumed, r.computed), (3, 0));
-        assert!(s2.points.is_empty());
-    }
 }

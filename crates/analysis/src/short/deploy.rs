@@ -6,7 +6,7 @@
 //! of the dense output over the run) with dimensional columns where the mission has them, and the
 //! run's summary. The equations are those of docs/model.md.
 
-use crate::error::{input, InputError};
+use crate::error::InputError;
 use crate::mission::Resolved;
 use crate::short::brake::{stick_slip_from, BrakePhase};
 use crate::short::control::{run_feedback, run_prescribed, sample_of, ControlEvent, Libration, Sample};
@@ -168,32 +168,9 @@ struct RunOut {
     rhs_evals: usize,
 }
 
-/// Why a deployment gave no result.
-#[derive(Debug, Clone, PartialEq)]
-#[non_exhaustive]
-pub enum DeployError {
-    /// Bad input (exit code 2 in the CLI, `ValueError` in Python).
-    Input(InputError),
-    /// The integration failed (step-size underflow, a non-finite state or the step budget spent).
-    Integration(String),
-}
-
-impl std::fmt::Display for DeployError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            DeployError::Input(e) => e.fmt(f),
-            DeployError::Integration(m) => f.write_str(m),
-        }
-    }
-}
-
-impl std::error::Error for DeployError {}
-
-impl From<InputError> for DeployError {
-    fn from(e: InputError) -> Self {
-        DeployError::Input(e)
-    }
-}
+/// Why a deployment gave no result: the library's one error ([`crate::Error`]), bad input
+/// ([`crate::Error::Input`]) or a failed integration ([`crate::Error::Integration`]).
+pub type DeployError = crate::Error;
 
 /// A finished deployment.
 #[derive(Debug, Clone)]
@@ -220,14 +197,14 @@ pub fn deploy(
     let (theta, phi) = (theta_deg, phi_deg);
     for (field, v) in [("theta", theta), ("phi", phi)] {
         if !(v.is_finite() && (-90.0..=90.0).contains(&v)) {
-            return Err(input(format!("{field}: must be in [-90, 90], got {v}")).into());
+            return Err(InputError::field(field, format!("must be in [-90, 90], got {v}")).into());
         }
     }
     let mut opts = *opts;
     opts.brake = m.brake;
     if m.prescribed.is_some() && phi.abs() == 90.0 {
         return Err(
-            input("phi: the prescribed model's angles are singular at ±90 degrees; use |phi| < 90").into(),
+            InputError::field("phi", "the prescribed model's angles are singular at ±90 degrees; use |phi| < 90").into(),
         );
     }
     let ip = InitialPosition::from_deg(theta, phi);
@@ -387,8 +364,9 @@ pub fn deploy(
             && r.phi_deg.is_finite()
             && r.tension_nd.is_finite())
     }) {
-        return Err(DeployError::Input(input(
-            "mission: the integration produced non-finite values; check the inputs",
+        return Err(DeployError::Input(InputError::field(
+            "mission",
+            "the integration produced non-finite values; check the inputs",
         )));
     }
     let t_end = out.end.t;

@@ -11,6 +11,8 @@
 //! Interleaving (rather than contiguous blocks) spreads the expensive region of the grid (slow,
 //! long deployments) evenly over the shards.
 
+use crate::short::checkpoint::{CheckpointError, Resumable};
+pub use crate::short::checkpoint::Shard;
 use crate::short::lanes::{lane_jobs_for, run_lane_jobs};
 use crate::short::sweep::{
     deploy_scalar, lanes_apply, summarize_weighted, DeployEnd, IpGrid, Summary, SweepError, SweepOptions,
@@ -406,22 +408,6 @@ pub fn run_grid(
     })
 }
 
-/// Shard `k` of `n` (1 <= k <= n): the grid points with `index % n == k - 1`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub struct Shard {
-    /// This shard's number, 1-based (1 <= k <= n).
-    pub k: usize,
-    /// Number of shards the grid is split into (1 <= n <= 100000).
-    pub n: usize,
-}
-
-impl Default for Shard {
-    /// The whole grid.
-    fn default() -> Self {
-        Self { k: 1, n: 1 }
-    }
-}
-
 impl Shard {
     /// Checks 1 <= k <= n <= 100000.
     pub fn new(k: usize, n: usize) -> Result<Self, GridError> {
@@ -445,15 +431,56 @@ impl Shard {
         };
         Self::new(k, n)
     }
+}
 
-    /// True when grid point `index` belongs to this shard.
-    pub fn contains(&self, index: usize) -> bool {
-        index % self.n == self.k - 1
+impl From<GridError> for crate::InputError {
+    fn from(e: GridError) -> Self {
+        match e {
+            GridError::Range(r) => r.into(),
+            GridError::Sweep(e) => e.into(),
+            GridError::Input(e) => e,
+            other => crate::InputError::new(other.to_string()),
+        }
     }
+}
 
-    /// This shard's indices of a grid of `total` points, ascending.
-    pub fn indices(&self, total: usize) -> Vec<usize> {
-        (self.k - 1..total).step_by(self.n).collect()
+impl From<CheckpointError> for GridError {
+    fn from(e: CheckpointError) -> Self {
+        match e {
+            CheckpointError::Input(e) => GridError::Input(e),
+            CheckpointError::Duplicate { index } => GridError::Duplicate { index },
+            CheckpointError::OutOfGrid { index, total } => GridError::OutOfGrid { index, total },
+            CheckpointError::Incomplete { missing, total, first } => GridError::Incomplete { missing, total, first },
+        }
+    }
+}
+
+impl From<GridError> for CheckpointError {
+    fn from(e: GridError) -> Self {
+        match e {
+            GridError::Duplicate { index } => CheckpointError::Duplicate { index },
+            GridError::OutOfGrid { index, total } => CheckpointError::OutOfGrid { index, total },
+            GridError::Incomplete { missing, total, first } => CheckpointError::Incomplete { missing, total, first },
+            other => CheckpointError::Input(other.into()),
+        }
+    }
+}
+
+impl Resumable for GridSpec {
+    type Output = Summary;
+    type Error = GridError;
+    fn total(&self) -> usize {
+        self.len()
+    }
+    fn check(&self) -> Result<(), GridError> {
+        self.validate()
+    }
+    fn default_chunk(&self) -> usize {
+        self.default_chunk_points()
+    }
+    /// Progress in trajectories.
+    fn compute(&self, indices: &[usize], progress: &(dyn Fn(usize) + Sync)) -> Result<Vec<Summary>, GridError> {
+        Ok(compute_points(self, indices, progress))
     }
 }
 
@@ -546,5 +573,149 @@ mod tests {
         assert_eq!(Shard::from_slurm(3, Some(1), 3).unwrap(), Shard { k: 3, n: 3 });
         assert_eq!(Shard::from_slurm(2, None, 3).unwrap(), Shard { k: 2, n: 3 });
         assert!(Shard::from_slurm(3, Some(0), 3).is_err());
+    }
+}
+
+/// The resumable runs of a grid ([`crate::short::checkpoint`]), moved here with the grid they run.
+#[cfg(test)]
+mod resume_tests {
+    use super::*;
+    use crate::short::checkpoint::{
+        parse_lines, run_resumable, Checkpoint, Finished, MemoryCheckpoint, ResumeOptions,
+    };
+    use std::sync::atomic::{AtomicBool, Ordering};
+
+    fn small() -> GridSpec {
+        GridSpec {
+            nd_tension: Axis {
+                min: 1.0,
+                max: 3.0,
+                points: 3,
+                log: false,
+            },
+            nd_speed: Axis {
+                min: 1.0,
+                max: 2.0,
+                points: 2,
+                log: false,
+            },
+            ip_grid: IpGrid {
+                step_deg: 45.0,
+                ..IpGrid::default()
+            },
+            ..GridSpec::default()
+        }
+    }
+
+    /// A store that asks the run to stop after `after` saves.
+    struct StopAfter<'a> {
+        inner: MemoryCheckpoint,
+        after: usize,
+        stop: &'a AtomicBool,
+    }
+
+    impl Checkpoint for StopAfter<'_> {
+        type Error = GridError;
+        fn save(&mut self, chunk: &[Finished]) -> Result<(), GridError> {
+            self.inner.save(chunk)?;
+            if self.inner.points.len() >= self.after {
+                self.stop.store(true, Ordering::SeqCst);
+            }
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn a_stopped_run_resumed_gives_the_uninterrupted_grid_bit_for_bit() {
+        let spec = small();
+        let shard = Shard::new(1, 1).unwrap();
+        let mut all = MemoryCheckpoint::default();
+        let full = run_resumable(
+            &spec,
+            shard,
+            Vec::new(),
+            &ResumeOptions::default(),
+            &mut all,
+            &|_| {},
+        )
+        .unwrap();
+        assert!(full.is_complete());
+        assert_eq!(full.computed, 6);
+        assert_eq!(all.points.len(), 6);
+
+        let stop = AtomicBool::new(false);
+        let mut first = StopAfter {
+            inner: MemoryCheckpoint::default(),
+            after: 2,
+            stop: &stop,
+        };
+        let opts = ResumeOptions {
+            chunk_points: 1,
+            stop: Some(&stop),
+        };
+        let part = run_resumable(&spec, shard, Vec::new(), &opts, &mut first, &|_| {}).unwrap();
+        assert_eq!((part.computed, part.remaining), (2, 4));
+        assert!(!part.is_complete());
+        // Resume from the stored lines, as a file store would.
+        let text: String = first.inner.points.iter().map(Finished::to_line).collect();
+        let (back, dropped) = parse_lines(text.as_bytes());
+        assert_eq!(dropped, 0);
+        let mut rest = MemoryCheckpoint::default();
+        let done = run_resumable(&spec, shard, back, &ResumeOptions::default(), &mut rest, &|_| {}).unwrap();
+        assert_eq!((done.resumed, done.computed, done.remaining), (2, 4, 0));
+        assert_eq!(rest.points.len(), 4);
+        assert_eq!(done.points(), full.points());
+    }
+
+    #[test]
+    fn lines_round_trip_and_damage_is_dropped() {
+        let spec = small();
+        let mut store = MemoryCheckpoint::default();
+        let run = run_resumable(
+            &spec,
+            Shard::new(2, 3).unwrap(),
+            Vec::new(),
+            &ResumeOptions::default(),
+            &mut store,
+            &|_| {},
+        )
+        .unwrap();
+        assert_eq!(run.done.iter().map(|f| f.index).collect::<Vec<_>>(), vec![1, 4]);
+        let mut text: String = run.done.iter().map(Finished::to_line).collect();
+        // A line with a flipped digit, a duplicate, and a torn last line.
+        let bad = run.done[0].to_line().replacen("\"i\":1", "\"i\":2", 1);
+        text.push_str(&bad);
+        text.push_str(&run.done[0].to_line());
+        text.push_str("{\"i\":5");
+        let (back, dropped) = parse_lines(text.as_bytes());
+        assert_eq!(dropped, 2);
+        assert_eq!(back, run.done);
+    }
+
+    #[test]
+    fn points_outside_the_shard_are_ignored_on_resume() {
+        let spec = small();
+        let mut store = MemoryCheckpoint::default();
+        let all = run_resumable(
+            &spec,
+            Shard::new(1, 1).unwrap(),
+            Vec::new(),
+            &ResumeOptions::default(),
+            &mut store,
+            &|_| {},
+        )
+        .unwrap();
+        let mut s2 = MemoryCheckpoint::default();
+        let r = run_resumable(
+            &spec,
+            Shard::new(1, 2).unwrap(),
+            all.done.clone(),
+            &ResumeOptions::default(),
+            &mut s2,
+            &|_| {},
+        )
+        .unwrap();
+        assert_eq!((r.resumed, r.computed), (3, 0));
+        assert!(s2.points.is_empty());
     }
 }

@@ -4,7 +4,7 @@
 //! bench (`cargo bench -p tetherdyn-analysis --features internals --bench throughput`). Not a
 //! stable API.
 
-use crate::short::sweep::{classify_batch, DeployEnd, IpGrid, SweepOptions, BLOCK, LANES};
+use crate::short::ip::{classify_batch, DeployEnd, IpGrid, SweepOptions, BLOCK, LANES};
 use rayon::prelude::*;
 use tetherdyn_models::short::lanes::{CartesianLanes, LaneJob};
 use tetherdyn_models::short::{InitialPosition, TensionLaw};

@@ -17,6 +17,7 @@ pub mod control;
 pub mod deploy;
 pub mod design;
 pub mod grid;
+pub mod ip;
 /// SIMD-lane internals (public only with the `internals` feature, for the throughput bench).
 #[cfg(feature = "internals")]
 pub mod lanes;

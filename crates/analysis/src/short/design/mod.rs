@@ -51,6 +51,14 @@ pub enum DesignError {
     Range(#[from] tetherdyn_numerics::RangeError),
 }
 
+impl From<DesignError> for crate::InputError {
+    fn from(e: DesignError) -> Self {
+        match e {
+            DesignError::Range(r) => r.into(),
+        }
+    }
+}
+
 fn check(ok: bool, field: &'static str, allowed: &'static str, value: f64) -> Result<(), DesignError> {
     if ok && value.is_finite() {
         Ok(())

@@ -235,7 +235,9 @@ impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Error::Input(e) => e.fmt(f),
-            Error::Integration(m) | Error::Io(m) | Error::Interrupted(m) | Error::Internal(m) => f.write_str(m),
+            Error::Integration(m) | Error::Io(m) | Error::Interrupted(m) | Error::Internal(m) => {
+                f.write_str(m)
+            }
         }
     }
 }
@@ -410,7 +412,10 @@ mod tests {
         // when it holds no space.
         assert_eq!(input("ip-step: must be > 0").field_name(), Some("ip-step"));
         assert_eq!(input("mission file a.toml: bad").field_name(), None);
-        assert_eq!(input("mission file a.toml: bad").to_string(), "mission file a.toml: bad");
+        assert_eq!(
+            input("mission file a.toml: bad").to_string(),
+            "mission file a.toml: bad"
+        );
         assert_eq!(input("no colon").field_name(), None);
         assert_eq!(kind_of(&std::io::Error::other("x")), None);
         assert_eq!(Error::interrupted("stopped").kind(), ErrorKind::Interrupted);
@@ -419,8 +424,13 @@ mod tests {
     #[test]
     fn failure_policy_has_one_shape() {
         assert_eq!(check_failures(0, 10, "", false, "x"), Ok(None));
-        let w = check_failures(2, 10, "theta0 = 1 deg, phi0 = 2 deg", true, "x").unwrap().unwrap();
-        assert!(w.starts_with("integration: 2 of 10 IP runs failed to integrate"), "{w}");
+        let w = check_failures(2, 10, "theta0 = 1 deg, phi0 = 2 deg", true, "x")
+            .unwrap()
+            .unwrap();
+        assert!(
+            w.starts_with("integration: 2 of 10 IP runs failed to integrate"),
+            "{w}"
+        );
         let e = check_failures(2, 0, "in the design", false, "pass keep_going=True").unwrap_err();
         assert_eq!(e.kind(), ErrorKind::Integration);
         let s = e.to_string();

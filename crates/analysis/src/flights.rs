@@ -166,8 +166,8 @@ pub fn fly(
 }
 
 /// The validation cases of the flown missions, registered by [`crate::validation`].
-pub(crate) fn cases() -> Vec<crate::validation::Def> {
-    use crate::validation::{CaseInfo, Def};
+pub(crate) fn cases() -> Vec<crate::validation::case::Def> {
+    use crate::validation::case::{CaseInfo, Def};
     vec![
         Def {
             info: CaseInfo {
@@ -207,16 +207,16 @@ pub(crate) fn cases() -> Vec<crate::validation::Def> {
 fn not_computed(
     quantity: &str,
     expected: f64,
-    tol: crate::validation::Tolerance,
+    tol: crate::validation::case::Tolerance,
     e: &InputError,
-) -> crate::validation::Check {
-    let mut c = crate::validation::check(quantity, expected, f64::NAN, tol);
+) -> crate::validation::case::Check {
+    let mut c = crate::validation::case::check(quantity, expected, f64::NAN, tol);
     c.note = format!("not computed: {e}");
     c
 }
 
-fn seds2_case() -> Vec<crate::validation::Check> {
-    use crate::validation::{check, Tolerance::Absolute};
+fn seds2_case() -> Vec<crate::validation::case::Check> {
+    use crate::validation::case::{check, Tolerance::Absolute};
     let (_, _, k) = match fly(Flight::Seds2, None) {
         Ok(x) => x,
         Err(e) => return vec![not_computed("SEDS-2 duration (min)", 108.0, Absolute(10.0), &e)],
@@ -257,8 +257,8 @@ fn seds2_case() -> Vec<crate::validation::Check> {
     vec![duration, length, lib, speed]
 }
 
-fn yes2_case() -> Vec<crate::validation::Check> {
-    use crate::validation::{check, Tolerance::Absolute};
+fn yes2_case() -> Vec<crate::validation::case::Check> {
+    use crate::validation::case::{check, Tolerance::Absolute};
     let (_, _, k) = match fly(Flight::Yes2Stage1, None) {
         Ok(x) => x,
         Err(e) => {

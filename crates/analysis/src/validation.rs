@@ -12,6 +12,7 @@
 //! A case may also record figures ([`Figure`]: labelled curves, plain data) with [`figure`];
 //! `tetherdyn validate` draws them into its output folder.
 
+pub mod case;
 mod constants;
 mod flexible_forms;
 mod long;
@@ -23,6 +24,9 @@ pub use flexible_forms::{
 };
 pub use long::{long_angular_momentum_checks, long_two_body_checks};
 
+use case::{check, curves_figure, Def, FIGURES};
+pub use case::{figure, CaseInfo, Check, Figure, Tolerance};
+
 use crate::fixtures::{section_2_4_2_design, tag_like};
 use crate::short::control::run_prescribed;
 use crate::short::design::{evaluate, Deployer, DesignOptions, Target};
@@ -33,135 +37,6 @@ use tetherdyn_models::body::Body;
 use tetherdyn_models::material::Material;
 use tetherdyn_models::short::prescribed::LengthProfile;
 use tetherdyn_models::short::TensionLaw;
-
-/// How close a computed value must be to the expected one.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-#[serde(tag = "kind", content = "value", rename_all = "snake_case")]
-pub enum Tolerance {
-    /// |computed - expected| <= this.
-    Absolute(f64),
-    /// |computed / expected - 1| <= this.
-    Relative(f64),
-}
-
-impl Tolerance {
-    /// Whether `computed` is within the tolerance of `expected` (never for a non-finite value).
-    pub fn holds(&self, expected: f64, computed: f64) -> bool {
-        if !computed.is_finite() {
-            return false;
-        }
-        match *self {
-            Tolerance::Absolute(t) => (computed - expected).abs() <= t,
-            Tolerance::Relative(t) => (computed / expected - 1.0).abs() <= t,
-        }
-    }
-}
-
-/// One checked quantity of a case.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Check {
-    /// What is compared, with its unit (e.g. `AD (%), T0 = 75 mN, mbar = 17.5 kg, L'0 = 4 m/s`).
-    pub quantity: String,
-    /// The expected value: published, closed form or exact.
-    pub expected: f64,
-    /// tetherdyn's value.
-    pub computed: f64,
-    /// The tolerance.
-    pub tolerance: Tolerance,
-    /// Whether the computed value is within the tolerance.
-    pub pass: bool,
-    /// What the check shows beyond pass or fail (e.g. how a cited material differs from what the
-    /// source must have used); empty when nothing.
-    #[serde(skip_serializing_if = "String::is_empty")]
-    pub note: String,
-    /// Why the source cannot support this check (a misprint, numbers that contradict each other,
-    /// a missing parameter), with the gap; empty for a supported check. An unsupported check is
-    /// reported, never counted as a failure, and never tuned to pass.
-    #[serde(skip_serializing_if = "String::is_empty")]
-    pub unsupported: String,
-}
-
-impl Check {
-    /// `pass`, `FAIL` or `unsupported`.
-    pub fn verdict(&self) -> &'static str {
-        if !self.unsupported.is_empty() {
-            "unsupported"
-        } else if self.pass {
-            "pass"
-        } else {
-            "FAIL"
-        }
-    }
-
-    /// Whether the check counts as failed: out of tolerance and not marked unsupported.
-    pub fn failed(&self) -> bool {
-        !self.pass && self.unsupported.is_empty()
-    }
-
-    /// The check marked unsupported by the source, with `why` (the reason and the gap).
-    pub fn unsupported(mut self, why: impl Into<String>) -> Self {
-        self.unsupported = why.into();
-        self
-    }
-
-    /// The check with a note.
-    pub fn noted(mut self, note: impl Into<String>) -> Self {
-        self.note = note.into();
-        self
-    }
-}
-
-/// A figure a case can show: labelled curves of plain data, drawn by the CLI.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Figure {
-    /// File stem in the output folder (`<case>_<what>`, written as `<stem>.png`).
-    pub stem: String,
-    /// The figure's title.
-    pub title: String,
-    /// The x axis, with its unit.
-    pub x_label: String,
-    /// The y axis, with its unit.
-    pub y_label: String,
-    /// The curves: (label, points).
-    pub curves: Vec<(String, Vec<(f64, f64)>)>,
-}
-
-thread_local! {
-    static FIGURES: std::cell::RefCell<Vec<Figure>> = const { std::cell::RefCell::new(Vec::new()) };
-}
-
-/// Records a figure for the case now running (call from the thread that runs the case).
-pub fn figure(f: Figure) {
-    FIGURES.with(|v| v.borrow_mut().push(f));
-}
-
-/// A figure of time histories (or any x-y curves) for [`figure`], thinned to at most 2000
-/// points a curve (no NaN kept).
-fn curves_figure<L: Into<String>>(
-    stem: &str,
-    title: &str,
-    x: &str,
-    y: &str,
-    curves: Vec<(L, Vec<(f64, f64)>)>,
-) -> Figure {
-    Figure {
-        stem: stem.into(),
-        title: title.into(),
-        x_label: x.into(),
-        y_label: y.into(),
-        curves: curves
-            .into_iter()
-            .map(|(l, p)| {
-                let p: Vec<(f64, f64)> = p
-                    .into_iter()
-                    .filter(|(a, b)| a.is_finite() && b.is_finite())
-                    .collect();
-                let step = p.len().div_ceil(2000).max(1);
-                (l.into(), p.into_iter().step_by(step).collect())
-            })
-            .collect(),
-    }
-}
 
 /// A validation case: a named group of checks sharing a source and a reason for its tolerance.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -184,42 +59,6 @@ pub struct CaseResult {
     /// The figures the case recorded.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub figures: Vec<Figure>,
-}
-
-/// A case as listed by `--list`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct CaseInfo {
-    /// The case's name.
-    pub name: &'static str,
-    /// One line: what is checked.
-    pub title: &'static str,
-    /// Whether `--quick` runs it.
-    pub quick: bool,
-}
-
-pub(crate) struct Def {
-    pub(crate) info: CaseInfo,
-    pub(crate) source: &'static str,
-    pub(crate) why: &'static str,
-    pub(crate) command: &'static str,
-    pub(crate) run: fn() -> Vec<Check>,
-}
-
-pub(crate) fn check(
-    quantity: impl Into<String>,
-    expected: f64,
-    computed: f64,
-    tolerance: Tolerance,
-) -> Check {
-    Check {
-        quantity: quantity.into(),
-        expected,
-        computed,
-        tolerance,
-        pass: tolerance.holds(expected, computed),
-        note: String::new(),
-        unsupported: String::new(),
-    }
 }
 
 fn defs() -> Vec<Def> {
@@ -892,7 +731,8 @@ mod tests {
     fn unknown_case_names_are_refused_with_the_list() {
         let e = run(&["table-9".into()], false).unwrap_err();
         assert!(
-            e.to_string().starts_with("case: unknown 'table-9' (allowed: table-2-1,"),
+            e.to_string()
+                .starts_with("case: unknown 'table-9' (allowed: table-2-1,"),
             "{e}"
         );
     }

@@ -19,7 +19,7 @@
 //! there (its length L~hold counts in AD and in its band), `did_not_finish` when it is sliding.
 //! More than [`MAX_SWITCHES`] phase changes also end as `did_not_finish` (a chattering guard).
 
-use crate::short::sweep::{DeployEnd, Outcome, SweepOptions};
+use crate::short::ip::{DeployEnd, Outcome, SweepOptions};
 use tetherdyn_models::short::brake::{demanded_tension, remove_radial_velocity, Held};
 use tetherdyn_models::short::cartesian::Cartesian;
 use tetherdyn_models::short::{Formulation, InitialPosition, TensionLaw};
@@ -154,7 +154,7 @@ pub fn stick_slip_from(
         };
         let sol = match phase {
             Phase::Sliding => {
-                let events = crate::short::sweep::cartesian_end_events();
+                let events = crate::short::ip::cartesian_end_events();
                 solve(method, &sliding, t, y, opts.t_max, &so, &events, &mut seg_obs)
             }
             Phase::Held => {

@@ -276,7 +276,10 @@ where
 
 /// Puts (index, result) pairs of any order into index order: every index of `0..total` exactly
 /// once, else the first index out of range, given twice, or missing is the error.
-pub fn assemble<T>(total: usize, points: impl IntoIterator<Item = (usize, T)>) -> Result<Vec<T>, CheckpointError> {
+pub fn assemble<T>(
+    total: usize,
+    points: impl IntoIterator<Item = (usize, T)>,
+) -> Result<Vec<T>, CheckpointError> {
     let mut slots: Vec<Option<T>> = std::iter::repeat_with(|| None).take(total).collect();
     for (index, s) in points {
         let slot = slots

@@ -23,7 +23,7 @@
 //! is `slack` at t~0; a table knot where L~' rises needs an impulsive push and is `slack` at the
 //! knot). Nothing is clipped: the reported tension is the one the law requires.
 
-use crate::short::sweep::{DeployEnd, Outcome, SweepOptions};
+use crate::short::ip::{DeployEnd, Outcome, SweepOptions};
 use serde::Serialize;
 use tetherdyn_models::short::cartesian::Cartesian;
 use tetherdyn_models::short::prescribed::{LengthProfile, Prescribed};

@@ -203,9 +203,11 @@ pub fn deploy(
     let mut opts = *opts;
     opts.brake = m.brake;
     if m.prescribed.is_some() && phi.abs() == 90.0 {
-        return Err(
-            InputError::field("phi", "the prescribed model's angles are singular at ±90 degrees; use |phi| < 90").into(),
-        );
+        return Err(InputError::field(
+            "phi",
+            "the prescribed model's angles are singular at ±90 degrees; use |phi| < 90",
+        )
+        .into());
     }
     let ip = InitialPosition::from_deg(theta, phi);
 

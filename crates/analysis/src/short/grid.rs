@@ -11,8 +11,8 @@
 //! Interleaving (rather than contiguous blocks) spreads the expensive region of the grid (slow,
 //! long deployments) evenly over the shards.
 
-use crate::short::checkpoint::{CheckpointError, Resumable};
 pub use crate::short::checkpoint::Shard;
+use crate::short::checkpoint::{CheckpointError, Resumable};
 use crate::short::lanes::{lane_jobs_for, run_lane_jobs};
 use crate::short::sweep::{
     deploy_scalar, lanes_apply, summarize_weighted, DeployEnd, IpGrid, Summary, SweepError, SweepOptions,
@@ -450,7 +450,15 @@ impl From<CheckpointError> for GridError {
             CheckpointError::Input(e) => GridError::Input(e),
             CheckpointError::Duplicate { index } => GridError::Duplicate { index },
             CheckpointError::OutOfGrid { index, total } => GridError::OutOfGrid { index, total },
-            CheckpointError::Incomplete { missing, total, first } => GridError::Incomplete { missing, total, first },
+            CheckpointError::Incomplete {
+                missing,
+                total,
+                first,
+            } => GridError::Incomplete {
+                missing,
+                total,
+                first,
+            },
         }
     }
 }
@@ -460,7 +468,15 @@ impl From<GridError> for CheckpointError {
         match e {
             GridError::Duplicate { index } => CheckpointError::Duplicate { index },
             GridError::OutOfGrid { index, total } => CheckpointError::OutOfGrid { index, total },
-            GridError::Incomplete { missing, total, first } => CheckpointError::Incomplete { missing, total, first },
+            GridError::Incomplete {
+                missing,
+                total,
+                first,
+            } => CheckpointError::Incomplete {
+                missing,
+                total,
+                first,
+            },
             other => CheckpointError::Input(other.into()),
         }
     }
@@ -479,7 +495,11 @@ impl Resumable for GridSpec {
         self.default_chunk_points()
     }
     /// Progress in trajectories.
-    fn compute(&self, indices: &[usize], progress: &(dyn Fn(usize) + Sync)) -> Result<Vec<Summary>, GridError> {
+    fn compute(
+        &self,
+        indices: &[usize],
+        progress: &(dyn Fn(usize) + Sync),
+    ) -> Result<Vec<Summary>, GridError> {
         Ok(compute_points(self, indices, progress))
     }
 }

@@ -11,7 +11,7 @@ use tetherdyn_models::short::cartesian::Cartesian;
 use tetherdyn_models::short::lanes::{EVENT_FULL, EVENT_STOPPED};
 use tetherdyn_models::short::{Brake, Formulation};
 use tetherdyn_numerics::batch::{BatchEnd, LaneOutcome};
-use tetherdyn_numerics::Method;
+use tetherdyn_numerics::{Direction, Event, Method};
 
 /// Lanes per batch: 8 f64 lanes = two AVX2 registers per operation.
 pub const LANES: usize = 8;
@@ -444,6 +444,33 @@ pub(crate) fn classify_batch(o: &LaneOutcome<6>) -> DeployEnd {
         // final length bounds while paying out, so this never understates a graze.
         closest_rate: o.closest / Cartesian::length(&o.y).max(f64::MIN_POSITIVE),
     }
+}
+
+/// r~·r~' = L~ L~': falls through 0 when a Cartesian-form deployment stops (L~' = 0).
+pub fn cartesian_stop(_t: f64, y: &[f64; 6]) -> f64 {
+    y[0] * y[3] + y[1] * y[4] + y[2] * y[5]
+}
+
+/// |r~|^2 - 1: rises through 0 when a Cartesian-form deployment reaches full length.
+pub fn cartesian_full(_t: f64, y: &[f64; 6]) -> f64 {
+    y[0] * y[0] + y[1] * y[1] + y[2] * y[2] - 1.0
+}
+
+/// The terminal end events of a friction-law deployment in the Cartesian form for the scalar
+/// driver: index 0 stopped (L~' = 0), index 1 full (L~ = 1), as in the lanes.
+pub fn cartesian_end_events() -> [Event<'static, 6>; 2] {
+    [
+        Event {
+            g: &cartesian_stop,
+            direction: Direction::Falling,
+            terminal: true,
+        },
+        Event {
+            g: &cartesian_full,
+            direction: Direction::Rising,
+            terminal: true,
+        },
+    ]
 }
 
 /// Counts and shares of the dissertation's five bands plus did-not-finish. A did-not-finish run

@@ -15,36 +15,10 @@ use tetherdyn_numerics::{solve, Direction, Event, Method, Options, Termination};
 // The vocabulary lives in `short::ip` (below the lanes and this driver); every path through
 // `short::sweep` keeps naming it.
 pub use crate::short::ip::{
-    band_of, summarize, summarize_on_grid, summarize_weighted, DeployEnd, IpGrid, IpResult, MethodName, Outcome,
-    Summary, Sweep, SweepError, SweepOptions, BAND_EDGES, BAND_LABELS, GRAZE_TOLERANCE, LANES,
+    band_of, cartesian_end_events, cartesian_full, cartesian_stop, summarize, summarize_on_grid,
+    summarize_weighted, DeployEnd, IpGrid, IpResult, MethodName, Outcome, Summary, Sweep, SweepError,
+    SweepOptions, BAND_EDGES, BAND_LABELS, GRAZE_TOLERANCE, LANES,
 };
-
-/// r~·r~' = L~ L~': falls through 0 when a Cartesian-form deployment stops (L~' = 0).
-pub fn cartesian_stop(_t: f64, y: &[f64; 6]) -> f64 {
-    y[0] * y[3] + y[1] * y[4] + y[2] * y[5]
-}
-
-/// |r~|^2 - 1: rises through 0 when a Cartesian-form deployment reaches full length.
-pub fn cartesian_full(_t: f64, y: &[f64; 6]) -> f64 {
-    y[0] * y[0] + y[1] * y[1] + y[2] * y[2] - 1.0
-}
-
-/// The terminal end events of a friction-law deployment in the Cartesian form for the scalar
-/// driver: index 0 stopped (L~' = 0), index 1 full (L~ = 1), as in the lanes.
-pub fn cartesian_end_events() -> [Event<'static, 6>; 2] {
-    [
-        Event {
-            g: &cartesian_stop,
-            direction: Direction::Falling,
-            terminal: true,
-        },
-        Event {
-            g: &cartesian_full,
-            direction: Direction::Rising,
-            terminal: true,
-        },
-    ]
-}
 
 /// Integrates one deployment with the scalar integrator, calling `observer(t~, state)` after
 /// every accepted step; the state is in the formulation's own variables.

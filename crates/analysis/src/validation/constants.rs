@@ -3,7 +3,7 @@
 //! digit. The notes give the interval of GM each printed number allows at Re = 6378 km, so the
 //! choice of 3.98654e14 m^3/s^2 can be checked against the source row by row.
 
-use super::{check, CaseInfo, Check, Def, Tolerance};
+use super::case::{check, CaseInfo, Check, Def, Tolerance};
 use tetherdyn_models::body::{Body, GM_MANTRI2007_STATED_M3_S2};
 
 pub(super) fn def() -> Def {

@@ -4,8 +4,8 @@
 //! and `crates/models/tests/` call these functions, so the cases and the tests are one
 //! implementation.
 
+use super::case::{check, curves_figure, figure, CaseInfo, Check, Def, Tolerance};
 use super::rigid_limit::{budget, flex_end, flex_input, mission, reference, split, IPS, S_MAX};
-use super::{check, curves_figure, figure, CaseInfo, Check, Def, Tolerance};
 use crate::flexible::run;
 use rayon::prelude::*;
 use tetherdyn_models::flexible::{ExitLaw, FlexParams, FlexTether};

@@ -4,7 +4,7 @@
 //! integration). Everything in nondimensional units: length = the initial orbit radius R0 (GEO),
 //! time = 1/n0, mu = 1, mass = the total mass.
 
-use super::{check, curves_figure, figure, CaseInfo, Check, Def, Tolerance};
+use super::case::{check, curves_figure, figure, CaseInfo, Check, Def, Tolerance};
 use tetherdyn_models::long::{idx, Bead, ConstantRate, LongTether, Massless, N};
 use tetherdyn_numerics::{solve, Method, OdeSystem, Options, Termination};
 

@@ -1,7 +1,7 @@
 //! The Mars graphite-whisker tether-to-payload mass ratio "about 42" of dissertation §3.4.1
 //! (after its ref. 58): which definition of the ratio gives it, with the cited material data.
 
-use super::{check, CaseInfo, Check, Def, Tolerance};
+use super::case::{check, CaseInfo, Check, Def, Tolerance};
 use crate::elevator::{balance_radius_m, size, Anchor, ElevatorInput};
 use tetherdyn_models::body::{Body, G_MANTRI_M_S2};
 use tetherdyn_models::material::Material;

@@ -6,7 +6,7 @@
 
 use numpy::{IntoPyArray, PyArrayMethods};
 use pyo3::create_exception;
-use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::exceptions::{PyKeyboardInterrupt, PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict};
 use serde::Serialize;
@@ -18,13 +18,14 @@ use tetherdyn_analysis::flexible::{
 };
 use tetherdyn_analysis::long::{run_case, CaseInput, Outcome as LongOutcome, Sample as LongSample};
 use tetherdyn_analysis::mission::{constants_line, MissionInput, Resolved};
-use tetherdyn_analysis::short::deploy::{deploy as deploy_run, DeployError};
+use tetherdyn_analysis::short::deploy::deploy as deploy_run;
 use tetherdyn_analysis::short::design::{
     design as design_run, design_inputs, evaluate_sweep, identify as identify_run, DesignOptions,
     IdentifyOptions, IdentifyRequest, RangeRequest,
 };
 use tetherdyn_analysis::short::grid::{compute_points, Axis, GridSpec};
 use tetherdyn_analysis::short::sweep::{sweep, IpGrid, Outcome, Summary, SweepOptions};
+use tetherdyn_analysis::ErrorKind;
 use tetherdyn_models::short::{DimMission, TensionLaw};
 
 create_exception!(
@@ -34,9 +35,32 @@ create_exception!(
     "An integration failed (step-size underflow, a non-finite state or the step budget spent)."
 );
 
-/// A `ValueError` with the CLI's one-line message (long decimals in scientific notation).
+/// The exception of `kind`, as the library's table names it ([`ErrorKind::python_exception`]),
+/// with the CLI's one-line message (long decimals in scientific notation).
+fn py_error(kind: ErrorKind, msg: impl std::fmt::Display) -> PyErr {
+    let msg = compact_numbers(&msg.to_string());
+    match kind.python_exception() {
+        "ValueError" => PyValueError::new_err(msg),
+        "IntegrationError" => IntegrationError::new_err(msg),
+        "OSError" => PyOSError::new_err(msg),
+        "KeyboardInterrupt" => PyKeyboardInterrupt::new_err(msg),
+        _ => PyRuntimeError::new_err(msg),
+    }
+}
+
+/// The exception of one of the library's errors, by its kind.
+fn lib_error(e: tetherdyn_analysis::Error) -> PyErr {
+    py_error(e.kind(), e)
+}
+
+/// Bad input: a `ValueError` ([`ErrorKind::Input`]) with the CLI's one-line message.
 fn value_error(msg: impl std::fmt::Display) -> PyErr {
-    PyValueError::new_err(compact_numbers(&msg.to_string()))
+    py_error(ErrorKind::Input, msg)
+}
+
+/// A failed integration: an `IntegrationError` ([`ErrorKind::Integration`]).
+fn integration_error(msg: impl std::fmt::Display) -> PyErr {
+    py_error(ErrorKind::Integration, msg)
 }
 
 /// Every IP outcome, in the order of the codes `map` returns.
@@ -394,16 +418,12 @@ fn ip_grid(
     Ok(g)
 }
 
-/// The failure rule of the CLI: failed integrations are an error unless `keep_going`.
+/// The library's failure policy: failed integrations are an `IntegrationError` unless
+/// `keep_going`.
 fn check_failures(failed: usize, total: usize, first: &str, keep_going: bool) -> PyResult<()> {
-    if failed == 0 || keep_going {
-        return Ok(());
-    }
-    Err(IntegrationError::new_err(format!(
-        "integration: {failed} of {total} IP runs failed to integrate (step-size underflow, a \
-         non-finite state or the step budget spent; first: {first}); the mission or the tolerances \
-         are outside what the integrator resolves: check them, or pass keep_going=True"
-    )))
+    tetherdyn_analysis::error::check_failures(failed, total, first, keep_going, "pass keep_going=True")
+        .map(|_| ())
+        .map_err(lib_error)
 }
 
 fn json<T: Serialize>(v: &T) -> PyResult<String> {
@@ -471,11 +491,7 @@ fn deploy<'py>(
     let o = options(opts)?;
     let d = py
         .allow_threads(|| deploy_run(&m, theta, phi, &o))
-        .map_err(|e| match e {
-            DeployError::Input(e) => value_error(e),
-            DeployError::Integration(msg) => IntegrationError::new_err(compact_numbers(&msg)),
-            other => PyRuntimeError::new_err(compact_numbers(&other.to_string())),
-        })?;
+        .map_err(lib_error)?;
     let cols = PyDict::new(py);
     let rows = &d.rows;
     macro_rules! col {
@@ -779,7 +795,7 @@ fn long<'py>(py: Python<'py>, fields: &Bound<'py, PyDict>) -> PyResult<Vec<(Stri
     for r in results {
         let r = r.map_err(|e| value_error(e.0))?;
         if r.outcome == LongOutcome::IntegrationFailed {
-            return Err(IntegrationError::new_err(format!(
+            return Err(integration_error(format!(
                 "{} model: the integration failed at t = {:.6e} s ({} steps; step-size underflow, \
                  non-finite state or step limit)",
                 r.model.name(),
@@ -1071,9 +1087,9 @@ fn flexible_deploy<'py>(
     fm.input.snapshot_every = 1;
     let r = py.allow_threads(|| flex::run(&fm.input)).map_err(value_error)?;
     if let FlexOutcome::IntegrationFailed(msg) = &r.summary.outcome {
-        return Err(IntegrationError::new_err(compact_numbers(&format!(
+        return Err(integration_error(format!(
             "integration: the flexible run failed ({msg}); check the mission or loosen rtol/atol"
-        ))));
+        )));
     }
     let finite = r.samples.iter().all(|s| {
         [
@@ -1091,7 +1107,7 @@ fn flexible_deploy<'py>(
         s.positions_m.iter().flatten().all(|v| v.is_finite()) && s.tensions_n.iter().all(|v| v.is_finite())
     });
     if !finite {
-        return Err(PyRuntimeError::new_err(
+        return Err(integration_error(
             "integration: a non-finite value in the flexible run's samples",
         ));
     }

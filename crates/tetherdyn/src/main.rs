@@ -119,15 +119,16 @@ fn main() {
         }) {
             std::process::exit(141);
         }
-        if let Some(i) = e.downcast_ref::<error::Interrupted>() {
-            let _ = errln!("{i}");
-            std::process::exit(130);
+        let kind = error::kind(&e);
+        if kind == tetherdyn_analysis::ErrorKind::Interrupted {
+            // The stop's own message (how to continue), as it is.
+            let i = e
+                .chain()
+                .find(|c| tetherdyn_analysis::error::kind_of(*c).is_some());
+            let _ = errln!("{}", i.map_or_else(|| e.to_string(), |i| i.to_string()));
+            std::process::exit(kind.exit_code());
         }
-        let code = if e.downcast_ref::<error::InputError>().is_some() {
-            2
-        } else {
-            1
-        };
+        let code = kind.exit_code();
         // One line: the outermost context and its causes joined.
         let msg = e.chain().map(|c| c.to_string()).collect::<Vec<_>>().join(": ");
         // Nothing is left to report to when stderr itself fails.

@@ -65,28 +65,14 @@ impl NumArgs {
     /// Refuses results that hold failed integrations (exit 1, naming the first one and the cause)
     /// unless `--keep-going`; with it, prints one warning. `first` describes the first failure.
     pub fn check_failures(&self, failed: usize, total: usize, first: &str) -> Result<()> {
-        if failed == 0 {
-            return Ok(());
+        // The library's one failure policy; a refusal is its integration error (exit 1).
+        let remedy = "pass --keep-going to write the results anyway";
+        if let Some(w) =
+            tetherdyn_analysis::error::check_failures(failed, total, first, self.keep_going, remedy)?
+        {
+            crate::errln!("warning: {w}; written as integration_failed (--keep-going)")?;
         }
-        // total 0: not known (design and identify run many sweeps).
-        let of = if total > 0 {
-            format!(" of {total}")
-        } else {
-            String::new()
-        };
-        let what = format!(
-            "{failed}{of} IP runs failed to integrate (step-size underflow, a non-finite state or \
-             the step budget spent; first: {first})"
-        );
-        if self.keep_going {
-            crate::errln!("warning: integration: {what}; written as integration_failed (--keep-going)")?;
-            Ok(())
-        } else {
-            anyhow::bail!(
-                "integration: {what}; the mission or the tolerances are outside what the integrator \
-                 resolves: check them, or pass --keep-going to write the results anyway"
-            )
-        }
+        Ok(())
     }
 
     /// Builds validated sweep options.

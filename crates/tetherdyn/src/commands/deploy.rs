@@ -17,7 +17,7 @@ use crate::output::{num, num_sig, short};
 use crate::plot::deploy::Figure;
 use anyhow::Result;
 use serde::Serialize;
-use tetherdyn_analysis::short::deploy::{deploy, DeployError, DeploySummary};
+use tetherdyn_analysis::short::deploy::{deploy, DeploySummary};
 
 /// Flags of `tetherdyn deploy`.
 #[derive(clap::Args)]
@@ -88,9 +88,8 @@ pub fn run(args: Args) -> Result<()> {
     }
     let d = match deploy(&m, theta, phi, &opts) {
         Ok(d) => d,
-        Err(DeployError::Input(e)) => return Err(e.into()),
-        Err(DeployError::Integration(msg)) => anyhow::bail!(msg),
-        Err(other) => return Err(anyhow::Error::new(other)),
+        // Input exits 2, a failed integration 1 (the library's kind).
+        Err(e) => return Err(anyhow::Error::new(e)),
     };
     let rows = &d.rows;
     let mut files = OutputGuard::create(args.output.out.as_deref(), "deploy")?;

@@ -13,7 +13,6 @@
 
 use crate::args::grid::GridArgs;
 use crate::args::num::{IpArgs, NumArgs};
-use crate::error::Interrupted;
 #[allow(clippy::wildcard_imports)]
 use crate::grid_store::*;
 use crate::input_bail;
@@ -150,13 +149,13 @@ pub fn run(args: Args) -> Result<()> {
     let run = run_resumable(&spec, shard, resumed, &opts, &mut store, &|k| pb.inc(k as u64))?;
     pb.finish_and_clear();
     if !run.is_complete() {
-        return Err(anyhow::Error::new(Interrupted(format!(
+        return Err(crate::error::interrupted(format!(
             "interrupted: {} of {} points are checkpointed in {}; continue with:\n  {}",
             run.done.len(),
             shard.indices(total).len(),
             dir.display(),
             resume_command(&dir)
-        ))));
+        )));
     }
     let (computed, runtime, done) = (run.computed, run.runtime_s, run.done);
     let info = RunInfo {

@@ -8,7 +8,6 @@
 
 use super::Args;
 use crate::checkpoint_file::{chunk_points, stop_flag, FileCheckpoint};
-use crate::error::Interrupted;
 use crate::grid_store::{resume_command, total_runtime};
 use crate::map_store::{
     print_report, read_checkpoint, read_manifest_for, refuse_used_out, warn_did_not_finish, write_outputs,
@@ -95,12 +94,12 @@ pub fn run(head: MapHead, spec: MapSpec, args: &Args) -> Result<()> {
     let run = run_map(&spec, shard, resumed, &opts, &mut store, &|k| pb.inc(k as u64))?;
     pb.finish_and_clear();
     if !run.is_complete() {
-        return Err(anyhow::Error::new(Interrupted(format!(
+        return Err(crate::error::interrupted(format!(
             "interrupted: {} of {in_shard} IPs are checkpointed in {}; continue with:\n  {}",
             run.done.len(),
             dir.display(),
             resume_command(&dir)
-        ))));
+        )));
     }
     let runtime_s = total_runtime(&run.done);
     let points = spec.grid.points();

@@ -31,7 +31,7 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 use tetherdyn_analysis::short::checkpoint::{run_resumable, MemoryCheckpoint, ResumeOptions};
-use tetherdyn_analysis::short::deploy::{deploy, DeployError, DeploySummary, TrajectoryRow};
+use tetherdyn_analysis::short::deploy::{deploy, DeploySummary, TrajectoryRow};
 use tetherdyn_analysis::short::grid::{GridSpec, Shard};
 use tetherdyn_analysis::short::sweep::{band_of, sweep_with_progress, Outcome, Summary, BAND_LABELS};
 use tokio::sync::Semaphore;
@@ -102,34 +102,60 @@ struct App {
 
 type Shared = Arc<App>;
 
-/// An API error: the one-line message and its status.
-struct ApiError(StatusCode, String);
+/// An API error: its status, the one-line message and the field it names (`""` when none), as
+/// the JSON `{"error": ..., "field": ...}`.
+struct ApiError {
+    status: StatusCode,
+    message: String,
+    field: String,
+}
+
+impl ApiError {
+    /// An error of this server about `field`: the message reads `field: what`.
+    fn at(status: StatusCode, field: &str, what: impl std::fmt::Display) -> Self {
+        ApiError {
+            status,
+            message: format!("{field}: {what}"),
+            field: field.to_string(),
+        }
+    }
+
+    /// An error of this server that names no field.
+    fn plain(status: StatusCode, message: impl Into<String>) -> Self {
+        ApiError {
+            status,
+            message: message.into(),
+            field: String::new(),
+        }
+    }
+}
 
 impl From<anyhow::Error> for ApiError {
     fn from(e: anyhow::Error) -> Self {
         // One line, as the CLI prints it after "error: ".
         let msg = e.chain().map(|c| c.to_string()).collect::<Vec<_>>().join(": ");
-        let msg = compact_numbers(&msg.replace('\n', " "));
-        let status = if e.downcast_ref::<InputError>().is_some() {
-            StatusCode::BAD_REQUEST
-        } else {
-            StatusCode::UNPROCESSABLE_ENTITY
-        };
-        ApiError(status, msg)
+        let message = compact_numbers(&msg.replace('\n', " "));
+        // The status from the library's table of kinds; the field the error names, for the page
+        // to show it there.
+        let kind = crate::error::kind(&e);
+        let status = StatusCode::from_u16(kind.http_status()).unwrap_or(StatusCode::INTERNAL_SERVER_ERROR);
+        let field = e
+            .chain()
+            .find_map(tetherdyn_analysis::error::field_of)
+            .unwrap_or("")
+            .to_string();
+        ApiError {
+            status,
+            message,
+            field,
+        }
     }
 }
 
 impl IntoResponse for ApiError {
     fn into_response(self) -> Response {
-        // The field the message names ("tension: must be ..."), for the page to show it there.
-        let field = self
-            .1
-            .split_once(": ")
-            .map(|(f, _)| f)
-            .filter(|f| !f.contains(' '))
-            .unwrap_or("");
-        let body = serde_json::json!({ "error": self.1, "field": field });
-        (self.0, axum::Json(body)).into_response()
+        let body = serde_json::json!({ "error": self.message, "field": self.field });
+        (self.status, axum::Json(body)).into_response()
     }
 }
 
@@ -146,9 +172,10 @@ impl Format {
     fn kind(&self) -> std::result::Result<&str, ApiError> {
         match self.format.as_deref().unwrap_or("api") {
             f @ ("api" | "csv" | "json") => Ok(f),
-            other => Err(ApiError(
+            other => Err(ApiError::at(
                 StatusCode::BAD_REQUEST,
-                format!("format: must be api, csv or json, got '{other}'"),
+                "format",
+                format!("must be api, csv or json, got '{other}'"),
             )),
         }
     }
@@ -184,22 +211,23 @@ async fn heavy<T: Send + 'static>(
     let permit = tokio::time::timeout(wait, app.heavy.clone().acquire_owned())
         .await
         .map_err(|_| {
-            ApiError(
+            ApiError::at(
                 StatusCode::SERVICE_UNAVAILABLE,
+                "busy",
                 format!(
-                    "busy: {} heavy requests are running (serve --max-heavy) and none finished within {} s; try again",
+                    "{} heavy requests are running (serve --max-heavy) and none finished within {} s; try again",
                     app.limits.max_heavy,
                     app.limits.queue_wait_s
                 ),
             )
         })?
-        .map_err(|_| ApiError(StatusCode::SERVICE_UNAVAILABLE, "busy: shutting down".into()))?;
+        .map_err(|_| ApiError::at(StatusCode::SERVICE_UNAVAILABLE, "busy", "shutting down"))?;
     tokio::task::spawn_blocking(move || {
         let _slot = permit;
         f()
     })
     .await
-    .map_err(|e| ApiError(StatusCode::INTERNAL_SERVER_ERROR, format!("internal: {e}")))?
+    .map_err(|e| ApiError::at(StatusCode::INTERNAL_SERVER_ERROR, "internal", e))?
 }
 
 /// The response of `/api/map`: summary.json and the rows of ips.csv.
@@ -300,8 +328,8 @@ async fn api_deploy(State(app): State<Shared>, Query(q): Query<Format>, body: By
     heavy(&app, move || {
         let d = match deploy(&m, theta, phi, &opts) {
             Ok(d) => d,
-            Err(DeployError::Input(e)) => return Err(anyhow::Error::new(e).into()),
-            Err(other) => return Err(anyhow::anyhow!("{other}").into()),
+            // Bad input 400, a failed integration 422: the library's kind decides.
+            Err(e) => return Err(anyhow::Error::new(e).into()),
         };
         Ok(match kind.as_str() {
             "csv" => file(csv_bytes(&d.rows)?, "text/csv", "trajectory.csv"),
@@ -337,9 +365,10 @@ fn job_id(q: &Format) -> std::result::Result<Option<String>, ApiError> {
         {
             Ok(Some(j.clone()))
         }
-        Some(_) => Err(ApiError(
+        Some(_) => Err(ApiError::at(
             StatusCode::BAD_REQUEST,
-            "job: must be 1 to 64 letters, digits, '-' or '_'".into(),
+            "job",
+            "must be 1 to 64 letters, digits, '-' or '_'",
         )),
     }
 }
@@ -404,12 +433,13 @@ async fn api_grid(State(app): State<Shared>, Query(q): Query<Format>, body: Byte
                     }
                 };
                 let run = run_resumable(&spec, Shard::default(), Vec::new(), &opts, &mut store, &tick)
-                    .map_err(|e| anyhow::Error::new(InputError(e.to_string())))?;
+                    .map_err(|e| anyhow::Error::new(InputError::from(e)))?;
                 if !run.is_complete() {
-                    return Err(ApiError(
+                    return Err(ApiError::at(
                         StatusCode::SERVICE_UNAVAILABLE,
+                        "grid",
                         format!(
-                            "grid: stopped after {limit} s with {} of {} points done (serve --grid-seconds); use fewer points or a larger ip-step",
+                            "stopped after {limit} s with {} of {} points done (serve --grid-seconds); use fewer points or a larger ip-step",
                             run.done.len(),
                             spec.len()
                         ),
@@ -468,8 +498,7 @@ async fn api_grid(State(app): State<Shared>, Query(q): Query<Format>, body: Byte
 }
 
 async fn api_progress(State(app): State<Shared>, Query(q): Query<Format>) -> ApiResult {
-    let job =
-        job_id(&q)?.ok_or_else(|| ApiError(StatusCode::BAD_REQUEST, "job: missing (?job=ID)".into()))?;
+    let job = job_id(&q)?.ok_or_else(|| ApiError::at(StatusCode::BAD_REQUEST, "job", "missing (?job=ID)"))?;
     let p = app.jobs.lock().expect("jobs").get(&job).cloned();
     match p {
         Some(p) => json_response(&serde_json::json!({
@@ -514,9 +543,9 @@ fn asset(mime: &'static str, body: &'static str) -> Response {
 }
 
 async fn not_found() -> ApiResult {
-    Err(ApiError(
+    Err(ApiError::plain(
         StatusCode::NOT_FOUND,
-        "not found: see docs/serve.md for the API".into(),
+        "not found: see docs/serve.md for the API",
     ))
 }
 

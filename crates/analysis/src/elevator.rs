@@ -530,22 +530,22 @@ impl ElevatorRequest {
             body.name = format!("{} (modified)", body.name);
         }
         if !(body.gm_m3_s2.is_finite() && body.gm_m3_s2 > 0.0) {
-            return Err(input(format!(
-                "gm: must be positive (got {} m3/s2)",
-                body.gm_m3_s2
-            )));
+            return Err(crate::InputError::field(
+                "gm",
+                format!("must be positive (got {} m3/s2)", body.gm_m3_s2),
+            ));
         }
         if !(body.radius_m.is_finite() && body.radius_m > 0.0) {
-            return Err(input(format!(
-                "radius: must be positive (got {} m)",
-                body.radius_m
-            )));
+            return Err(crate::InputError::field(
+                "radius",
+                format!("must be positive (got {} m)", body.radius_m),
+            ));
         }
         if !(body.rotation_period_s.is_finite() && body.rotation_period_s != 0.0) {
-            return Err(input(format!(
-                "rotation-period: must be non-zero (got {} s)",
-                body.rotation_period_s
-            )));
+            return Err(crate::InputError::field(
+                "rotation-period",
+                format!("must be non-zero (got {} s)", body.rotation_period_s),
+            ));
         }
         validate_body(&body).map_err(|e| input(e.to_string()))?;
 
@@ -554,10 +554,16 @@ impl ElevatorRequest {
             None => match (&self.strength, &self.density) {
                 (Some(_), Some(_)) => Material::new("custom", f64::NAN, f64::NAN, "command line"),
                 (Some(_), None) => {
-                    return Err(input("density: required with --strength (or give --material)"))
+                    return Err(crate::InputError::field(
+                        "density",
+                        "required with --strength (or give --material)",
+                    ))
                 }
                 (None, Some(_)) => {
-                    return Err(input("strength: required with --density (or give --material)"))
+                    return Err(crate::InputError::field(
+                        "strength",
+                        "required with --density (or give --material)",
+                    ))
                 }
                 (None, None) => Material::fullerene(),
             },
@@ -575,21 +581,24 @@ impl ElevatorRequest {
             }
         }
         if !(m.strength_pa.is_finite() && m.strength_pa > 0.0) {
-            return Err(input(format!(
-                "strength: must be positive (got {} Pa)",
-                m.strength_pa
-            )));
+            return Err(crate::InputError::field(
+                "strength",
+                format!("must be positive (got {} Pa)", m.strength_pa),
+            ));
         }
         if !(m.density_kg_m3.is_finite() && m.density_kg_m3 > 0.0) {
-            return Err(input(format!(
-                "density: must be positive (got {} kg/m3)",
-                m.density_kg_m3
-            )));
+            return Err(crate::InputError::field(
+                "density",
+                format!("must be positive (got {} kg/m3)", m.density_kg_m3),
+            ));
         }
 
         let sf = self.safety_factor.unwrap_or(1.0);
         if !(sf.is_finite() && sf >= 1.0) {
-            return Err(input(format!("safety-factor: must be at least 1 (got {sf})")));
+            return Err(crate::InputError::field(
+                "safety-factor",
+                format!("must be at least 1 (got {sf})"),
+            ));
         }
         let rs = body.synchronous_radius_m();
         let (top_radius_m, top_default) = match &self.top_radius {
@@ -598,18 +607,24 @@ impl ElevatorRequest {
         };
         let top_max = MAX_TOP_RADIUS_SYNCHRONOUS * rs;
         if !(top_radius_m.is_finite() && top_radius_m > rs && top_radius_m <= top_max) {
-            return Err(input(format!(
-                "top-radius: must be above the synchronous radius {:.1} km and at most {} synchronous radii \
+            return Err(crate::InputError::field(
+                "top-radius",
+                format!(
+                    "must be above the synchronous radius {:.1} km and at most {} synchronous radii \
                  ({:.0} km) (got {} km)",
-                rs / 1e3,
-                MAX_TOP_RADIUS_SYNCHRONOUS,
-                top_max / 1e3,
-                crate::numfmt::sig(top_radius_m / 1e3, 6)
-            )));
+                    rs / 1e3,
+                    MAX_TOP_RADIUS_SYNCHRONOUS,
+                    top_max / 1e3,
+                    crate::numfmt::sig(top_radius_m / 1e3, 6)
+                ),
+            ));
         }
         let anchor = match (&self.payload, &self.anchor_tension) {
             (Some(_), Some(_)) => {
-                return Err(input("payload: give payload or anchor-tension, not both"));
+                return Err(crate::InputError::field(
+                    "payload",
+                    "give payload or anchor-tension, not both",
+                ));
             }
             (_, Some(t)) => Anchor::TensionN(q("anchor-tension", t, Dim::Force)?),
             (Some(p), None) => Anchor::PayloadKg(q("payload", p, Dim::Mass)?),
@@ -617,10 +632,16 @@ impl ElevatorRequest {
         };
         match anchor {
             Anchor::TensionN(x) if x <= 0.0 => {
-                return Err(input(format!("anchor-tension: must be positive (got {x} N)")))
+                return Err(crate::InputError::field(
+                    "anchor-tension",
+                    format!("must be positive (got {x} N)"),
+                ))
             }
             Anchor::PayloadKg(x) if x <= 0.0 => {
-                return Err(input(format!("payload: must be positive (got {x} kg)")))
+                return Err(crate::InputError::field(
+                    "payload",
+                    format!("must be positive (got {x} kg)"),
+                ))
             }
             _ => {}
         }

@@ -193,9 +193,10 @@ impl Resumable for MapSpec {
             MapModel::Flexible { omega_rad_s, .. } => {
                 self.flex_base()?;
                 if !(omega_rad_s.is_finite() && *omega_rad_s > 0.0) {
-                    return Err(crate::error::input(format!(
-                        "omega: the orbit's mean motion must be finite and > 0 rad/s, got {omega_rad_s}"
-                    ))
+                    return Err(InputError::field(
+                        "omega",
+                        format!("the orbit's mean motion must be finite and > 0 rad/s, got {omega_rad_s}"),
+                    )
                     .into());
                 }
             }

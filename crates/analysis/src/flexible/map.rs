@@ -58,7 +58,8 @@ pub fn deploy_end(s: &FlexSummary, length_m: f64, omega_rad_s: f64) -> DeployEnd
 pub fn map_base(input: &FlexInput) -> Result<FlexInput, InputError> {
     let Start::Deploying { .. } = input.start else {
         bail_input!(
-            "start: a map runs the deploying start (the IP is where the deployment starts), got deployed"
+            field = "start",
+            "a map runs the deploying start (the IP is where the deployment starts), got deployed"
         );
     };
     let mut base = input.clone();
@@ -78,7 +79,7 @@ pub fn run_ip(base: &FlexInput, theta_deg: f64, phi_deg: f64) -> Result<FlexSumm
         ..
     } = base.start
     else {
-        bail_input!("start: a map runs the deploying start, got deployed");
+        bail_input!(field = "start", "a map runs the deploying start, got deployed");
     };
     let mut i = base.clone();
     i.start = Start::Deploying {
@@ -100,7 +101,7 @@ pub fn map(
     omega_rad_s: f64,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<FlexMap, InputError> {
-    grid.validate().map_err(|e| crate::error::input(e.to_string()))?;
+    grid.validate()?;
     let base = map_base(input)?;
     let points = grid.points();
     let runs: Vec<Result<FlexIp, InputError>> = points

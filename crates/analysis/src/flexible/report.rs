@@ -171,11 +171,14 @@ pub fn refuse_dumbbell_numerics(
 ) -> Result<(), InputError> {
     for (f, given) in [("formulation", formulation), ("method", method), ("eps", eps)] {
         if given {
-            bail_input!("{f}: not used by the flexible model (it has its own integrators, --integrator, docs/flexible.md §6)");
+            bail_input!(field = f, "not used by the flexible model (it has its own integrators, --integrator, docs/flexible.md §6)");
         }
     }
     if time_limit {
-        bail_input!("time-limit: not used by the flexible model (give --max-duration, e.g. 6h)");
+        bail_input!(
+            field = "time-limit",
+            "not used by the flexible model (give --max-duration, e.g. 6h)"
+        );
     }
     Ok(())
 }

@@ -8,7 +8,7 @@ use tetherdyn_numerics::rosenbrock::RosWStepper;
 use tetherdyn_numerics::{Method, Options, Stats, Termination};
 
 use super::input::{FlexInput, FlexIntegrator, Start};
-use crate::error::{self, InputError};
+use crate::error::InputError;
 
 /// The run's integrator (docs/flexible.md §6): explicit DOP853, Rosenbrock-W with the tether's
 /// block-tridiagonal W, or the automatic switch between them. One calling pattern for the step
@@ -448,8 +448,7 @@ fn initial(input: &FlexInput) -> Result<(FlexTether, Vec<f64>), InputError> {
             let e = direction(&frame, theta_deg, phi_deg);
             let below = dot(&e, &frame[0]) < 0.0;
             let eq = model.equilibrium(norm(&ra), below).ok_or_else(|| {
-                error::input(format!(
-                    "start: must admit a taut static equilibrium on the local vertical, got none for these masses and EA {} N",
+                InputError::field("start", format!("must admit a taut static equilibrium on the local vertical, got none for these masses and EA {} N",
                     model.params.ea_n
                 ))
             })?;

@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 
 use super::map::map;
 use super::mission::{resolve_mission, FlexMission};
-use crate::error::{input, InputError};
+use crate::error::InputError;
 use crate::mission::MissionInput;
 use crate::short::study::StudyRow;
 use crate::short::sweep::{sweep, IpGrid, Summary, SweepOptions};
@@ -95,11 +95,10 @@ pub fn one_at_a_time(
                 FlexParameter::Length => m.length = text,
             }
             let fm = resolve_mission(&m).map_err(|e| {
-                input(format!(
-                    "{}: the value {v} {} gives an invalid mission: {e}",
+                InputError::field(
                     p.flag(),
-                    p.unit()
-                ))
+                    format!("the value {v} {} gives an invalid mission: {e}", p.unit()),
+                )
             })?;
             out.push((*p, fm));
         }
@@ -139,11 +138,10 @@ pub fn study(
 ) -> Result<Vec<FlexStudyRow>, InputError> {
     let mut rows = Vec::with_capacity(cases.len());
     for (p, fm) in cases {
-        let dim = fm
-            .short
-            .dim
-            .as_ref()
-            .ok_or_else(|| input("mission: the flexible model takes a dimensional mission"))?;
+        let dim =
+            fm.short.dim.as_ref().ok_or_else(|| {
+                InputError::field("mission", "the flexible model takes a dimensional mission")
+            })?;
         let fmap = map(&fm.input, grid, dim.orbital_rate(), progress)?;
         let s = fmap.sweep.summary;
         let nd = fm.short.nd;

@@ -599,16 +599,15 @@ pub struct CaseInput {
 impl CaseInput {
     /// The case's fields (model, material and area aside), not yet validated as a whole.
     pub fn case(&self) -> Result<Case, crate::InputError> {
-        use crate::error::input;
         use crate::fields::{number, quantity};
         use crate::units::{angle_deg, Dim};
         let mut c = Case::default();
         if let Some(b) = &self.body {
             c.body = Body::by_name(b).ok_or_else(|| {
-                input(format!(
-                    "body: unknown '{b}' (allowed: {})",
-                    Body::NAMES.join(", ")
-                ))
+                crate::InputError::field(
+                    "body",
+                    format!("unknown '{b}' (allowed: {})", Body::NAMES.join(", ")),
+                )
             })?;
         } else if let Some(b) = &self.custom_body {
             c.body = b.clone();
@@ -648,7 +647,7 @@ impl CaseInput {
             };
         }
         if let Some(t) = &self.theta {
-            let v = angle_deg(t).map_err(|e| input(format!("theta: {e}")))?;
+            let v = angle_deg(t).map_err(|e| crate::InputError::field("theta", format!("{e}")))?;
             c.theta0_rad = v.to_radians();
         }
         c.duration_s = quantity("duration", &self.duration, Dim::Duration)?;
@@ -670,7 +669,10 @@ impl CaseInput {
         }
         if let Some(v) = number("samples", &self.samples)? {
             if !(2.0..=1e7).contains(&v) || v.fract() != 0.0 {
-                return Err(input("samples: must be an integer in [2, 10^7]"));
+                return Err(crate::InputError::field(
+                    "samples",
+                    "must be an integer in [2, 10^7]",
+                ));
             }
             c.samples = v as usize;
         }

@@ -795,16 +795,17 @@ pub fn design_inputs(
     m: &crate::mission::Resolved,
     req: &RangeRequest,
 ) -> Result<(DimMission, Deployer, OperatingRanges, Target), crate::InputError> {
-    use crate::error::input;
     let Some(dim) = m.dim.clone() else {
-        return Err(input(
-            "mission: design needs a dimensional mission (tension, mass, speed, altitude, length), \
+        return Err(crate::InputError::field(
+            "mission",
+            "design needs a dimensional mission (tension, mass, speed, altitude, length), \
              not nd-tension/nd-speed",
         ));
     };
     let Some(deployer) = Deployer::from_law(&m.law, dim.mass_kg, dim.length_m) else {
-        return Err(input(
-            "law: design works with the passive laws constant and quadratic",
+        return Err(crate::InputError::field(
+            "law",
+            "design works with the passive laws constant and quadratic",
         ));
     };
     let ranges = req.ranges(Range::new(dim.mass_kg, dim.mass_kg))?;
@@ -813,8 +814,7 @@ pub fn design_inputs(
         // Design lowers T0 from the start (moved into the range first): the largest T0 it runs.
         let t0 = dim.tension_n.clamp(ranges.tension_n.min, ranges.tension_n.max);
         if f < t0 {
-            return Err(input(format!(
-                "static-friction: must be >= the largest T0 design runs ({} mN, the start moved into tension-range), got {} mN",
+            return Err(crate::InputError::field("static-friction", format!("must be >= the largest T0 design runs ({} mN, the start moved into tension-range), got {} mN",
                 crate::mission::fmt_num(t0 * 1e3),
                 crate::mission::fmt_num(f * 1e3)
             )));

@@ -364,12 +364,14 @@ pub struct IdentifyPlan {
 impl IdentifyRequest {
     /// Validates the request (law, h, Lf, constants, ranges, target, sizes, brake).
     pub fn plan(&self) -> Result<IdentifyPlan, crate::InputError> {
-        use crate::error::input;
         let length = |field: &str, text: &str| -> Result<f64, crate::InputError> {
             let v = crate::units::parse(text, crate::units::Dim::Length)
-                .map_err(|e| input(format!("{field}: {e}")))?;
+                .map_err(|e| crate::InputError::field(field, format!("{e}")))?;
             if v <= 0.0 {
-                return Err(input(format!("{field}: must be > 0, got '{text}'")));
+                return Err(crate::InputError::field(
+                    field,
+                    format!("must be > 0, got '{text}'"),
+                ));
             }
             Ok(v)
         };
@@ -383,18 +385,19 @@ impl IdentifyRequest {
         }
         let resolved = mi.resolve_sweepable()?;
         if resolved.static_friction_n.is_some() {
-            return Err(input(
-                "static-friction: identify maps nondimensional ranges, where a fixed force in N is no fixed T~s; give nd-static-friction or leave it at the default (Ts = T0 at every point)",
+            return Err(crate::InputError::field("static-friction", "identify maps nondimensional ranges, where a fixed force in N is no fixed T~s; give nd-static-friction or leave it at the default (Ts = T0 at every point)",
             ));
         }
         let Some(dim) = resolved.dim else {
-            return Err(input(
-                "mission: identify needs a dimensional mission file (altitude and length)",
+            return Err(crate::InputError::field(
+                "mission",
+                "identify needs a dimensional mission file (altitude and length)",
             ));
         };
         let Some(deployer) = Deployer::from_law(&resolved.law, dim.mass_kg, dim.length_m) else {
-            return Err(input(
-                "law: identify works with the passive laws constant and quadratic",
+            return Err(crate::InputError::field(
+                "law",
+                "identify works with the passive laws constant and quadratic",
             ));
         };
         let file = self.from_file.then_some(dim);
@@ -420,11 +423,17 @@ impl IdentifyRequest {
         let target = self.ranges.target()?;
         let points = self.subgrid_points.unwrap_or(15);
         if !(2..=61).contains(&points) {
-            return Err(input(format!("subgrid-points: must be in [2, 61], got {points}")));
+            return Err(crate::InputError::field(
+                "subgrid-points",
+                format!("must be in [2, 61], got {points}"),
+            ));
         }
         let designs = self.designs.unwrap_or(5);
         if !(1..=1000).contains(&designs) {
-            return Err(input(format!("designs: must be in [1, 1000], got {designs}")));
+            return Err(crate::InputError::field(
+                "designs",
+                format!("must be in [1, 1000], got {designs}"),
+            ));
         }
         let input_ = IdentifyInput {
             altitude_m,
@@ -440,10 +449,13 @@ impl IdentifyRequest {
         {
             let top = nd_ranges(&input_).nd_tension.max;
             if ts < top {
-                return Err(input(format!(
-                    "nd-static-friction: must be >= the largest T~0 of the ranges ({}), got {ts}",
-                    crate::mission::fmt_num(top)
-                )));
+                return Err(crate::InputError::field(
+                    "nd-static-friction",
+                    format!(
+                        "must be >= the largest T~0 of the ranges ({}), got {ts}",
+                        crate::mission::fmt_num(top)
+                    ),
+                ));
             }
         }
         let file_design = file.map(|d| DimMission {

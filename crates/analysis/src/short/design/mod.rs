@@ -474,7 +474,6 @@ pub fn subgrid(
 /// Parses "MIN,MAX" with units (e.g. `50mN,200mN`) into an SI range for `field`: finite, > 0 and
 /// MIN <= MAX.
 pub fn parse_range(field: &str, text: &str, dim: crate::units::Dim) -> Result<Range, crate::InputError> {
-    use crate::error::input;
     use crate::units::Dim;
     let parts: Vec<&str> = text.split(',').map(str::trim).collect();
     if parts.len() != 2 {
@@ -483,17 +482,25 @@ pub fn parse_range(field: &str, text: &str, dim: crate::units::Dim) -> Result<Ra
             Dim::Speed => "3m/s,6m/s",
             _ => "10kg,17.5kg",
         };
-        return Err(input(format!(
-            "{field}: expected MIN,MAX (e.g. {eg}), got '{text}'"
-        )));
+        return Err(crate::InputError::field(
+            field,
+            format!("expected MIN,MAX (e.g. {eg}), got '{text}'"),
+        ));
     }
-    let v = |s: &str| crate::units::parse(s, dim).map_err(|e| input(format!("{field}: {e}")));
+    let v =
+        |s: &str| crate::units::parse(s, dim).map_err(|e| crate::InputError::field(field, format!("{e}")));
     let (a, b) = (v(parts[0])?, v(parts[1])?);
     if a <= 0.0 || b <= 0.0 {
-        return Err(input(format!("{field}: values must be > 0, got '{text}'")));
+        return Err(crate::InputError::field(
+            field,
+            format!("values must be > 0, got '{text}'"),
+        ));
     }
     if a > b {
-        return Err(input(format!("{field}: MIN must not exceed MAX, got '{text}'")));
+        return Err(crate::InputError::field(
+            field,
+            format!("MIN must not exceed MAX, got '{text}'"),
+        ));
     }
     Ok(Range::new(a, b))
 }
@@ -528,20 +535,24 @@ impl RangeRequest {
         if let Some(t) = &self.mass_range {
             r.mass_kg = parse_range("mass-range", t, Dim::Mass)?;
         }
-        r.validate().map_err(|e| crate::error::input(e.to_string()))?;
+        r.validate()?;
         Ok(r)
     }
 
     /// The validated target (PFD >= 100 % by default).
     pub fn target(&self) -> Result<Target, crate::InputError> {
-        use crate::error::input;
         let t = match (self.target_pfd, self.target_ad) {
-            (Some(_), Some(_)) => return Err(input("target-ad: give either --target-pfd or --target-ad")),
+            (Some(_), Some(_)) => {
+                return Err(crate::InputError::field(
+                    "target-ad",
+                    "give either --target-pfd or --target-ad",
+                ))
+            }
             (_, Some(p)) => Target::Ad { percent: p },
             (Some(p), None) => Target::Pfd { percent: p },
             (None, None) => Target::default(),
         };
-        t.validate().map_err(|e| input(e.to_string()))?;
+        t.validate()?;
         Ok(t)
     }
 }

@@ -12,7 +12,7 @@
 //! A case may also record figures ([`Figure`]: labelled curves, plain data) with [`figure`];
 //! `tetherdyn validate` draws them into its output folder.
 
-pub mod case;
+pub(crate) mod case;
 mod constants;
 mod flexible_forms;
 mod long;

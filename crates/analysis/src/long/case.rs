@@ -647,7 +647,7 @@ impl CaseInput {
             };
         }
         if let Some(t) = &self.theta {
-            let v = angle_deg(t).map_err(|e| crate::InputError::field("theta", format!("{e}")))?;
+            let v = angle_deg(t).map_err(|e| crate::InputError::field("theta", e.to_string()))?;
             c.theta0_rad = v.to_radians();
         }
         c.duration_s = quantity("duration", &self.duration, Dim::Duration)?;

@@ -1,5 +1,5 @@
 //! The vocabulary of IP sweeps (§2.3.2 of the dissertation), shared by the sweep driver
-//! ([`crate::short::sweep`]), the SIMD lanes ([`crate::short::lanes`]), grids, maps and designs:
+//! ([`crate::short::sweep`]), the SIMD lanes (`short::lanes`), grids, maps and designs:
 //! the IP grid, the sweep options, how one deployment ended, the five bands and the AD/PFD
 //! summary. No integration runs here.
 //!

@@ -366,7 +366,7 @@ impl IdentifyRequest {
     pub fn plan(&self) -> Result<IdentifyPlan, crate::InputError> {
         let length = |field: &str, text: &str| -> Result<f64, crate::InputError> {
             let v = crate::units::parse(text, crate::units::Dim::Length)
-                .map_err(|e| crate::InputError::field(field, format!("{e}")))?;
+                .map_err(|e| crate::InputError::field(field, e.to_string()))?;
             if v <= 0.0 {
                 return Err(crate::InputError::field(
                     field,

@@ -487,8 +487,7 @@ pub fn parse_range(field: &str, text: &str, dim: crate::units::Dim) -> Result<Ra
             format!("expected MIN,MAX (e.g. {eg}), got '{text}'"),
         ));
     }
-    let v =
-        |s: &str| crate::units::parse(s, dim).map_err(|e| crate::InputError::field(field, format!("{e}")));
+    let v = |s: &str| crate::units::parse(s, dim).map_err(|e| crate::InputError::field(field, e.to_string()));
     let (a, b) = (v(parts[0])?, v(parts[1])?);
     if a <= 0.0 || b <= 0.0 {
         return Err(crate::InputError::field(

@@ -9,6 +9,11 @@ use crate::plot::flexible::{HistoryFigure, ShapeFigure};
 use anyhow::Result;
 use serde::Serialize;
 use std::time::Instant;
+
+/// A failed integration: the library's kind (exit code 1).
+fn integration(msg: String) -> anyhow::Error {
+    anyhow::Error::new(tetherdyn_analysis::Error::integration(msg))
+}
 use tetherdyn_analysis::flexible::{self, FlexInput, FlexOutcome, FlexReport, FlexRun};
 
 /// One row of trajectory.csv.
@@ -79,10 +84,16 @@ fn check_finite(r: &FlexRun) -> Result<()> {
         !s.positions_m.iter().flatten().all(|v| v.is_finite()) || !s.tensions_n.iter().all(|v| v.is_finite())
     });
     if let Some(s) = bad_sample {
-        anyhow::bail!("integration: a non-finite value in the sample at t = {} s", s.t_s);
+        return Err(integration(format!(
+            "integration: a non-finite value in the sample at t = {} s",
+            s.t_s
+        )));
     }
     if let Some(s) = bad_node {
-        anyhow::bail!("integration: a non-finite node position at t = {} s", s.t_s);
+        return Err(integration(format!(
+            "integration: a non-finite node position at t = {} s",
+            s.t_s
+        )));
     }
     Ok(())
 }
@@ -96,9 +107,9 @@ pub fn deploy(args: super::Args) -> Result<()> {
     let r = flexible::run(&fm.input)?;
     let runtime = start.elapsed().as_secs_f64();
     if let FlexOutcome::IntegrationFailed(msg) = &r.summary.outcome {
-        anyhow::bail!(
+        return Err(integration(format!(
             "integration: the flexible run failed ({msg}); check the mission or loosen --rtol/--atol"
-        );
+        )));
     }
     check_finite(&r)?;
     let rows = r.samples.iter().map(|s| Row {

@@ -171,7 +171,10 @@ pub fn refuse_dumbbell_numerics(
 ) -> Result<(), InputError> {
     for (f, given) in [("formulation", formulation), ("method", method), ("eps", eps)] {
         if given {
-            bail_input!(field = f, "not used by the flexible model (it has its own integrators, --integrator, docs/flexible.md §6)");
+            bail_input!(
+                field = f,
+                "not used by the flexible model (it has its own integrators, --integrator, docs/flexible.md §6)"
+            );
         }
     }
     if time_limit {

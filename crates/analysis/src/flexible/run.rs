@@ -448,9 +448,13 @@ fn initial(input: &FlexInput) -> Result<(FlexTether, Vec<f64>), InputError> {
             let e = direction(&frame, theta_deg, phi_deg);
             let below = dot(&e, &frame[0]) < 0.0;
             let eq = model.equilibrium(norm(&ra), below).ok_or_else(|| {
-                InputError::field("start", format!("must admit a taut static equilibrium on the local vertical, got none for these masses and EA {} N",
-                    model.params.ea_n
-                ))
+                InputError::field(
+                    "start",
+                    format!(
+                        "must admit a taut static equilibrium on the local vertical, got none for these masses and EA {} N",
+                        model.params.ea_n
+                    ),
+                )
             })?;
             let base = if below { scale(-1.0, &frame[0]) } else { frame[0] };
             // Rigid rotation at the equilibrium rate (times the perigee speed ratio sqrt(1 + e)

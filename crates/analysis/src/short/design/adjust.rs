@@ -814,10 +814,14 @@ pub fn design_inputs(
         // Design lowers T0 from the start (moved into the range first): the largest T0 it runs.
         let t0 = dim.tension_n.clamp(ranges.tension_n.min, ranges.tension_n.max);
         if f < t0 {
-            return Err(crate::InputError::field("static-friction", format!("must be >= the largest T0 design runs ({} mN, the start moved into tension-range), got {} mN",
-                crate::mission::fmt_num(t0 * 1e3),
-                crate::mission::fmt_num(f * 1e3)
-            )));
+            return Err(crate::InputError::field(
+                "static-friction",
+                format!(
+                    "must be >= the largest T0 design runs ({} mN, the start moved into tension-range), got {} mN",
+                    crate::mission::fmt_num(t0 * 1e3),
+                    crate::mission::fmt_num(f * 1e3)
+                ),
+            ));
         }
     }
     Ok((dim, deployer, ranges, target))

@@ -385,7 +385,10 @@ impl IdentifyRequest {
         }
         let resolved = mi.resolve_sweepable()?;
         if resolved.static_friction_n.is_some() {
-            return Err(crate::InputError::field("static-friction", "identify maps nondimensional ranges, where a fixed force in N is no fixed T~s; give nd-static-friction or leave it at the default (Ts = T0 at every point)",
+            return Err(crate::InputError::field(
+                "static-friction",
+                "identify maps nondimensional ranges, where a fixed force in N is no fixed T~s; give \
+                 nd-static-friction or leave it at the default (Ts = T0 at every point)",
             ));
         }
         let Some(dim) = resolved.dim else {

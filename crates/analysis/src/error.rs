@@ -436,5 +436,19 @@ mod tests {
         let s = e.to_string();
         assert!(s.starts_with("integration: 2 IP runs failed"), "{s}");
         assert!(s.ends_with("check them, or pass keep_going=True"), "{s}");
+        // The CLI's refusal, word for word.
+        let e = check_failures(
+            1,
+            4,
+            "theta0 = 0 deg, phi0 = 0 deg",
+            false,
+            "pass --keep-going to x",
+        );
+        assert_eq!(
+            e.unwrap_err().to_string(),
+            "integration: 1 of 4 IP runs failed to integrate (step-size underflow, a non-finite state or \
+             the step budget spent; first: theta0 = 0 deg, phi0 = 0 deg); the mission or the tolerances \
+             are outside what the integrator resolves: check them, or pass --keep-going to x"
+        );
     }
 }

@@ -5,7 +5,6 @@
 use crate::error::input;
 use crate::input_bail;
 use crate::output::{csv_bytes, num, num_sig, short, write_atomic};
-use crate::plot::heatmap::grid_figures;
 use crate::{errln, outln};
 use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
@@ -13,6 +12,7 @@ use serde_json::Value;
 use std::path::Path;
 use tetherdyn_analysis::short::grid::{Axis, GridResult, GridSpec, Shard};
 use tetherdyn_analysis::short::sweep::{IpGrid, Summary, SweepOptions};
+use tetherdyn_figures::heatmap::grid_figures;
 use tetherdyn_models::short::Brake;
 
 /// Name of the manifest file in a grid output folder.

@@ -11,7 +11,6 @@ mod formats;
 mod grid_store;
 mod map_store;
 mod output;
-mod plot;
 mod progress;
 mod units;
 

@@ -8,7 +8,6 @@ use crate::formats::{ips_csv_bytes, MapSummary};
 use crate::grid_store::{exact, inexact, spec_difference};
 use crate::input_bail;
 use crate::output::{num, num_sig, write_atomic};
-use crate::plot::figures::deployment_maps;
 use crate::{errln, outln};
 use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
@@ -19,6 +18,7 @@ use tetherdyn_analysis::mission::body_constants;
 use tetherdyn_analysis::short::checkpoint::Finished;
 use tetherdyn_analysis::short::grid::Shard;
 use tetherdyn_analysis::short::sweep::{IpGrid, Summary, Sweep, SweepOptions, BAND_LABELS};
+use tetherdyn_figures::figures::deployment_maps;
 use tetherdyn_models::short::{DimMission, TensionLaw};
 
 /// Name of the manifest file in a sharded map's output folder.

@@ -40,20 +40,6 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     result
 }
 
-/// Renders a figure to a temporary sibling path and renames it into place when it succeeded.
-pub fn write_figure_atomic(path: &Path, draw: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
-    let dir = path.parent().unwrap_or(Path::new("."));
-    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("fig");
-    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("png");
-    let tmp = dir.join(format!(".{name}.tmp{}.{ext}", std::process::id()));
-    let result = draw(&tmp)
-        .and_then(|()| fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display())));
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
-    }
-    result
-}
-
 /// Guards the files of one run: if dropped before [`OutputGuard::commit`] (an error part-way),
 /// it removes every file it was told about, its lock and the output folder if this run created
 /// it, so a failed run leaves no partial output. The lock is held until the guard goes.

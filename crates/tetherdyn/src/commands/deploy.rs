@@ -12,12 +12,13 @@ use crate::args::num::NumArgs;
 use crate::input_bail;
 use crate::outln;
 use crate::output::OutputArgs;
-use crate::output::{csv_bytes, write_figure_atomic, OutputGuard};
+use crate::output::{csv_bytes, OutputGuard};
 use crate::output::{num, num_sig, short};
-use crate::plot::deploy::Figure;
 use anyhow::Result;
 use serde::Serialize;
 use tetherdyn_analysis::short::deploy::{deploy, DeployError, DeploySummary};
+use tetherdyn_figures::deploy::Figure;
+use tetherdyn_figures::write_figure_atomic;
 
 /// Flags of `tetherdyn deploy`.
 #[derive(clap::Args)]

@@ -16,8 +16,6 @@ use crate::input_bail;
 use crate::outln;
 use crate::output::OutputArgs;
 use crate::output::{num, num_sig, out_dir, short, write_atomic};
-use crate::plot::figures::deployment_maps;
-use crate::plot::heatmap::{subgrid_figures, Mark};
 use anyhow::Result;
 use serde::Serialize;
 use tetherdyn_analysis::short::design::{
@@ -25,6 +23,8 @@ use tetherdyn_analysis::short::design::{
     Evaluation, IdentifyInput, Parameter, Recommendation, SubGrid, Target,
 };
 use tetherdyn_analysis::short::sweep::SweepOptions;
+use tetherdyn_figures::figures::deployment_maps;
+use tetherdyn_figures::heatmap::{subgrid_figures, Mark};
 
 /// Points per axis of the operating-box grid.
 const SPACE_POINTS: usize = 13;

@@ -5,13 +5,14 @@
 use crate::args::mission::body_constants;
 use crate::error::input;
 use crate::outln;
-use crate::output::{csv_bytes, num, num_sig, out_dir, short, sig, write_atomic, write_figure_atomic};
+use crate::output::{csv_bytes, num, num_sig, out_dir, short, sig, write_atomic};
 use anyhow::Result;
 use serde::Serialize;
 use std::path::PathBuf;
 use tetherdyn_analysis::elevator::{
     self as el, Anchor, ElevatorInput, ElevatorRequest, ResolvedElevator, Sizing,
 };
+use tetherdyn_figures::write_figure_atomic;
 use tetherdyn_models::body::Body;
 use tetherdyn_models::material::Material;
 
@@ -486,7 +487,7 @@ fn print_text(
 const MAX_DRAWN_TAPER_RATIO: f64 = 1e13;
 
 /// (label, points (altitude_km, area_ratio)) of one curve of the figure.
-use crate::plot::elevator::{draw_figure, Curve};
+use tetherdyn_figures::elevator::{draw_figure, Curve};
 
 /// The figure's curves: the selected material and the built-in ones whose taper ratio stays at
 /// most [`MAX_DRAWN_TAPER_RATIO`]; with them, each built-in material left out and why (one

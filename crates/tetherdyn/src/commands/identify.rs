@@ -12,8 +12,6 @@ use crate::outln;
 use crate::output::OutputArgs;
 use crate::output::{num, num_sig, short};
 use crate::output::{out_dir, write_atomic};
-use crate::plot::figures::deployment_maps;
-use crate::plot::heatmap::{subgrid_figures, Mark};
 use anyhow::Result;
 use serde::Serialize;
 use std::path::PathBuf;
@@ -21,6 +19,8 @@ use tetherdyn_analysis::short::design::{
     evaluate_sweep, identify, Deployer, DesignOptions, IdentifyOptions, IdentifyRequest, SubGrid, Target,
 };
 use tetherdyn_analysis::short::sweep::SweepOptions;
+use tetherdyn_figures::figures::deployment_maps;
+use tetherdyn_figures::heatmap::{subgrid_figures, Mark};
 
 /// Flags of `tetherdyn identify`.
 #[derive(clap::Args)]

@@ -35,10 +35,10 @@ use crate::output::{csv_bytes, num, num_sig, short, sig, OutputGuard};
 use anyhow::Result;
 
 use crate::args::case::{check_integration, read_case_file, CaseArgs};
-use crate::plot::lineplot::{save_plot, Curve};
 use serde::Serialize;
 use std::path::PathBuf;
 use tetherdyn_analysis::long::{run_case, stress_of, Case, CaseInput, ModelKind, RunResult, Section, Start};
+use tetherdyn_figures::lineplot::{save_plot, Curve};
 use tetherdyn_models::material::Material;
 /// Flags of `tetherdyn long`.
 #[derive(clap::Args)]

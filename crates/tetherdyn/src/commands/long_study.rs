@@ -12,12 +12,12 @@ use crate::error::input;
 use crate::input_bail;
 use crate::outln;
 use crate::output::{csv_bytes, num, num_sig, short, OutputGuard};
-use crate::plot::lineplot::{save_plot, Curve};
 use crate::units::Dim;
 use anyhow::Result;
 use serde::Serialize;
 use std::path::PathBuf;
 use tetherdyn_analysis::long::{run_study, Case, ModelKind, Study, StudyRow};
+use tetherdyn_figures::lineplot::{save_plot, Curve};
 
 /// Flags of `tetherdyn long-study`.
 #[derive(clap::Args)]

@@ -7,12 +7,12 @@
 //! when any check fails (the report is still written).
 
 use crate::output::{short, sig_trimmed, OutputGuard};
-use crate::plot::lineplot::{save_plot, Curve};
 use crate::{errln, outln};
 use anyhow::Result;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use tetherdyn_analysis::validation::{check_names, list, run as run_cases, CaseResult, Check, Tolerance};
+use tetherdyn_figures::lineplot::{save_plot, Curve};
 
 /// Flags of `tetherdyn validate`.
 #[derive(clap::Args)]

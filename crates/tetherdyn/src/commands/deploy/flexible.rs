@@ -4,12 +4,13 @@
 
 use crate::args::flexible::resolve;
 use crate::outln;
-use crate::output::{csv_bytes, num, num_sig, short, write_figure_atomic, OutputGuard};
-use crate::plot::flexible::{HistoryFigure, ShapeFigure};
+use crate::output::{csv_bytes, num, num_sig, short, OutputGuard};
 use anyhow::Result;
 use serde::Serialize;
 use std::time::Instant;
 use tetherdyn_analysis::flexible::{self, FlexInput, FlexOutcome, FlexReport, FlexRun};
+use tetherdyn_figures::flexible::{HistoryFigure, ShapeFigure};
+use tetherdyn_figures::write_figure_atomic;
 
 /// One row of trajectory.csv.
 #[derive(Serialize)]

@@ -1,8 +1,8 @@
 //! Figures of the short-tether analyses: deployment maps over the IP plane (Fig. 2.3 style) and
 //! AD/PFD heatmaps over (L~'0, T~0) (Figs. 2.12–2.15 style). PNG always, SVG on request.
 
-use crate::output::write_figure_atomic;
-use crate::plot::{axis_formatter, init_fonts, FONT};
+use crate::write_figure_atomic;
+use crate::{axis_formatter, init_fonts, FONT};
 use anyhow::Result;
 use plotters::coord::Shift;
 use plotters::prelude::*;

@@ -10,8 +10,8 @@
 //! points (the mission, recommendations, designs); their axes are drawn logarithmic where they are
 //! geometric (the design zoom) and linear otherwise.
 
-use crate::plot::figures::render;
-use crate::plot::{axis_formatter, tick_label, FONT};
+use crate::figures::render;
+use crate::{axis_formatter, tick_label, FONT};
 use anyhow::Result;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -63,8 +63,11 @@ const MARK: RGBColor = RGBColor(200, 0, 200);
 
 /// A point to mark on a heatmap: (L~'0, T~0) and a short label.
 pub struct Mark {
+    /// Nondimensional deployment speed L~'0 (horizontal).
     pub nd_speed: f64,
+    /// Nondimensional tension T~0 (vertical).
     pub nd_tension: f64,
+    /// The label drawn beside the point.
     pub label: String,
 }
 

@@ -1,7 +1,7 @@
 //! The figure of one deployment (`deploy`): L, theta, phi against time, with L' and the tension
 //! for laws other than constant friction.
 
-use crate::plot::{init_fonts, FONT};
+use crate::{init_fonts, FONT};
 use anyhow::Result;
 use plotters::prelude::*;
 use std::path::Path;
@@ -9,10 +9,15 @@ use tetherdyn_analysis::short::deploy::TrajectoryRow as Row;
 
 /// The time-history figure: L, theta, phi; with L', tension for laws other than constant.
 pub struct Figure<'a> {
+    /// The run's time series.
     pub rows: &'a [Row],
+    /// The mission's label (the title).
     pub label: &'a str,
+    /// The initial in-plane angle theta0, degrees (the title).
     pub theta: f64,
+    /// The initial out-of-plane angle phi0, degrees (the title).
     pub phi: f64,
+    /// Draw L' and the tension too (laws other than constant friction, the stick-slip brake).
     pub with_tension: bool,
     /// Time (t~) of the end event when the run went on after it (feedback settle window).
     pub marker: Option<f64>,
@@ -80,8 +85,8 @@ impl Figure<'_> {
                 hi += 1.0;
             }
             let pad = 0.05 * (hi - lo);
-            let fx = crate::plot::axis_formatter(0.0, x_end);
-            let fy = crate::plot::axis_formatter(lo - pad, hi + pad);
+            let fx = crate::axis_formatter(0.0, x_end);
+            let fy = crate::axis_formatter(lo - pad, hi + pad);
             let mut chart = ChartBuilder::on(area)
                 .margin(10)
                 .x_label_area_size(40)

@@ -1,8 +1,8 @@
 //! Line plots of labelled curves (the long-tether figures): each curve in its own colour, dash
 //! pattern and marker, with a legend.
 
-use crate::plot::figures::render;
-use crate::plot::{along, line_style, LineStyle, Marker, FONT};
+use crate::figures::render;
+use crate::{along, line_style, LineStyle, Marker, FONT};
 use anyhow::Result;
 
 use plotters::coord::Shift;
@@ -11,13 +11,15 @@ use plotters::prelude::*;
 use std::path::Path;
 
 /// One labelled curve of a line plot.
-pub(crate) struct Curve {
+pub struct Curve {
+    /// The legend's text of the curve.
     pub label: String,
+    /// The curve's points (x, y) in data coordinates, in drawing order.
     pub points: Vec<(f64, f64)>,
 }
 
 /// Writes a line plot to `<name>.png` (and `<name>.svg` when `svg`) in `dir`, atomically.
-pub(crate) fn save_plot(
+pub fn save_plot(
     dir: &Path,
     name: &str,
     svg: bool,
@@ -69,8 +71,8 @@ where
         y1 += 1.0;
     }
     let pad = 0.04 * (y1 - y0);
-    let fx = crate::plot::axis_formatter(x0, x1);
-    let fy = crate::plot::axis_formatter(y0 - pad, y1 + pad);
+    let fx = crate::axis_formatter(x0, x1);
+    let fy = crate::axis_formatter(y0 - pad, y1 + pad);
     let mut chart = ChartBuilder::on(&root)
         .caption(title, (FONT, 20))
         .margin(15)

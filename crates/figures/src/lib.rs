@@ -1,10 +1,14 @@
-//! Every figure the CLI draws, from plain data: [`figures`] (deployment maps and the one-run
-//! plots), [`deploy`] (one deployment's time history), [`flexible`] (a flexible
-//! tether's shape and time history), [`elevator`] (the taper profile),
-//! [`heatmap`] (grid and sub-grid heatmaps), [`lineplot`] (line figures of studies, long
-//! tethers and the elevator); and the shared helpers here: the embedded DejaVu Sans font
-//! registered with plotters' pure-Rust (ab_glyph) text path, so figures render text on machines
-//! without any system fonts, the palette and the tick formatter.
+//! Every figure of tetherdyn, drawn from the library's results (`tetherdyn_analysis`): used by
+//! the CLI (`tetherdyn`) and the Python package (`to_png`), so both write the same bytes.
+//!
+//! The modules: [`figures`] (deployment maps and the rendering of one figure to PNG and SVG),
+//! [`deploy`] (one deployment's time history), [`flexible`] (a flexible tether's shape and time
+//! history), [`elevator`] (the taper profile), [`heatmap`] (grid and sub-grid heatmaps),
+//! [`lineplot`] (line figures of studies, long tethers and validation); and the shared helpers
+//! here: the embedded DejaVu Sans font registered with plotters' pure-Rust (ab_glyph) text path,
+//! so figures render text on machines without any system fonts, the palette, the tick formatter
+//! and the atomic write of a figure file ([`write_figure_atomic`]).
+#![warn(missing_docs)]
 
 pub mod deploy;
 pub mod elevator;
@@ -13,8 +17,27 @@ pub mod flexible;
 pub mod heatmap;
 pub mod lineplot;
 
+use anyhow::{Context, Result};
 use plotters::style::RGBColor;
+use std::fs;
+use std::path::Path;
 use std::sync::Once;
+
+/// Renders a figure to a temporary sibling path (`.NAME.tmpPID.EXT`, the extension kept so that
+/// plotters picks the image format) and renames it into place when it succeeded; on any failure
+/// the temporary file is removed, so an interrupted or failed run never leaves a partial figure.
+pub fn write_figure_atomic(path: &Path, draw: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("fig");
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("png");
+    let tmp = dir.join(format!(".{name}.tmp{}.{ext}", std::process::id()));
+    let result = draw(&tmp)
+        .and_then(|()| fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display())));
+    if result.is_err() {
+        let _ = fs::remove_file(&tmp);
+    }
+    result
+}
 
 /// Font family name used by every figure.
 pub const FONT: &str = "sans-serif";
@@ -108,10 +131,15 @@ pub fn axis_formatter(lo: f64, hi: f64) -> impl Fn(&f64) -> String {
 /// Marker drawn along a curve.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Marker {
+    /// No marker: the line alone.
     None,
+    /// A filled circle.
     Circle,
+    /// A filled triangle.
     Triangle,
+    /// A filled square.
     Square,
+    /// A cross.
     Cross,
 }
 
@@ -119,8 +147,11 @@ pub enum Marker {
 /// solid) and marker, so that curves differ in more than their colour (also printed in grey).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LineStyle {
+    /// The curve's colour (from [`PALETTE`]).
     pub colour: RGBColor,
+    /// Dash and gap in pixels; `None`: solid.
     pub dash: Option<(u32, u32)>,
+    /// The marker drawn along the curve.
     pub marker: Marker,
 }
 

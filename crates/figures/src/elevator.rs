@@ -1,7 +1,7 @@
 //! The taper-profile figure of `elevator`: cross-section area ratio against altitude, one curve
 //! per material, with the synchronous altitude marked.
 
-use crate::plot::{init_fonts, FONT, PALETTE};
+use crate::{init_fonts, FONT, PALETTE};
 use anyhow::{anyhow, Result};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -10,6 +10,8 @@ use std::path::Path;
 /// (label, points (altitude_km, area_ratio)) of one curve of the figure.
 pub type Curve = (String, Vec<(f64, f64)>);
 
+/// Draws the taper-profile figure into `path` (PNG, or SVG when `svg`): `curves` over altitude,
+/// the synchronous altitude `sync_alt_m` (m) marked, `title` above.
 pub fn draw_figure(path: &Path, svg: bool, title: &str, curves: &[Curve], sync_alt_m: f64) -> Result<()> {
     init_fonts();
     let size = (1000, 650);
@@ -53,8 +55,8 @@ fn draw_on<DB: DrawingBackend>(
     let y_min = y_min.min(1.0) * 0.8;
     let y_max = (y_max * 2.0).max(3.0);
     // Linear altitudes; the logarithmic area ratio takes the plain tick label (1, 10, ..., 1e5).
-    let fx = crate::plot::axis_formatter(0.0, x_max);
-    let fy = |v: &f64| crate::plot::tick_label(*v);
+    let fx = crate::axis_formatter(0.0, x_max);
+    let fy = |v: &f64| crate::tick_label(*v);
     let mut chart = ChartBuilder::on(&root)
         .caption(title, (font, 24))
         .margin(20)

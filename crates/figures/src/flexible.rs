@@ -2,7 +2,7 @@
 //! orbital frame at several snapshots (in-plane: along track y against radial x; out of plane:
 //! orbit normal z against radial x), and length, exit speed and the end tensions against time.
 
-use crate::plot::{axis_formatter, init_fonts, FONT, PALETTE};
+use crate::{axis_formatter, init_fonts, FONT, PALETTE};
 use anyhow::Result;
 use plotters::prelude::*;
 use std::path::Path;
@@ -13,7 +13,9 @@ const SHAPES: usize = 8;
 
 /// The tether's shape figure.
 pub struct ShapeFigure<'a> {
+    /// The run's shape snapshots (a few, evenly spread, are drawn).
     pub snapshots: &'a [FlexSnapshot],
+    /// The mission's label (the title).
     pub label: &'a str,
 }
 
@@ -97,7 +99,10 @@ impl ShapeFigure<'_> {
                 let series = chart.draw_series(LineSeries::new(pts.clone(), c.stroke_width(2)))?;
                 if h == 1 {
                     series
-                        .label(format!("t = {} min", crate::output::num_sig(s.t_s / 60.0, 1, 3)))
+                        .label(format!(
+                            "t = {} min",
+                            tetherdyn_analysis::numfmt::num_sig(s.t_s / 60.0, 1, 3)
+                        ))
                         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
                 }
                 chart.draw_series(pts.iter().map(|&p| Circle::new(p, 2, c.filled())))?;
@@ -119,7 +124,9 @@ impl ShapeFigure<'_> {
 
 /// Length, exit speed and tensions against time.
 pub struct HistoryFigure<'a> {
+    /// The run's samples over time.
     pub samples: &'a [FlexSample],
+    /// The mission's label (the title).
     pub label: &'a str,
     /// Full length Lf, m.
     pub length_m: f64,
@@ -163,7 +170,7 @@ impl HistoryFigure<'_> {
             &format!(
                 "{} (Lf = {} km)",
                 self.label,
-                crate::output::short(self.length_m / 1e3)
+                tetherdyn_analysis::numfmt::short(self.length_m / 1e3)
             ),
             (FONT, 15),
         )?;

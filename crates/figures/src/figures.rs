@@ -31,38 +31,90 @@ pub fn render(
     draw: impl Fn(DrawingArea<BitMapBackend, Shift>) -> Result<()>,
     draw_svg: impl Fn(DrawingArea<SVGBackend, Shift>) -> Result<()>,
 ) -> Result<()> {
-    init_fonts();
-    write_figure_atomic(&dir.join(format!("{base}.png")), |p| {
-        let root = BitMapBackend::new(p, size).into_drawing_area();
-        draw(root)
-    })?;
+    render_to(&dir.join(format!("{base}.png")), size, false, &draw, &draw_svg)?;
     if svg {
-        write_figure_atomic(&dir.join(format!("{base}.svg")), |p| {
-            let root = SVGBackend::new(p, size).into_drawing_area();
-            draw_svg(root)
-        })?;
+        render_to(&dir.join(format!("{base}.svg")), size, true, &draw, &draw_svg)?;
     }
     Ok(())
 }
 
+/// Renders one figure of `size` pixels to `path` atomically: `draw` to a PNG, or `draw_svg` to an
+/// SVG when `svg` (the file name's extension is the caller's).
+pub fn render_to(
+    path: &Path,
+    size: (u32, u32),
+    svg: bool,
+    draw: impl Fn(DrawingArea<BitMapBackend, Shift>) -> Result<()>,
+    draw_svg: impl Fn(DrawingArea<SVGBackend, Shift>) -> Result<()>,
+) -> Result<()> {
+    init_fonts();
+    write_figure_atomic(path, |p| {
+        if svg {
+            draw_svg(SVGBackend::new(p, size).into_drawing_area())
+        } else {
+            draw(BitMapBackend::new(p, size).into_drawing_area())
+        }
+    })
+}
+
+/// The two figures of a deployment map.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MapFigure {
+    /// The 2D map of the bands over the IP plane, `<base>_map` ([`band_map`], Fig. 2.3b).
+    Bands,
+    /// The 3D surface of the deployed length, `<base>_surface` ([`surface`], Fig. 2.3a).
+    Surface,
+}
+
+impl MapFigure {
+    /// The suffix of the figure's file name after the base (`_map`, `_surface`).
+    pub fn suffix(self) -> &'static str {
+        match self {
+            MapFigure::Bands => "_map",
+            MapFigure::Surface => "_surface",
+        }
+    }
+
+    /// The figure's size in pixels.
+    fn size(self) -> (u32, u32) {
+        match self {
+            MapFigure::Bands => (900, 820),
+            MapFigure::Surface => (900, 760),
+        }
+    }
+}
+
 /// Writes both deployment-map figures of one sweep: `<base>_map` (2D bands) and `<base>_surface` (3D).
 pub fn deployment_maps(dir: &Path, base: &str, sweep: &Sweep, title: &str, svg: bool) -> Result<()> {
-    render(
-        dir,
-        &format!("{base}_map"),
-        (900, 820),
-        svg,
-        |r| band_map(r, sweep, title),
-        |r| band_map(r, sweep, title),
-    )?;
-    render(
-        dir,
-        &format!("{base}_surface"),
-        (900, 760),
-        svg,
-        |r| surface(r, sweep, title),
-        |r| surface(r, sweep, title),
-    )
+    for which in [MapFigure::Bands, MapFigure::Surface] {
+        let name = format!("{base}{}", which.suffix());
+        deployment_map(&dir.join(format!("{name}.png")), which, sweep, title, false)?;
+        if svg {
+            deployment_map(&dir.join(format!("{name}.svg")), which, sweep, title, true)?;
+        }
+    }
+    Ok(())
+}
+
+/// Writes one deployment-map figure of `sweep` to `path` atomically (PNG, or SVG when `svg`);
+/// `title` is the caption's first line (the mission's label).
+pub fn deployment_map(path: &Path, which: MapFigure, sweep: &Sweep, title: &str, svg: bool) -> Result<()> {
+    match which {
+        MapFigure::Bands => render_to(
+            path,
+            which.size(),
+            svg,
+            |r| band_map(r, sweep, title),
+            |r| band_map(r, sweep, title),
+        ),
+        MapFigure::Surface => render_to(
+            path,
+            which.size(),
+            svg,
+            |r| surface(r, sweep, title),
+            |r| surface(r, sweep, title),
+        ),
+    }
 }
 
 /// 2D map: phi0 horizontal, theta0 vertical, each IP cell shaded by its band (Fig. 2.3b).

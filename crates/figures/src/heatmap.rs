@@ -10,15 +10,17 @@
 //! points (the mission, recommendations, designs); their axes are drawn logarithmic where they are
 //! geometric (the design zoom) and linear otherwise.
 
-use crate::figures::render;
+use crate::figures::{render, render_to};
 use crate::{axis_formatter, tick_label, FONT};
 use anyhow::Result;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
+use tetherdyn_analysis::numfmt::short;
 use tetherdyn_analysis::short::design::SubGrid;
-use tetherdyn_analysis::short::grid::{Axis, GridResult};
+use tetherdyn_analysis::short::grid::{Axis, GridResult, GridSpec};
+use tetherdyn_models::short::Brake;
 
 /// Which metric a heatmap shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -119,29 +121,55 @@ fn figures(
     Ok(())
 }
 
-/// Writes `<base>_ad.png` and `<base>_pfd.png` (and `.svg` with `svg`) of a complete grid into
-/// `dir`, each atomically; `title` is the first caption line (the mission family, a zoom, ...).
-pub fn grid_figures(dir: &Path, base: &str, grid: &GridResult, title: &str, svg: bool) -> Result<()> {
-    let spec = &grid.spec;
-    let (xa, ya) = (&spec.nd_speed, &spec.nd_tension);
-    let (nt, ns) = (ya.points, xa.points);
-    let matrix = |f: fn(&tetherdyn_analysis::short::sweep::Summary) -> f64| -> Vec<Vec<f64>> {
-        (0..nt)
-            .map(|it| (0..ns).map(|is| f(grid.at(it, is))).collect())
-            .collect()
-    };
-    let plane = Plane {
-        speeds: grid.speeds(),
-        speed_log: xa.log,
-        tensions: grid.tensions(),
-        tension_log: ya.log,
-        ad: matrix(|s| s.ad),
-        pfd: matrix(|s| s.pfd),
-        cell_values: false,
-        meets: None,
-        marks: &[],
-    };
-    let caption = |metric: Metric| {
+/// What the heatmaps of a complete grid show: its spec and AD and PFD (%) at every point,
+/// `[row = T~0][column = L~'0]`; from a [`GridResult`] ([`GridValues::of`]) or from the arrays
+/// of a result already computed (the Python `GridResult`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct GridValues<'a> {
+    /// The grid's spec: the axes and the IPs per point of the caption.
+    pub spec: &'a GridSpec,
+    /// Average deployment AD (%) at every point.
+    pub ad: Vec<Vec<f64>>,
+    /// Percentage of full deployment PFD (%) at every point.
+    pub pfd: Vec<Vec<f64>>,
+}
+
+impl<'a> GridValues<'a> {
+    /// AD and PFD of every point of `grid`.
+    pub fn of(grid: &'a GridResult) -> Self {
+        let (nt, ns) = (grid.spec.nd_tension.points, grid.spec.nd_speed.points);
+        let matrix = |f: fn(&tetherdyn_analysis::short::sweep::Summary) -> f64| -> Vec<Vec<f64>> {
+            (0..nt)
+                .map(|it| (0..ns).map(|is| f(grid.at(it, is))).collect())
+                .collect()
+        };
+        Self {
+            spec: &grid.spec,
+            ad: matrix(|s| s.ad),
+            pfd: matrix(|s| s.pfd),
+        }
+    }
+
+    /// The plane of the heatmaps: the axes of the spec, no cell values, target or marks.
+    fn plane(&self) -> Plane<'static> {
+        let spec = self.spec;
+        Plane {
+            speeds: spec.nd_speed.values(),
+            speed_log: spec.nd_speed.log,
+            tensions: spec.nd_tension.values(),
+            tension_log: spec.nd_tension.log,
+            ad: self.ad.clone(),
+            pfd: self.pfd.clone(),
+            cell_values: false,
+            meets: None,
+            marks: &[],
+        }
+    }
+
+    /// The two caption lines of the `metric` heatmap under the first-line `title`.
+    fn caption(&self, metric: Metric, title: &str) -> [String; 2] {
+        let spec = self.spec;
+        let (xa, ya) = (&spec.nd_speed, &spec.nd_tension);
         [
             format!("{} (%) over (L~'0, T~0) - {title}", metric.long()),
             format!(
@@ -153,8 +181,46 @@ pub fn grid_figures(dir: &Path, base: &str, grid: &GridResult, title: &str, svg:
                 spec.ips_per_point()
             ),
         ]
+    }
+}
+
+/// The first caption line of a `grid` run's heatmaps: the law (constant friction, or quadratic
+/// friction with its k~) and the stick-slip brake where it is on.
+pub fn grid_title(spec: &GridSpec) -> String {
+    let law = match spec.nd_k {
+        None => "constant friction".to_string(),
+        Some(k) => format!("quadratic friction, k~ = {}", short(k)),
     };
-    figures(dir, base, &plane, caption, svg)
+    match spec.options.brake {
+        Brake::Locking => law,
+        Brake::StickSlip {
+            nd_static_friction: None,
+        } => format!("{law}, stick-slip brake (T~s = T~0)"),
+        Brake::StickSlip {
+            nd_static_friction: Some(v),
+        } => format!("{law}, stick-slip brake (T~s = {})", short(v)),
+    }
+}
+
+/// Writes `<base>_ad.png` and `<base>_pfd.png` (and `.svg` with `svg`) of a complete grid into
+/// `dir`, each atomically; `title` is the first caption line (the mission family, a zoom, ...).
+pub fn grid_figures(dir: &Path, base: &str, grid: &GridResult, title: &str, svg: bool) -> Result<()> {
+    let values = GridValues::of(grid);
+    figures(dir, base, &values.plane(), |m| values.caption(m, title), svg)
+}
+
+/// Writes the `metric` heatmap of a complete grid to `path` atomically (PNG, or SVG when `svg`),
+/// the same figure as [`grid_figures`]' `<base>_ad` or `<base>_pfd`; `title` is the first caption
+/// line ([`grid_title`] for a `grid` run).
+pub fn grid_figure(path: &Path, values: &GridValues, metric: Metric, title: &str, svg: bool) -> Result<()> {
+    let (plane, caption) = (values.plane(), values.caption(metric, title));
+    render_to(
+        path,
+        SIZE,
+        svg,
+        |r| heatmap(r, &plane, metric, &caption),
+        |r| heatmap(r, &plane, metric, &caption),
+    )
 }
 
 /// Writes `<base>_ad.png` and `<base>_pfd.png` (and `.svg` with `svg`) of a `design` or

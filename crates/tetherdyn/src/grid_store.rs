@@ -12,8 +12,7 @@ use serde_json::Value;
 use std::path::Path;
 use tetherdyn_analysis::short::grid::{Axis, GridResult, GridSpec, Shard};
 use tetherdyn_analysis::short::sweep::{IpGrid, Summary, SweepOptions};
-use tetherdyn_figures::heatmap::grid_figures;
-use tetherdyn_models::short::Brake;
+use tetherdyn_figures::heatmap::{grid_figures, grid_title as figure_title};
 
 /// Name of the manifest file in a grid output folder.
 pub const MANIFEST: &str = "grid_manifest.json";
@@ -318,23 +317,6 @@ fn rate(n: usize, s: f64) -> f64 {
         n as f64 / s
     } else {
         0.0
-    }
-}
-
-/// The figure title of a grid: the tension law.
-pub fn figure_title(spec: &GridSpec) -> String {
-    let law = match spec.nd_k {
-        None => "constant friction".to_string(),
-        Some(k) => format!("quadratic friction, k~ = {}", short(k)),
-    };
-    match spec.options.brake {
-        Brake::Locking => law,
-        Brake::StickSlip {
-            nd_static_friction: None,
-        } => format!("{law}, stick-slip brake (T~s = T~0)"),
-        Brake::StickSlip {
-            nd_static_friction: Some(v),
-        } => format!("{law}, stick-slip brake (T~s = {})", short(v)),
     }
 }
 

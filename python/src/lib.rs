@@ -1265,9 +1265,157 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(identify, m)?)?;
     m.add_function(wrap_pyfunction!(flexible_deploy, m)?)?;
     m.add_function(wrap_pyfunction!(flexible_map, m)?)?;
+    m.add_function(wrap_pyfunction!(deploy_figure, m)?)?;
+    m.add_function(wrap_pyfunction!(map_figure, m)?)?;
+    m.add_function(wrap_pyfunction!(grid_figure, m)?)?;
     m.add("IntegrationError", m.py().get_type::<IntegrationError>())?;
     m.add("MISSION_FIELDS", MISSION_FIELDS.to_vec())?;
     m.add("OUTCOMES", OUTCOMES.map(|o| o.as_str()).to_vec())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
+}
+
+// The figures (tetherdyn-figures, the CLI's drawing code): `to_png` and `to_svg` of the results
+// in `tetherdyn/__init__.py`, byte for byte the CLI's files of the same run.
+
+/// A figure that could not be drawn or written: `OSError` with the message and its cause.
+fn figure_error(e: impl std::fmt::Display + std::fmt::Debug) -> PyErr {
+    pyo3::exceptions::PyOSError::new_err(format!("{e:#}"))
+}
+
+/// The figure of one deployment (the CLI's `deploy.png`, or `deploy.svg` with `svg`) to `path`:
+/// the run of `deploy` with the same arguments, drawn (a deployment is quick and reproducible to
+/// the last bit, so the run is done again rather than kept).
+#[pyfunction]
+#[pyo3(signature = (path, fields, theta, phi, opts, svg=false))]
+fn deploy_figure(
+    py: Python<'_>,
+    path: std::path::PathBuf,
+    fields: &Bound<'_, PyDict>,
+    theta: f64,
+    phi: f64,
+    opts: &Bound<'_, PyDict>,
+    svg: bool,
+) -> PyResult<()> {
+    let m = resolved(fields, false)?;
+    let o = options(opts)?;
+    let d = py
+        .allow_threads(|| deploy_run(&m, theta, phi, &o))
+        .map_err(|e| match e {
+            DeployError::Input(e) => value_error(e),
+            DeployError::Integration(msg) => IntegrationError::new_err(compact_numbers(&msg)),
+            other => PyRuntimeError::new_err(compact_numbers(&other.to_string())),
+        })?;
+    let fig = tetherdyn_figures::deploy::Figure {
+        rows: &d.rows,
+        label: &m.label,
+        theta,
+        phi,
+        with_tension: d.with_tension,
+        marker: d.marker,
+    };
+    py.allow_threads(|| tetherdyn_figures::write_figure_atomic(&path, |p| fig.draw(p, svg)))
+        .map_err(figure_error)
+}
+
+/// A deployment-map figure (the CLI's `deployment_map.png`, with `surface` its
+/// `deployment_surface.png`; SVG with `svg`) to `path`, from a map's result: `ip_grid` and
+/// `summary` as the JSON of `map`, each IP's final length L/Lf and outcome name, theta-major, and
+/// the mission's label as `title`. Only these are drawn, so the IPs' other numbers are left zero.
+#[pyfunction]
+#[pyo3(signature = (path, title, ip_grid, summary, final_length, outcome, surface=false, svg=false))]
+#[allow(clippy::too_many_arguments)]
+fn map_figure(
+    py: Python<'_>,
+    path: std::path::PathBuf,
+    title: &str,
+    ip_grid: &str,
+    summary: &str,
+    final_length: Vec<f64>,
+    outcome: Vec<String>,
+    surface: bool,
+    svg: bool,
+) -> PyResult<()> {
+    use tetherdyn_analysis::short::sweep::{DeployEnd, IpResult, Sweep};
+    use tetherdyn_figures::figures::{deployment_map, MapFigure};
+    let grid: IpGrid = serde_json::from_str(ip_grid).map_err(|e| value_error(format!("ip_grid: {e}")))?;
+    let summary: Summary = serde_json::from_str(summary).map_err(|e| value_error(format!("summary: {e}")))?;
+    let points = grid.points();
+    for (name, n) in [("final_length", final_length.len()), ("outcome", outcome.len())] {
+        if n != points.len() {
+            return Err(value_error(format!(
+                "{name}: {n} values for the {} IPs of the grid",
+                points.len()
+            )));
+        }
+    }
+    let ips = points
+        .iter()
+        .zip(final_length.iter().zip(&outcome))
+        .map(|(&(theta0_deg, phi0_deg), (&final_fraction, name))| {
+            let outcome = OUTCOMES
+                .into_iter()
+                .find(|o| o.as_str() == name)
+                .ok_or_else(|| value_error(format!("outcome: unknown outcome {name:?}")))?;
+            Ok(IpResult {
+                theta0_deg,
+                phi0_deg,
+                end: DeployEnd {
+                    outcome,
+                    final_fraction,
+                    stop_time: 0.0,
+                    steps: 0,
+                    rejected: 0,
+                    closest_rate: f64::INFINITY,
+                },
+            })
+        })
+        .collect::<PyResult<Vec<_>>>()?;
+    let sweep = Sweep {
+        grid,
+        ips,
+        summary,
+        trajectories: points.len(),
+    };
+    let which = if surface {
+        MapFigure::Surface
+    } else {
+        MapFigure::Bands
+    };
+    py.allow_threads(|| deployment_map(&path, which, &sweep, title, svg))
+        .map_err(figure_error)
+}
+
+/// A grid heatmap (the CLI's `grid_ad.png` or, with `metric="pfd"`, `grid_pfd.png`; SVG with
+/// `svg`) to `path`, from a grid's result: its spec as the JSON of `grid` and AD, PFD (%) with
+/// T~0 rows and L~'0 columns.
+#[pyfunction]
+#[pyo3(signature = (path, spec, ad, pfd, metric="ad", svg=false))]
+fn grid_figure(
+    py: Python<'_>,
+    path: std::path::PathBuf,
+    spec: &str,
+    ad: Vec<Vec<f64>>,
+    pfd: Vec<Vec<f64>>,
+    metric: &str,
+    svg: bool,
+) -> PyResult<()> {
+    use tetherdyn_figures::heatmap::{grid_figure as draw, grid_title, GridValues, Metric};
+    let spec: GridSpec = serde_json::from_str(spec).map_err(|e| value_error(format!("spec: {e}")))?;
+    let metric = match metric {
+        "ad" => Metric::Ad,
+        "pfd" => Metric::Pfd,
+        other => return Err(value_error(format!("metric: expected ad or pfd, got {other:?}"))),
+    };
+    let (nt, ns) = (spec.nd_tension.points, spec.nd_speed.points);
+    for (name, v) in [("ad", &ad), ("pfd", &pfd)] {
+        if v.len() != nt || v.iter().any(|row| row.len() != ns) {
+            return Err(value_error(format!(
+                "{name}: expected {nt} rows (T~0) of {ns} values (L~'0)"
+            )));
+        }
+    }
+    let values = GridValues { spec: &spec, ad, pfd };
+    py.allow_threads(|| draw(&path, &values, metric, &grid_title(&spec), svg))
+        .map_err(figure_error)
 }

@@ -20,6 +20,7 @@ mass_b="25kg", segments=10, ...)``; ``deploy`` and ``map`` run it.
 from __future__ import annotations
 
 import json
+import os
 from dataclasses import dataclass, field
 from typing import Any, Dict, List, Optional, Tuple, Union
 
@@ -175,6 +176,8 @@ class DeployResult(_Run):
     mission: Mission
     summary: Dict[str, Any]
     series: Dict[str, np.ndarray]
+    #: The run's (theta, phi, options), for ``to_png`` (which runs the deployment again).
+    _figure_args: Optional[Tuple[float, float, Dict[str, Any]]] = field(default=None, repr=False, compare=False)
 
     @property
     def outcome(self) -> str:
@@ -183,6 +186,21 @@ class DeployResult(_Run):
     @property
     def final_length_fraction(self) -> float:
         return self.summary["final_length_fraction"]
+
+    def to_png(self, path: Union[str, "os.PathLike[str]"]) -> None:
+        """Writes the figure of the run (the CLI's ``deploy.png``, byte for byte) to ``path``; the
+        deployment is run again (quick, and the same to the last bit)."""
+        self._figure(path, svg=False)
+
+    def to_svg(self, path: Union[str, "os.PathLike[str]"]) -> None:
+        """Like ``to_png``, as SVG (the CLI's ``deploy.svg``)."""
+        self._figure(path, svg=True)
+
+    def _figure(self, path: Any, svg: bool) -> None:
+        if self._figure_args is None:
+            raise ValueError("path: this DeployResult was not made by tetherdyn.deploy; it has no figure")
+        theta, phi, opts = self._figure_args
+        _core.deploy_figure(os.fspath(path), self.mission._fields, theta, phi, opts, svg=svg)
 
 
     def __repr__(self) -> str:
@@ -317,6 +335,28 @@ class MapResult:
             }),
         }
 
+    def to_png(self, path: Union[str, "os.PathLike[str]"], *, surface: bool = False) -> None:
+        """Writes the map's figure to ``path``: the bands over the IP plane (the CLI's
+        ``deployment_map.png``, byte for byte), or with ``surface`` the deployed length as a 3D
+        surface (``deployment_surface.png``)."""
+        self._figure(path, surface, svg=False)
+
+    def to_svg(self, path: Union[str, "os.PathLike[str]"], *, surface: bool = False) -> None:
+        """Like ``to_png``, as SVG (the CLI's ``deployment_map.svg``, ``deployment_surface.svg``)."""
+        self._figure(path, surface, svg=True)
+
+    def _figure(self, path: Any, surface: bool, svg: bool) -> None:
+        _core.map_figure(
+            os.fspath(path),
+            self.mission.label,
+            json.dumps(self.ip_grid),
+            json.dumps(self.summary),
+            [float(x) for x in np.ravel(self.final_length)],
+            [str(o) for o in np.ravel(self.outcome)],
+            surface=surface,
+            svg=svg,
+        )
+
     def __repr__(self) -> str:
         return (
             f"MapResult({self.mission.label}: AD {self.ad:.2f} %, PFD {self.pfd:.2f} %, "
@@ -344,6 +384,21 @@ class GridResult:
             "did_not_finish", "grazing")}
         d["spec"] = dict(self.spec)
         return d
+
+    def to_png(self, path: Union[str, "os.PathLike[str]"], *, metric: str = "ad") -> None:
+        """Writes the heatmap of ``metric`` (``"ad"`` or ``"pfd"``) to ``path``: the CLI's
+        ``grid_ad.png`` or ``grid_pfd.png``, byte for byte."""
+        self._figure(path, metric, svg=False)
+
+    def to_svg(self, path: Union[str, "os.PathLike[str]"], *, metric: str = "ad") -> None:
+        """Like ``to_png``, as SVG (the CLI's ``grid_ad.svg``, ``grid_pfd.svg``)."""
+        self._figure(path, metric, svg=True)
+
+    def _figure(self, path: Any, metric: str, svg: bool) -> None:
+        _core.grid_figure(
+            os.fspath(path), json.dumps(self.spec), self.ad.tolist(), self.pfd.tolist(),
+            metric=metric, svg=svg,
+        )
 
     def __repr__(self) -> str:
         n, m = self.ad.shape
@@ -386,10 +441,9 @@ def deploy(
             phi=None if phi is None else float(phi),
         )
         return FlexDeployResult(m, json.loads(summary), dict(series), dict(nodes), dict(links))
-    summary, series = _core.deploy(
-        m._fields, float(theta or 0.0), float(phi or 0.0), opts
-    )
-    return DeployResult(m, json.loads(summary), dict(series))
+    theta, phi = float(theta or 0.0), float(phi or 0.0)
+    summary, series = _core.deploy(m._fields, theta, phi, opts)
+    return DeployResult(m, json.loads(summary), dict(series), _figure_args=(theta, phi, opts))
 
 
 def map(  # noqa: A001 - mirrors the CLI's `map`

@@ -337,6 +337,7 @@ fn outward(a: (i32, i32), b: (i32, i32), inside: (i32, i32)) -> (f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use tetherdyn_analysis::short::sweep::{summarize_on_grid, DeployEnd, IpGrid, IpResult};
 
     #[test]
     fn surface_titles_sit_on_the_front_edges_outside_the_box() {
@@ -355,5 +356,75 @@ mod tests {
         let (nx, ny) = outward(t[1].1, t[1].2, t[1].3);
         assert!(nx > 0.0 && ny > 0.0, "{nx} {ny}");
         assert_eq!(outward(t[2].1, t[2].2, t[2].3), (-1.0, 0.0));
+    }
+
+    /// A small synthetic sweep: every band, a did-not-finish IP and full deployments.
+    fn sweep() -> Sweep {
+        let grid = IpGrid {
+            step_deg: 45.0,
+            ..IpGrid::default()
+        };
+        let points = grid.points();
+        let ends: Vec<DeployEnd> = (0..points.len())
+            .map(|k| DeployEnd {
+                outcome: match k % 4 {
+                    0 => Outcome::Full,
+                    1 => Outcome::DidNotFinish,
+                    _ => Outcome::Stopped,
+                },
+                final_fraction: if k % 4 == 0 { 1.0 } else { (k % 7) as f64 / 7.0 },
+                stop_time: 1.0,
+                steps: 1,
+                rejected: 0,
+                closest_rate: f64::INFINITY,
+            })
+            .collect();
+        let summary = summarize_on_grid(&ends, &grid);
+        Sweep {
+            grid,
+            ips: points
+                .iter()
+                .zip(&ends)
+                .map(|(&(t, p), &end)| IpResult {
+                    theta0_deg: t,
+                    phi0_deg: p,
+                    end,
+                })
+                .collect(),
+            summary,
+            trajectories: points.len(),
+        }
+    }
+
+    #[test]
+    fn one_map_figure_is_the_same_file_as_the_pair() {
+        let dir = tempfile::tempdir().unwrap();
+        let sw = sweep();
+        deployment_maps(dir.path(), "deployment", &sw, "a title", true).unwrap();
+        for which in [MapFigure::Bands, MapFigure::Surface] {
+            for ext in ["png", "svg"] {
+                let one = dir.path().join(format!("one{}.{ext}", which.suffix()));
+                deployment_map(&one, which, &sw, "a title", ext == "svg").unwrap();
+                let pair = dir.path().join(format!("deployment{}.{ext}", which.suffix()));
+                let (a, b) = (std::fs::read(&one).unwrap(), std::fs::read(&pair).unwrap());
+                assert!(a.len() > 1000 && a == b, "{}", pair.display());
+            }
+        }
+        // Nothing else is left in the folder (no temporary files).
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 8);
+    }
+
+    #[test]
+    fn a_figure_that_fails_leaves_no_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("x.png");
+        let r = write_figure_atomic(&path, |p| {
+            std::fs::write(p, b"partial")?;
+            anyhow::bail!("drawing failed")
+        });
+        assert_eq!(r.unwrap_err().to_string(), "drawing failed");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+        let missing = dir.path().join("no such folder").join("x.png");
+        assert!(deployment_map(&missing, MapFigure::Bands, &sweep(), "t", false).is_err());
     }
 }

@@ -720,6 +720,51 @@ mod tests {
     use super::*;
 
     #[test]
+    fn one_grid_figure_is_the_same_file_as_the_pair() {
+        use tetherdyn_analysis::short::sweep::Summary;
+        let spec = GridSpec {
+            nd_tension: Axis {
+                min: 0.1,
+                max: 10.0,
+                points: 4,
+                log: true,
+            },
+            nd_speed: Axis {
+                min: 0.5,
+                max: 2.0,
+                points: 3,
+                log: false,
+            },
+            nd_k: Some(0.5),
+            ..GridSpec::default()
+        };
+        let points = (0..spec.len()).map(|i| {
+            let v = 100.0 * i as f64 / spec.len() as f64;
+            let s = Summary {
+                ad: v,
+                pfd: v / 2.0,
+                ..Summary::default()
+            };
+            (i, s)
+        });
+        let grid = GridResult::from_points(spec, points).unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let title = grid_title(&spec);
+        assert_eq!(title, "quadratic friction, k~ = 0.5");
+        grid_figures(dir.path(), "grid", &grid, &title, true).unwrap();
+        let values = GridValues::of(&grid);
+        for (metric, name) in [(Metric::Ad, "ad"), (Metric::Pfd, "pfd")] {
+            for ext in ["png", "svg"] {
+                let one = dir.path().join(format!("one_{name}.{ext}"));
+                grid_figure(&one, &values, metric, &title, ext == "svg").unwrap();
+                let pair = dir.path().join(format!("grid_{name}.{ext}"));
+                let (a, b) = (std::fs::read(&one).unwrap(), std::fs::read(&pair).unwrap());
+                assert!(a.len() > 1000 && a == b, "{}", pair.display());
+            }
+        }
+    }
+
+    #[test]
     fn marching_squares_finds_a_straight_contour() {
         // f = x on a 3 x 3 grid: the 0.5 contour is the vertical line x = 0.5.
         let x = [0.0, 1.0, 2.0];

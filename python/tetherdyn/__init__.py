@@ -202,7 +202,6 @@ class DeployResult(_Run):
         theta, phi, opts = self._figure_args
         _core.deploy_figure(os.fspath(path), self.mission._fields, theta, phi, opts, svg=svg)
 
-
     def __repr__(self) -> str:
         s = self.summary
         return (

@@ -1,8 +1,8 @@
 //! Figures of the short-tether analyses: deployment maps over the IP plane (Fig. 2.3 style) and
 //! AD/PFD heatmaps over (L~'0, T~0) (Figs. 2.12–2.15 style). PNG always, SVG on request.
 
-use crate::output::write_figure_atomic;
-use crate::plot::{axis_formatter, init_fonts, FONT};
+use crate::write_figure_atomic;
+use crate::{axis_formatter, init_fonts, FONT};
 use anyhow::Result;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -31,38 +31,90 @@ pub fn render(
     draw: impl Fn(DrawingArea<BitMapBackend, Shift>) -> Result<()>,
     draw_svg: impl Fn(DrawingArea<SVGBackend, Shift>) -> Result<()>,
 ) -> Result<()> {
-    init_fonts();
-    write_figure_atomic(&dir.join(format!("{base}.png")), |p| {
-        let root = BitMapBackend::new(p, size).into_drawing_area();
-        draw(root)
-    })?;
+    render_to(&dir.join(format!("{base}.png")), size, false, &draw, &draw_svg)?;
     if svg {
-        write_figure_atomic(&dir.join(format!("{base}.svg")), |p| {
-            let root = SVGBackend::new(p, size).into_drawing_area();
-            draw_svg(root)
-        })?;
+        render_to(&dir.join(format!("{base}.svg")), size, true, &draw, &draw_svg)?;
     }
     Ok(())
 }
 
+/// Renders one figure of `size` pixels to `path` atomically: `draw` to a PNG, or `draw_svg` to an
+/// SVG when `svg` (the file name's extension is the caller's).
+pub fn render_to(
+    path: &Path,
+    size: (u32, u32),
+    svg: bool,
+    draw: impl Fn(DrawingArea<BitMapBackend, Shift>) -> Result<()>,
+    draw_svg: impl Fn(DrawingArea<SVGBackend, Shift>) -> Result<()>,
+) -> Result<()> {
+    init_fonts();
+    write_figure_atomic(path, |p| {
+        if svg {
+            draw_svg(SVGBackend::new(p, size).into_drawing_area())
+        } else {
+            draw(BitMapBackend::new(p, size).into_drawing_area())
+        }
+    })
+}
+
+/// The two figures of a deployment map.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MapFigure {
+    /// The 2D map of the bands over the IP plane, `<base>_map` ([`band_map`], Fig. 2.3b).
+    Bands,
+    /// The 3D surface of the deployed length, `<base>_surface` ([`surface`], Fig. 2.3a).
+    Surface,
+}
+
+impl MapFigure {
+    /// The suffix of the figure's file name after the base (`_map`, `_surface`).
+    pub fn suffix(self) -> &'static str {
+        match self {
+            MapFigure::Bands => "_map",
+            MapFigure::Surface => "_surface",
+        }
+    }
+
+    /// The figure's size in pixels.
+    fn size(self) -> (u32, u32) {
+        match self {
+            MapFigure::Bands => (900, 820),
+            MapFigure::Surface => (900, 760),
+        }
+    }
+}
+
 /// Writes both deployment-map figures of one sweep: `<base>_map` (2D bands) and `<base>_surface` (3D).
 pub fn deployment_maps(dir: &Path, base: &str, sweep: &Sweep, title: &str, svg: bool) -> Result<()> {
-    render(
-        dir,
-        &format!("{base}_map"),
-        (900, 820),
-        svg,
-        |r| band_map(r, sweep, title),
-        |r| band_map(r, sweep, title),
-    )?;
-    render(
-        dir,
-        &format!("{base}_surface"),
-        (900, 760),
-        svg,
-        |r| surface(r, sweep, title),
-        |r| surface(r, sweep, title),
-    )
+    for which in [MapFigure::Bands, MapFigure::Surface] {
+        let name = format!("{base}{}", which.suffix());
+        deployment_map(&dir.join(format!("{name}.png")), which, sweep, title, false)?;
+        if svg {
+            deployment_map(&dir.join(format!("{name}.svg")), which, sweep, title, true)?;
+        }
+    }
+    Ok(())
+}
+
+/// Writes one deployment-map figure of `sweep` to `path` atomically (PNG, or SVG when `svg`);
+/// `title` is the caption's first line (the mission's label).
+pub fn deployment_map(path: &Path, which: MapFigure, sweep: &Sweep, title: &str, svg: bool) -> Result<()> {
+    match which {
+        MapFigure::Bands => render_to(
+            path,
+            which.size(),
+            svg,
+            |r| band_map(r, sweep, title),
+            |r| band_map(r, sweep, title),
+        ),
+        MapFigure::Surface => render_to(
+            path,
+            which.size(),
+            svg,
+            |r| surface(r, sweep, title),
+            |r| surface(r, sweep, title),
+        ),
+    }
 }
 
 /// 2D map: phi0 horizontal, theta0 vertical, each IP cell shaded by its band (Fig. 2.3b).
@@ -285,6 +337,7 @@ fn outward(a: (i32, i32), b: (i32, i32), inside: (i32, i32)) -> (f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use tetherdyn_analysis::short::sweep::{summarize_on_grid, DeployEnd, IpGrid, IpResult};
 
     #[test]
     fn surface_titles_sit_on_the_front_edges_outside_the_box() {
@@ -303,5 +356,75 @@ mod tests {
         let (nx, ny) = outward(t[1].1, t[1].2, t[1].3);
         assert!(nx > 0.0 && ny > 0.0, "{nx} {ny}");
         assert_eq!(outward(t[2].1, t[2].2, t[2].3), (-1.0, 0.0));
+    }
+
+    /// A small synthetic sweep: every band, a did-not-finish IP and full deployments.
+    fn sweep() -> Sweep {
+        let grid = IpGrid {
+            step_deg: 45.0,
+            ..IpGrid::default()
+        };
+        let points = grid.points();
+        let ends: Vec<DeployEnd> = (0..points.len())
+            .map(|k| DeployEnd {
+                outcome: match k % 4 {
+                    0 => Outcome::Full,
+                    1 => Outcome::DidNotFinish,
+                    _ => Outcome::Stopped,
+                },
+                final_fraction: if k % 4 == 0 { 1.0 } else { (k % 7) as f64 / 7.0 },
+                stop_time: 1.0,
+                steps: 1,
+                rejected: 0,
+                closest_rate: f64::INFINITY,
+            })
+            .collect();
+        let summary = summarize_on_grid(&ends, &grid);
+        Sweep {
+            grid,
+            ips: points
+                .iter()
+                .zip(&ends)
+                .map(|(&(t, p), &end)| IpResult {
+                    theta0_deg: t,
+                    phi0_deg: p,
+                    end,
+                })
+                .collect(),
+            summary,
+            trajectories: points.len(),
+        }
+    }
+
+    #[test]
+    fn one_map_figure_is_the_same_file_as_the_pair() {
+        let dir = tempfile::tempdir().unwrap();
+        let sw = sweep();
+        deployment_maps(dir.path(), "deployment", &sw, "a title", true).unwrap();
+        for which in [MapFigure::Bands, MapFigure::Surface] {
+            for ext in ["png", "svg"] {
+                let one = dir.path().join(format!("one{}.{ext}", which.suffix()));
+                deployment_map(&one, which, &sw, "a title", ext == "svg").unwrap();
+                let pair = dir.path().join(format!("deployment{}.{ext}", which.suffix()));
+                let (a, b) = (std::fs::read(&one).unwrap(), std::fs::read(&pair).unwrap());
+                assert!(a.len() > 1000 && a == b, "{}", pair.display());
+            }
+        }
+        // Nothing else is left in the folder (no temporary files).
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 8);
+    }
+
+    #[test]
+    fn a_figure_that_fails_leaves_no_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("x.png");
+        let r = write_figure_atomic(&path, |p| {
+            std::fs::write(p, b"partial")?;
+            anyhow::bail!("drawing failed")
+        });
+        assert_eq!(r.unwrap_err().to_string(), "drawing failed");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+        let missing = dir.path().join("no such folder").join("x.png");
+        assert!(deployment_map(&missing, MapFigure::Bands, &sweep(), "t", false).is_err());
     }
 }

@@ -552,7 +552,12 @@ pub fn grid_csv_bytes(spec: &GridSpec, points: &[(usize, Summary)]) -> std::io::
 }
 
 /// summary.json of the points (sorted by index), without the points ([`with_points`] adds them).
-pub fn grid_summary(spec: &GridSpec, shard: Shard, points: &[(usize, Summary)], info: RunInfo) -> GridSummary {
+pub fn grid_summary(
+    spec: &GridSpec,
+    shard: Shard,
+    points: &[(usize, Summary)],
+    info: RunInfo,
+) -> GridSummary {
     let ips = spec.ips_per_point();
     let per = spec.trajectories_per_point();
     let (mut ad_min, mut ad_max) = (f64::INFINITY, f64::NEG_INFINITY);

@@ -1,54 +1,24 @@
-//! The checkpoint file of a resumable run (`grid`, `map --shard`): every finished chunk is
-//! appended (the library's line format, `tetherdyn_analysis::short::checkpoint`) and synced
-//! before the next starts; and the stop flag that SIGINT and SIGTERM set, checked between chunks.
+//! The checkpoint file of a resumable run (`grid`, `map --shard K/N`) as the CLI opens it (the
+//! library's [`FileCheckpoint`], `tetherdyn_analysis::resume`), and the stop flag that SIGINT and
+//! SIGTERM set, checked between chunks.
 //!
 //! Test-only environment variables (not part of the interface): `TETHERDYN_TEST_CHUNK_POINTS`
 //! (points per chunk) and `TETHERDYN_TEST_CHUNK_DELAY_MS` (sleep after every chunk), used by the
 //! kill-and-resume tests to make a run last long enough to be interrupted.
 
 use crate::grid_store::env_usize;
-use anyhow::{Context, Result};
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use crate::output::Cli;
+use anyhow::Result;
+use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
-use tetherdyn_analysis::short::checkpoint::{Checkpoint, Finished, Stored};
+pub use tetherdyn_analysis::resume::FileCheckpoint;
 
-/// The checkpoint file of a run, opened for appending.
-pub struct FileCheckpoint {
-    file: std::fs::File,
-    path: PathBuf,
-    /// Test hook: sleep after every chunk (`TETHERDYN_TEST_CHUNK_DELAY_MS`).
-    delay_ms: usize,
-}
-
-impl FileCheckpoint {
-    /// Opens `path` (which exists) for appending.
-    pub fn open(path: &Path) -> Result<Self> {
-        Ok(Self {
-            file: std::fs::OpenOptions::new()
-                .append(true)
-                .open(path)
-                .with_context(|| format!("cannot open {}", path.display()))?,
-            path: path.to_path_buf(),
-            delay_ms: env_usize("TETHERDYN_TEST_CHUNK_DELAY_MS").unwrap_or(0),
-        })
-    }
-}
-
-impl<T: Stored> Checkpoint<T> for FileCheckpoint {
-    type Error = anyhow::Error;
-    fn save(&mut self, chunk: &[Finished<T>]) -> Result<()> {
-        let lines: String = chunk.iter().map(Finished::to_line).collect();
-        self.file
-            .write_all(lines.as_bytes())
-            .with_context(|| format!("cannot append to {}", self.path.display()))?;
-        self.file.sync_data().ok();
-        if self.delay_ms > 0 {
-            std::thread::sleep(std::time::Duration::from_millis(self.delay_ms as u64));
-        }
-        Ok(())
-    }
+/// Opens the checkpoint file `path` (which exists) for appending, with the test hook
+/// `TETHERDYN_TEST_CHUNK_DELAY_MS` (sleep after every chunk).
+pub fn open(path: &Path) -> Result<FileCheckpoint> {
+    let delay_ms = env_usize("TETHERDYN_TEST_CHUNK_DELAY_MS").unwrap_or(0);
+    Ok(FileCheckpoint::open(path).cli()?.with_delay_ms(delay_ms as u64))
 }
 
 /// Points per chunk: the test hook `TETHERDYN_TEST_CHUNK_POINTS` when set, else 0 (the work's

@@ -7,7 +7,6 @@ mod checkpoint_file;
 mod commands;
 mod design_tables;
 mod error;
-mod formats;
 mod grid_store;
 mod map_store;
 mod output;

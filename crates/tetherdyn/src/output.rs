@@ -5,6 +5,7 @@ use anyhow::{Context, Result};
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use tetherdyn_analysis::resume::{self, ResumeError};
 
 /// The output flags shared by the commands that write files and figures.
 #[derive(clap::Args, Debug, Clone, Default)]
@@ -20,24 +21,33 @@ pub struct OutputArgs {
     pub svg: bool,
 }
 
-/// Writes `bytes` to `path` atomically: a sibling temporary file is written, synced and renamed.
-/// On any failure the temporary file is removed.
+/// Writes `bytes` to `path` atomically (the library's [`resume::write_atomic`]: a sibling
+/// temporary file is written, synced and renamed; on any failure it is removed).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let dir = path.parent().unwrap_or(Path::new("."));
-    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("out");
-    let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
-    let result = (|| -> Result<()> {
-        let mut f = fs::File::create(&tmp).with_context(|| format!("cannot create {}", tmp.display()))?;
-        f.write_all(bytes)
-            .with_context(|| format!("cannot write {}", tmp.display()))?;
-        f.sync_all().ok();
-        fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))?;
-        Ok(())
-    })();
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
+    resume::write_atomic(path, bytes).cli()
+}
+
+/// A library error of the run folders as the CLI reports it: an input error stays an
+/// `InputError` (exit code 2), a grid error stays a `GridError`, anything else keeps its
+/// message and cause.
+pub fn from_resume(e: ResumeError) -> anyhow::Error {
+    match e {
+        ResumeError::Input(i) => anyhow::Error::new(i),
+        ResumeError::Work(g) => anyhow::Error::new(g),
+        e => anyhow::Error::new(e),
     }
-    result
+}
+
+/// `.cli()`: a library result of the run folders as the CLI's ([`from_resume`]).
+pub trait Cli<T> {
+    /// The result with its error converted by [`from_resume`].
+    fn cli(self) -> Result<T>;
+}
+
+impl<T> Cli<T> for std::result::Result<T, ResumeError> {
+    fn cli(self) -> Result<T> {
+        self.map_err(from_resume)
+    }
 }
 
 /// Renders a figure to a temporary sibling path and renames it into place when it succeeded.
@@ -71,7 +81,7 @@ impl OutputGuard {
         let existed = given.is_some_and(|d| d.exists());
         let dir = out_dir(given, command)?;
         Ok(Self {
-            dir: dir.path.clone(),
+            dir: dir.path().to_path_buf(),
             created_dir: !existed,
             files: Vec::new(),
             committed: false,
@@ -153,7 +163,7 @@ pub fn out_dir(given: Option<&Path>, command: &str) -> Result<RunDir> {
             }
         }
     };
-    RunDir::lock(dir, true)
+    lock_dir(dir, true)
 }
 
 /// The local time now as `YYYY-MM-DDTHH-MM-SS` (no colons, so the name is valid everywhere); UTC
@@ -202,20 +212,17 @@ fn local_stamp() -> String {
 
 /// Serialises rows to CSV in memory (then written atomically by the caller).
 pub fn csv_bytes<T: serde::Serialize>(rows: impl IntoIterator<Item = T>) -> Result<Vec<u8>> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    for r in rows {
-        w.serialize(r)?;
-    }
-    w.into_inner().map_err(|e| anyhow::anyhow!("csv: {e}"))
+    Ok(tetherdyn_analysis::formats::csv_bytes(rows)?)
 }
 
-/// The name of the lock file of a run folder (holds the pid of the run).
-pub const LOCK: &str = ".lock";
+/// The lock of a run folder and the checks of an `--out` folder: the library's
+/// (see [`tetherdyn_analysis::resume`]).
+pub use tetherdyn_analysis::resume::RunDir;
 
 /// Refuses an `--out` folder that exists and is not a folder, is locked by a live run or holds
 /// anything but a stale lock: nothing of another run or another tool is ever overwritten.
 pub fn check_out(d: &Path) -> Result<()> {
-    check_out_with(d, |_| Ok(()))
+    resume::check_out(d).cli()
 }
 
 /// [`check_out`] of an optional `--out` (none: a new folder under `./runs/`), called by every
@@ -224,163 +231,14 @@ pub fn check_given(given: Option<&Path>) -> Result<()> {
     given.map_or(Ok(()), check_out)
 }
 
-/// [`check_out`] with a command-specific refusal `used` of a non-empty folder (tried before the
-/// generic one), such as grid's hint to `--resume` a grid run.
-pub fn check_out_with(d: &Path, used: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
-    if !d.exists() {
-        return Ok(());
+/// Locks the existing folder `dir` ([`RunDir::lock`]); the note of a stale lock taken over goes to
+/// stderr once the folder is ours.
+pub fn lock_dir(dir: PathBuf, fresh: bool) -> Result<RunDir> {
+    let mut lock = RunDir::lock(dir, fresh).cli()?;
+    if let Some(note) = lock.take_note() {
+        crate::errln!("{note}")?;
     }
-    if !d.is_dir() {
-        crate::input_bail!(
-            "out: {} exists and is not a folder; choose a new or empty folder",
-            d.display()
-        );
-    }
-    refuse_live_lock(d)?;
-    if !is_empty(d) {
-        used(d)?;
-        crate::input_bail!("out: {} is not empty; choose a new or empty folder", d.display());
-    }
-    Ok(())
-}
-
-/// Refuses a folder whose lock is held by a live process.
-pub fn refuse_live_lock(d: &Path) -> Result<()> {
-    if let Some(Holder::Live(pid)) = lock_holder(d) {
-        crate::input_bail!(
-            "out: {} is in use by a running tetherdyn (pid {pid})",
-            d.display()
-        );
-    }
-    Ok(())
-}
-
-/// Whether `d` holds nothing but (perhaps) a lock file.
-fn is_empty(d: &Path) -> bool {
-    fs::read_dir(d)
-        .map(|r| r.flatten().all(|e| e.file_name() == LOCK))
-        .unwrap_or(false)
-}
-
-enum Holder {
-    Live(u32),
-    /// A dead pid, or a lock without one.
-    Stale(Option<u32>),
-}
-
-fn lock_holder(d: &Path) -> Option<Holder> {
-    let p = d.join(LOCK);
-    let mut text = fs::read_to_string(&p).ok()?;
-    if text.trim().is_empty() {
-        // Just created by another run that has not written its pid yet.
-        std::thread::sleep(std::time::Duration::from_millis(50));
-        text = fs::read_to_string(&p).ok()?;
-    }
-    Some(match text.trim().parse::<u32>() {
-        Ok(pid) if pid_alive(pid) => Holder::Live(pid),
-        Ok(pid) => Holder::Stale(Some(pid)),
-        Err(_) => Holder::Stale(None),
-    })
-}
-
-fn pid_alive(pid: u32) -> bool {
-    // Our own pid in a lock is a leftover of an earlier process with the same pid.
-    if pid == 0 || pid == std::process::id() {
-        return false;
-    }
-    #[cfg(target_os = "linux")]
-    {
-        Path::new("/proc").join(pid.to_string()).exists()
-    }
-    #[cfg(all(unix, not(target_os = "linux")))]
-    {
-        let Ok(p) = libc::pid_t::try_from(pid) else {
-            return false;
-        };
-        // SAFETY: signal 0 only checks that the process exists.
-        let r = unsafe { libc::kill(p, 0) };
-        r == 0 || std::io::Error::last_os_error().raw_os_error() == Some(libc::EPERM)
-    }
-    #[cfg(not(unix))]
-    {
-        true
-    }
-}
-
-/// A run folder locked by this process: `DIR/.lock` (created exclusively, holding the pid) is
-/// removed when it is dropped. Derefs to the folder's path.
-#[derive(Debug)]
-pub struct RunDir {
-    path: PathBuf,
-}
-
-impl RunDir {
-    /// Locks the existing folder `dir`; a lock held by a live process is refused, a stale one is
-    /// taken over (with a note on stderr once the folder is ours). `fresh`: the folder must hold
-    /// nothing else (checked again under the lock, against a run that filled it meanwhile).
-    pub fn lock(dir: PathBuf, fresh: bool) -> Result<Self> {
-        let p = dir.join(LOCK);
-        let mut stale = None;
-        let mut tries = 0;
-        let lock = loop {
-            match fs::File::options().write(true).create_new(true).open(&p) {
-                Ok(mut f) => {
-                    f.write_all(std::process::id().to_string().as_bytes())
-                        .and_then(|()| f.sync_all())
-                        .with_context(|| format!("cannot write {}", p.display()))?;
-                    break Self { path: dir };
-                }
-                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && tries < 3 => {
-                    tries += 1;
-                    match lock_holder(&dir) {
-                        Some(Holder::Live(pid)) => crate::input_bail!(
-                            "out: {} is in use by a running tetherdyn (pid {pid})",
-                            dir.display()
-                        ),
-                        Some(Holder::Stale(pid)) => {
-                            let _ = fs::remove_file(&p);
-                            stale = Some(pid);
-                        }
-                        None => {}
-                    }
-                }
-                Err(e) => return Err(e).with_context(|| format!("cannot create {}", p.display())),
-            }
-        };
-        if fresh && !is_empty(&lock.path) {
-            crate::input_bail!(
-                "out: {} is not empty; choose a new or empty folder",
-                lock.path.display()
-            );
-        }
-        if let Some(pid) = stale {
-            let by = pid.map(|n| format!(" of pid {n}")).unwrap_or_default();
-            crate::errln!(
-                "note: took over the stale lock{by} in {} (an earlier run did not end cleanly)",
-                lock.path.display()
-            )?;
-        }
-        Ok(lock)
-    }
-}
-
-impl std::ops::Deref for RunDir {
-    type Target = Path;
-    fn deref(&self) -> &Path {
-        &self.path
-    }
-}
-
-impl AsRef<Path> for RunDir {
-    fn as_ref(&self) -> &Path {
-        &self.path
-    }
-}
-
-impl Drop for RunDir {
-    fn drop(&mut self) {
-        let _ = fs::remove_file(self.path.join(LOCK));
-    }
+    Ok(lock)
 }
 
 /// Writes formatted text to the locked stdout; an error (a full disk, a closed file) is returned

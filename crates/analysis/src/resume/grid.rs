@@ -2,7 +2,9 @@
 //! `grid_manifest.json` (the exact spec, floats as bit patterns, and the shard) beside the
 //! checkpoint of finished points.
 
-use super::{bail, check_out_with, exact, inexact, read_manifest_file, spec_difference, ResumeError, RunManifest};
+use super::{
+    bail, check_out_with, exact, inexact, read_manifest_file, spec_difference, ResumeError, RunManifest,
+};
 use crate::short::grid::{GridSpec, Shard};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;

@@ -2,7 +2,9 @@
 //! writes): `map_manifest.json` (the map's head and the computation's fingerprint, floats as bit
 //! patterns) beside the checkpoint of finished IPs (one line per IP).
 
-use super::{bail, check_out_with, exact, inexact, read_manifest_file, spec_difference, ResumeError, RunManifest};
+use super::{
+    bail, check_out_with, exact, inexact, read_manifest_file, spec_difference, ResumeError, RunManifest,
+};
 use crate::formats::MapHead;
 use crate::map::MapSpec;
 use crate::short::grid::Shard;
@@ -150,7 +152,10 @@ mod tests {
 
     #[test]
     fn fingerprint_difference_quotes_the_differing_field() {
-        assert_eq!(fingerprint_difference("A { x: 1, y: 2 }", "A { x: 1, y: 2 }"), None);
+        assert_eq!(
+            fingerprint_difference("A { x: 1, y: 2 }", "A { x: 1, y: 2 }"),
+            None
+        );
         assert_eq!(
             fingerprint_difference("A { x: 1, y: 2 }", "A { x: 1, y: 3 }").as_deref(),
             Some("settings: 'y: 2 }...' vs 'y: 3 }...'")

@@ -9,8 +9,16 @@ use std::path::Path;
 
 /// Parses `K/N`, `/N` or `N`; the last two take K from a SLURM array task id `slurm_id` (and the
 /// array's first id `slurm_min`, see [`Shard::from_slurm`]), which the front end looks up.
-pub fn parse_shard(text: &str, slurm_id: Option<String>, slurm_min: Option<String>) -> Result<Shard, InputError> {
-    let bad = || input(format!("shard: expected K/N with 1 <= K <= N (or /N under SLURM), got '{text}'"));
+pub fn parse_shard(
+    text: &str,
+    slurm_id: Option<String>,
+    slurm_min: Option<String>,
+) -> Result<Shard, InputError> {
+    let bad = || {
+        input(format!(
+            "shard: expected K/N with 1 <= K <= N (or /N under SLURM), got '{text}'"
+        ))
+    };
     let (k, n) = match text.split_once('/') {
         Some((k, n)) => (k.trim(), n.trim()),
         None => ("", text.trim()),
@@ -155,10 +163,22 @@ mod tests {
     fn parse_shard_reads_k_of_n_and_slurm_ids() {
         assert_eq!(parse_shard("2/4", None, None).unwrap(), Shard { k: 2, n: 4 });
         assert_eq!(parse_shard(" 3 / 4 ", None, None).unwrap(), Shard { k: 3, n: 4 });
-        assert_eq!(parse_shard("/4", Some("0".into()), Some("0".into())).unwrap(), Shard { k: 1, n: 4 });
-        assert!(parse_shard("/4", None, None).unwrap_err().to_string().contains("SLURM_ARRAY_TASK_ID is not set"));
-        assert!(parse_shard("x/4", None, None).unwrap_err().to_string().starts_with("shard: expected K/N"));
-        assert!(parse_shard("5/4", None, None).unwrap_err().to_string().starts_with("shard:"));
+        assert_eq!(
+            parse_shard("/4", Some("0".into()), Some("0".into())).unwrap(),
+            Shard { k: 1, n: 4 }
+        );
+        assert!(parse_shard("/4", None, None)
+            .unwrap_err()
+            .to_string()
+            .contains("SLURM_ARRAY_TASK_ID is not set"));
+        assert!(parse_shard("x/4", None, None)
+            .unwrap_err()
+            .to_string()
+            .starts_with("shard: expected K/N"));
+        assert!(parse_shard("5/4", None, None)
+            .unwrap_err()
+            .to_string()
+            .starts_with("shard:"));
     }
 
     #[test]
@@ -166,9 +186,21 @@ mod tests {
         let (a, b) = (Path::new("a"), Path::new("b"));
         let mut s = Shards::new(a, Shard { k: 1, n: 2 }, None);
         s.claim(a, Shard { k: 1, n: 2 }, true).unwrap();
-        assert!(s.all_given().unwrap_err().to_string().starts_with("missing shard(s) 2/2"));
-        assert!(s.claim(b, Shard { k: 1, n: 2 }, true).unwrap_err().to_string().starts_with("overlapping"));
-        assert!(s.claim(b, Shard { k: 1, n: 3 }, true).unwrap_err().to_string().starts_with("shards do not fit"));
+        assert!(s
+            .all_given()
+            .unwrap_err()
+            .to_string()
+            .starts_with("missing shard(s) 2/2"));
+        assert!(s
+            .claim(b, Shard { k: 1, n: 2 }, true)
+            .unwrap_err()
+            .to_string()
+            .starts_with("overlapping"));
+        assert!(s
+            .claim(b, Shard { k: 1, n: 3 }, true)
+            .unwrap_err()
+            .to_string()
+            .starts_with("shards do not fit"));
         s.claim(b, Shard { k: 2, n: 2 }, true).unwrap();
         s.all_given().unwrap();
     }

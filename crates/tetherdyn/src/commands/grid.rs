@@ -9,19 +9,20 @@
 //!   also holds the point's share of its chunk's compute time (`t`), so that the runtime in
 //!   summary.json is the total over every invocation (resumes) and every shard (merge).
 //!
-//! The checkpoint file and its test hooks: `crate::checkpoint_file`.
+//! The folder's files and their checks: `tetherdyn_analysis::resume`; the checkpoint file's test
+//! hooks: `crate::checkpoint_file`.
 
 use crate::args::grid::GridArgs;
 use crate::args::num::{IpArgs, NumArgs};
 use crate::error::Interrupted;
 #[allow(clippy::wildcard_imports)]
 use crate::grid_store::*;
-use crate::input_bail;
-use crate::output::{out_dir, write_atomic};
+use crate::output::{lock_dir, out_dir, Cli};
 use crate::progress::bar;
 use crate::{errln, outln};
 use anyhow::Result;
 use std::path::PathBuf;
+use tetherdyn_analysis::resume;
 use tetherdyn_analysis::short::checkpoint::{run_resumable, ResumeOptions};
 use tetherdyn_analysis::short::grid::{GridSpec, Shard};
 use tetherdyn_analysis::short::sweep::Summary;
@@ -74,61 +75,18 @@ pub fn run(args: Args) -> Result<()> {
     let spec = args.spec()?;
     let shard = args.shard()?;
     args.num.install_threads()?;
-    let manifest = Manifest::new(&spec, shard)?;
-    if args.resume {
-        let Some(d) = &args.out else {
-            input_bail!("resume: needs --out DIR, the folder of the run to continue");
-        };
-        let old = read_manifest_for(d, "resume")?;
-        if let Some(diff) = spec_difference(&old.normalized_exact()?, &manifest.spec_exact) {
-            input_bail!(
-                "resume: the grid differs from the one in {} ({diff}; stored vs given); use the same flags or a new --out folder",
-                d.join(MANIFEST).display()
-            );
-        }
-        if old.shard != shard {
-            input_bail!(
-                "resume: {} holds shard {}/{}, not {}/{}",
-                d.display(),
-                old.shard.k,
-                old.shard.n,
-                shard.k,
-                shard.n
-            );
-        }
-    } else if let Some(d) = &args.out {
-        refuse_used_out(d, true)?;
-    }
+    let manifest = Manifest::new(&spec, shard).cli()?;
+    resume::check_start(&manifest, args.out.as_deref(), args.resume).cli()?;
     let dir = match (&args.out, args.resume) {
-        (Some(d), true) => crate::output::RunDir::lock(d.clone(), false)?,
+        (Some(d), true) => lock_dir(d.clone(), false)?,
         _ => out_dir(args.out.as_deref(), "grid")?,
     };
-    let ckpt = dir.join(CHECKPOINT);
     let total = spec.len();
-    let mut resumed: Vec<Finished> = Vec::new();
-    if args.resume {
-        let (recs, dropped) = read_checkpoint(&ckpt)?;
-        resumed = recs
-            .into_iter()
-            .filter(|f| f.index < total && shard.contains(f.index))
-            .collect();
-        if dropped > 0 {
-            errln!(
-                "note: dropped {dropped} damaged or torn checkpoint line(s); those points are recomputed"
-            )?;
-        }
-        // Rewrite the clean checkpoint so that appends never follow a torn line.
-        let clean: String = resumed.iter().map(encode_line).collect();
-        write_atomic(&ckpt, clean.as_bytes())?;
-    } else {
-        // The manifest first: a run killed between the two writes leaves a folder that resumes
-        // (a missing checkpoint has no points) rather than one that is refused as not empty.
-        write_atomic(
-            &dir.join(MANIFEST),
-            serde_json::to_string_pretty(&manifest)?.as_bytes(),
-        )?;
-        write_atomic(&ckpt, b"")?;
+    let begun = resume::begin::<_, Summary>(&dir, &manifest, total, args.resume).cli()?;
+    if let Some(note) = resume::dropped_note(begun.dropped, "points") {
+        errln!("{note}")?;
     }
+    let resumed = begun.resumed;
     let from_checkpoint = resumed.len();
     let todo = shard.indices(total).len() - from_checkpoint;
 
@@ -142,12 +100,12 @@ pub fn run(args: Args) -> Result<()> {
         spec.options.formulation == tetherdyn_models::short::Formulation::Cartesian,
     )?;
     let pb = bar((todo * per) as u64, args.json, "grid", "trajectories");
-    let mut store = crate::checkpoint_file::FileCheckpoint::open(&ckpt)?;
+    let mut store = crate::checkpoint_file::open(&dir.join(CHECKPOINT))?;
     let opts = ResumeOptions {
         chunk_points: chunk,
         stop: Some(&stop),
     };
-    let run = run_resumable(&spec, shard, resumed, &opts, &mut store, &|k| pb.inc(k as u64))?;
+    let run = run_resumable(&spec, shard, resumed, &opts, &mut store, &|k| pb.inc(k as u64)).cli()?;
     pb.finish_and_clear();
     if !run.is_complete() {
         return Err(anyhow::Error::new(Interrupted(format!(

@@ -7,19 +7,19 @@
 //! a plain `map` (summary.json's `runtime_s` aside: it is the summed compute time).
 
 use super::Args;
-use crate::checkpoint_file::{chunk_points, stop_flag, FileCheckpoint};
+use crate::checkpoint_file::{chunk_points, stop_flag};
 use crate::error::Interrupted;
 use crate::grid_store::{resume_command, total_runtime};
 use crate::map_store::{
-    print_report, read_checkpoint, read_manifest_for, refuse_used_out, warn_did_not_finish, write_outputs,
-    Manifest, MapHead, ShardSummary, CHECKPOINT, MANIFEST,
+    print_report, warn_did_not_finish, write_outputs, Manifest, MapHead, ShardSummary, CHECKPOINT,
 };
-use crate::output::{num, out_dir, write_atomic, RunDir};
+use crate::output::{lock_dir, num, out_dir, write_atomic, Cli};
 use crate::progress::bar;
-use crate::{errln, input_bail, outln};
+use crate::{errln, outln};
 use anyhow::Result;
-use tetherdyn_analysis::map::{run_map, MapSpec};
-use tetherdyn_analysis::short::checkpoint::{Finished, ResumeOptions};
+use tetherdyn_analysis::map::{run_map, IpEnd, MapSpec};
+use tetherdyn_analysis::resume;
+use tetherdyn_analysis::short::checkpoint::ResumeOptions;
 use tetherdyn_analysis::short::grid::Shard;
 use tetherdyn_analysis::short::sweep::{IpResult, Outcome};
 
@@ -29,70 +29,30 @@ pub fn run(head: MapHead, spec: MapSpec, args: &Args) -> Result<()> {
         Some(t) => crate::args::shard::from_flag(t)?,
         None => Shard::default(),
     };
-    let manifest = Manifest::new(&head, &spec, shard)?;
+    let manifest = Manifest::new(&head, &spec, shard).cli()?;
     let out = args.output.out.as_deref();
-    if args.resume {
-        let Some(d) = out else {
-            input_bail!("resume: needs --out DIR, the folder of the map to continue");
-        };
-        let old = read_manifest_for(d, "resume")?;
-        if let Some(diff) = old.difference(&manifest)? {
-            input_bail!(
-                "resume: the map differs from the one in {} ({diff}; stored vs given); use the same flags or a new --out folder",
-                d.join(MANIFEST).display()
-            );
-        }
-        if old.shard != shard {
-            input_bail!(
-                "resume: {} holds shard {}/{}, not {}/{}",
-                d.display(),
-                old.shard.k,
-                old.shard.n,
-                shard.k,
-                shard.n
-            );
-        }
-    } else if let Some(d) = out {
-        refuse_used_out(d, true)?;
-    }
+    resume::check_start(&manifest, out, args.resume).cli()?;
     let dir = match (out, args.resume) {
-        (Some(d), true) => RunDir::lock(d.to_path_buf(), false)?,
+        (Some(d), true) => lock_dir(d.to_path_buf(), false)?,
         _ => out_dir(out, "map")?,
     };
-    let ckpt = dir.join(CHECKPOINT);
     let total = spec.len();
-    let mut resumed: Vec<Finished<_>> = Vec::new();
-    if args.resume {
-        let (recs, dropped) = read_checkpoint(&ckpt)?;
-        resumed = recs
-            .into_iter()
-            .filter(|f| f.index < total && shard.contains(f.index))
-            .collect();
-        if dropped > 0 {
-            errln!("note: dropped {dropped} damaged or torn checkpoint line(s); those IPs are recomputed")?;
-        }
-        // Rewrite the clean checkpoint so that appends never follow a torn line.
-        let clean: String = resumed.iter().map(Finished::to_line).collect();
-        write_atomic(&ckpt, clean.as_bytes())?;
-    } else {
-        // The manifest first: a run killed between the two writes leaves a folder that resumes.
-        write_atomic(
-            &dir.join(MANIFEST),
-            serde_json::to_string_pretty(&manifest)?.as_bytes(),
-        )?;
-        write_atomic(&ckpt, b"")?;
+    let begun = resume::begin::<_, IpEnd>(&dir, &manifest, total, args.resume).cli()?;
+    if let Some(note) = resume::dropped_note(begun.dropped, "IPs") {
+        errln!("{note}")?;
     }
+    let resumed = begun.resumed;
     let in_shard = shard.indices(total).len();
     let todo = in_shard - resumed.len();
 
     let stop = stop_flag();
     let pb = bar(todo as u64, args.output.json, "map", "IPs");
-    let mut store = FileCheckpoint::open(&ckpt)?;
+    let mut store = crate::checkpoint_file::open(&dir.join(CHECKPOINT))?;
     let opts = ResumeOptions {
         chunk_points: chunk_points(),
         stop: Some(&stop),
     };
-    let run = run_map(&spec, shard, resumed, &opts, &mut store, &|k| pb.inc(k as u64))?;
+    let run = run_map(&spec, shard, resumed, &opts, &mut store, &|k| pb.inc(k as u64)).cli()?;
     pb.finish_and_clear();
     if !run.is_complete() {
         return Err(anyhow::Error::new(Interrupted(format!(
@@ -130,7 +90,7 @@ pub fn run(head: MapHead, spec: MapSpec, args: &Args) -> Result<()> {
     }
     write_atomic(
         &dir.join("ips.csv"),
-        &crate::formats::ips_csv_bytes(&ips, head.dim())?,
+        &tetherdyn_analysis::formats::ips_csv_bytes(&ips, head.dim())?,
     )?;
     let did_not_finish = ips
         .iter()

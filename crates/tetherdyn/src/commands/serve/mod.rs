@@ -4,17 +4,15 @@
 //! Requests take the command's flag names as JSON fields ([`request`]) and go through the same
 //! argument groups and library calls as `map`, `deploy` and `grid`, so a result is the CLI's to
 //! the last bit and bad input gets the CLI's one-line message (HTTP 400). The downloads
-//! (`?format=csv|json`) are the CLI's files, written by the same code ([`crate::formats`],
-//! [`crate::grid_store`]). Work is bounded per request (IP count, grid size, the nondimensional
-//! time limit, a wall-clock limit on grids) and at most `--max-heavy` computations run at once;
+//! (`?format=csv|json`) are the CLI's files, written by the same code
+//! (`tetherdyn_analysis::formats`). Work is bounded per request (IP count, grid size, the
+//! nondimensional time limit, a wall-clock limit on grids) and at most `--max-heavy` computations run at once;
 //! others wait up to `--queue-seconds` and then get HTTP 503. Every asset is embedded in the binary.
 
 mod request;
 
 use crate::args::mission::MissionArgs;
 use crate::error::{compact_numbers, input, InputError};
-use crate::formats::{ip_rows, ips_csv_bytes, IpRow, MapSummary};
-use crate::grid_store::{grid_csv_bytes, grid_summary, with_points, RunInfo};
 use crate::output::csv_bytes;
 use crate::{errln, outln};
 use anyhow::Result;
@@ -30,6 +28,9 @@ use std::collections::{HashMap, VecDeque};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
+use tetherdyn_analysis::formats::{
+    grid_csv_bytes, grid_summary, ip_rows, ips_csv_bytes, with_points, IpRow, MapSummary, RunInfo,
+};
 use tetherdyn_analysis::short::checkpoint::{run_resumable, MemoryCheckpoint, ResumeOptions};
 use tetherdyn_analysis::short::deploy::{deploy, DeployError, DeploySummary, TrajectoryRow};
 use tetherdyn_analysis::short::grid::{GridSpec, Shard};
@@ -245,7 +246,11 @@ async fn api_map(State(app): State<Shared>, Query(q): Query<Format>, body: Bytes
         num.check_failures(sw.summary.failed, sw.summary.n_ips, &first)?;
         let summary = MapSummary::new(&m, &sw, grid, opts, runtime);
         Ok(match kind.as_str() {
-            "csv" => file(ips_csv_bytes(&sw.ips, m.dim.as_ref())?, "text/csv", "ips.csv"),
+            "csv" => file(
+                ips_csv_bytes(&sw.ips, m.dim.as_ref()).map_err(anyhow::Error::new)?,
+                "text/csv",
+                "ips.csv",
+            ),
             "json" => file(
                 serde_json::to_string_pretty(&summary)
                     .map_err(anyhow::Error::new)?
@@ -452,7 +457,7 @@ async fn api_grid(State(app): State<Shared>, Query(q): Query<Format>, body: Byte
     let summary = grid_summary(&done.spec, Shard::default(), &done.points, info);
     match kind.as_str() {
         "csv" => Ok(file(
-            grid_csv_bytes(&done.spec, &done.points)?,
+            grid_csv_bytes(&done.spec, &done.points).map_err(anyhow::Error::new)?,
             "text/csv",
             "grid.csv",
         )),

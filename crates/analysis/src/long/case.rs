@@ -720,3 +720,323 @@ impl CaseInput {
         Ok((cases, section))
     }
 }
+
+/// The keys of a case file (as the flags spell them, kebab-case; unknown ones refused): TOML
+/// quantities are a string with a unit or a bare number (SI).
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(rename_all = "kebab-case", deny_unknown_fields)]
+struct CaseKeys {
+    #[serde(default, deserialize_with = "de_quantity")]
+    mass: Option<String>,
+    #[serde(default, deserialize_with = "de_quantity")]
+    mass_ratio: Option<String>,
+    #[serde(default, deserialize_with = "de_quantity")]
+    speed: Option<String>,
+    #[serde(default, deserialize_with = "de_quantity")]
+    initial_length: Option<String>,
+    #[serde(default, deserialize_with = "de_quantity")]
+    final_length: Option<String>,
+    #[serde(default, deserialize_with = "de_quantity")]
+    altitude: Option<String>,
+    #[serde(default, deserialize_with = "de_quantity")]
+    eccentricity: Option<String>,
+    start: Option<String>,
+    #[serde(default, deserialize_with = "de_quantity")]
+    theta: Option<String>,
+    #[serde(default, deserialize_with = "de_quantity")]
+    duration: Option<String>,
+    #[serde(default, deserialize_with = "de_quantity")]
+    linear_density: Option<String>,
+    #[serde(default, deserialize_with = "de_quantity")]
+    bead_spacing: Option<String>,
+    #[serde(default, deserialize_with = "de_quantity")]
+    thrust_a: Option<String>,
+    #[serde(default, deserialize_with = "de_quantity")]
+    thrust_b: Option<String>,
+    #[serde(default, deserialize_with = "de_quantity")]
+    escape_radius: Option<String>,
+    #[serde(default, deserialize_with = "de_quantity")]
+    rtol: Option<String>,
+    #[serde(default, deserialize_with = "de_quantity")]
+    samples: Option<String>,
+}
+
+/// A TOML value that is a quantity: a string with a unit or a bare number (SI).
+fn de_quantity<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<String>, D::Error> {
+    #[derive(Deserialize)]
+    #[serde(untagged)]
+    enum Q {
+        S(String),
+        F(f64),
+        I(i64),
+    }
+    Ok(Option::<Q>::deserialize(d)?.map(|q| match q {
+        Q::S(s) => s,
+        Q::F(f) => f.to_string(),
+        Q::I(i) => i.to_string(),
+    }))
+}
+
+/// The body keys of the first format, still read with a deprecation note.
+const OLD_BODY_KEYS: [&str; 3] = ["gm_m3_s2", "radius_m", "rotation_period_s"];
+
+/// A body table (case file `[body]`, elevator `--body-file`): kebab-case keys, unknown ones refused.
+#[derive(Deserialize)]
+#[serde(rename_all = "kebab-case", deny_unknown_fields)]
+struct BodyTable {
+    name: Option<String>,
+    gm_m3_s2: f64,
+    radius_m: f64,
+    rotation_period_s: f64,
+}
+
+/// The keys of a body table, for error messages.
+pub const BODY_KEYS: &str = "name, gm-m3-s2, radius-m, rotation-period-s";
+
+/// Reads a body table (`name` defaults to `default_name`, required when `None`); the deprecated
+/// snake_case keys (`gm_m3_s2`, ...) are renamed and recorded in `renamed`. Errors are the bare
+/// message after `prefix`, on one line.
+pub fn body_table(
+    mut table: toml::Table,
+    default_name: Option<&str>,
+    prefix: &str,
+    renamed: &mut Vec<(String, String)>,
+) -> Result<Body, crate::InputError> {
+    use crate::error::input;
+    crate::mission::kebab_keys(&mut table, &OLD_BODY_KEYS, prefix, renamed)?;
+    let b: BodyTable = toml::Value::Table(table)
+        .try_into()
+        .map_err(|e: toml::de::Error| input(format!("{prefix}{}", one_line(&e.message()))))?;
+    let name = match (b.name, default_name) {
+        (Some(n), _) => n,
+        (None, Some(d)) => d.to_string(),
+        (None, None) => return Err(input(format!("{prefix}missing field `name`"))),
+    };
+    Ok(Body {
+        name,
+        gm_m3_s2: b.gm_m3_s2,
+        radius_m: b.radius_m,
+        rotation_period_s: b.rotation_period_s,
+    })
+}
+
+/// Reads a body file (`elevator --body-file`: a body table, `name` optional, default `custom`;
+/// `field` names it in messages) and the deprecation note of old-style keys, if any.
+pub fn read_body_file(
+    path: &std::path::Path,
+    field: &str,
+) -> Result<(Body, Option<String>), crate::InputError> {
+    use crate::error::input;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| input(format!("{field}: cannot read {}: {e}", path.display())))?;
+    let prefix = format!("{field}: {}: ", path.display());
+    let table: toml::Table = toml::from_str(&text).map_err(|e| {
+        input(format!(
+            "{prefix}needs {BODY_KEYS} (SI numbers, name optional): {}",
+            e.message().replace('\n', " ")
+        ))
+    })?;
+    let mut renamed = Vec::new();
+    let b = body_table(table, Some("custom"), &prefix, &mut renamed)?;
+    Ok((b, crate::mission::deprecation_note(field, path, &renamed)))
+}
+
+fn one_line(e: &impl std::fmt::Display) -> String {
+    e.to_string().split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// A case file read ([`CaseFile::read`]): its case keys, the whole table (for other keys such as
+/// a study's lists) and the deprecation note of old-style body keys (to show once the run goes on).
+#[derive(Debug, Clone)]
+pub struct CaseFile {
+    /// The file's case: the flag-named keys, its body (a name or a `[body]` table) as
+    /// [`CaseInput::custom_body`]; `body`, `model`, `material` and `area` are `None`.
+    pub input: CaseInput,
+    /// The whole table.
+    pub table: toml::Table,
+    /// The deprecation note of old-style body keys, if any.
+    pub note: Option<String>,
+}
+
+impl CaseFile {
+    /// Reads the TOML case file `path` (format: docs of `tetherdyn long`): the flag-named keys
+    /// (unknown ones refused, except `extra_keys`, which the caller reads from
+    /// [`CaseFile::table`]) and the body (a name or a table of [`Body`] data).
+    pub fn read(path: &std::path::Path, extra_keys: &[&str]) -> Result<Self, crate::InputError> {
+        use crate::error::input;
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| input(format!("case: cannot read {}: {e}", path.display())))?;
+        let table: toml::Table = toml::from_str(&text)
+            .map_err(|e| input(format!("case: {}: {}", path.display(), one_line(&e))))?;
+        let mut flags = table.clone();
+        flags.remove("body");
+        for k in extra_keys {
+            flags.remove(*k);
+        }
+        let k: CaseKeys = toml::Value::Table(flags)
+            .try_into()
+            .map_err(|e| input(format!("case: {}: {}", path.display(), one_line(&e))))?;
+        let mut renamed = Vec::new();
+        let body = match table.get("body") {
+            None => None,
+            Some(toml::Value::String(n)) => Some(crate::fields::body(n)?),
+            Some(toml::Value::Table(t)) => Some(body_table(
+                t.clone(),
+                None,
+                &format!("body: {}: [body] ", path.display()),
+                &mut renamed,
+            )?),
+            Some(_) => return Err(input(format!("body: must be a name or a table ({BODY_KEYS})"))),
+        };
+        let input = CaseInput {
+            mass: k.mass,
+            mass_ratio: k.mass_ratio,
+            speed: k.speed,
+            initial_length: k.initial_length,
+            final_length: k.final_length,
+            altitude: k.altitude,
+            eccentricity: k.eccentricity,
+            start: k.start,
+            theta: k.theta,
+            duration: k.duration,
+            linear_density: k.linear_density,
+            bead_spacing: k.bead_spacing,
+            thrust_a: k.thrust_a,
+            thrust_b: k.thrust_b,
+            escape_radius: k.escape_radius,
+            body: None,
+            custom_body: body,
+            rtol: k.rtol,
+            samples: k.samples,
+            model: None,
+            material: None,
+            area: None,
+        };
+        Ok(CaseFile {
+            input,
+            table,
+            note: crate::mission::deprecation_note("case", path, &renamed),
+        })
+    }
+
+    /// Reads the case file of `tetherdyn long`: [`CaseFile::read`] with its `model`, `material`
+    /// and `area` keys in [`CaseFile::input`].
+    pub fn read_long(path: &std::path::Path) -> Result<Self, crate::InputError> {
+        use crate::error::input;
+        let mut f = Self::read(path, &["model", "material", "area"])?;
+        let t = &f.table;
+        f.input.model = match t.get("model") {
+            None => None,
+            Some(toml::Value::String(s)) => Some(s.clone()),
+            Some(_) => return Err(input("model: must be a string (massless, bead, both)")),
+        };
+        f.input.material = match t.get("material") {
+            None => None,
+            Some(toml::Value::String(s)) => Some(s.clone()),
+            Some(_) => {
+                return Err(input(format!(
+                    "material: must be a string ({})",
+                    Material::NAMES.join(", ")
+                )))
+            }
+        };
+        f.input.area = match t.get("area") {
+            None => None,
+            Some(toml::Value::String(s)) => Some(s.clone()),
+            Some(toml::Value::Float(x)) => Some(x.to_string()),
+            Some(toml::Value::Integer(i)) => Some(i.to_string()),
+            Some(_) => return Err(input("area: must be a cross-section, e.g. \"0.5mm2\"")),
+        };
+        Ok(f)
+    }
+}
+
+impl CaseInput {
+    /// This case's fields over `file`'s: each field given here wins, the others come from `file`
+    /// (flags over a case file).
+    pub fn over(self, file: CaseInput) -> CaseInput {
+        macro_rules! pick {
+            ($($f:ident),*) => { CaseInput { $($f: self.$f.or(file.$f)),* } };
+        }
+        pick!(
+            mass,
+            mass_ratio,
+            speed,
+            initial_length,
+            final_length,
+            altitude,
+            eccentricity,
+            start,
+            theta,
+            duration,
+            linear_density,
+            bead_spacing,
+            thrust_a,
+            thrust_b,
+            escape_radius,
+            body,
+            custom_body,
+            rtol,
+            samples,
+            model,
+            material,
+            area
+        )
+    }
+
+    /// The case of the case file `path` of `tetherdyn long` ([`CaseFile::read_long`]) and its
+    /// deprecation note, if any.
+    pub fn from_file(path: &std::path::Path) -> Result<(CaseInput, Option<String>), crate::InputError> {
+        let f = CaseFile::read_long(path)?;
+        Ok((f.input, f.note))
+    }
+}
+
+#[cfg(test)]
+mod file_tests {
+    use super::*;
+
+    fn write(name: &str, text: &str) -> std::path::PathBuf {
+        let p = std::env::temp_dir().join(format!("tetherdyn-case-{}-{name}.toml", std::process::id()));
+        std::fs::write(&p, text).unwrap();
+        p
+    }
+
+    #[test]
+    fn a_case_file_reads_quantities_bodies_and_the_long_keys() {
+        let p = write(
+            "good",
+            "mass = \"10t\"\nspeed = 5\nmodel = \"bead\"\narea = 0.5\n[body]\nname = \"x\"\ngm-m3-s2 = 1e14\nradius-m = 6e6\nrotation-period-s = 86400.0\n",
+        );
+        let (c, note) = CaseInput::from_file(&p).unwrap();
+        assert_eq!(c.mass.as_deref(), Some("10t"));
+        assert_eq!(c.speed.as_deref(), Some("5"));
+        assert_eq!(c.model.as_deref(), Some("bead"));
+        assert_eq!(c.area.as_deref(), Some("0.5"));
+        assert_eq!(c.custom_body.as_ref().map(|b| b.name.as_str()), Some("x"));
+        assert!(note.is_none());
+        let flags = CaseInput {
+            mass: Some("1t".into()),
+            ..CaseInput::default()
+        };
+        let both = flags.over(c);
+        assert_eq!(both.mass.as_deref(), Some("1t"));
+        assert_eq!(both.speed.as_deref(), Some("5"));
+        std::fs::remove_file(p).ok();
+    }
+
+    #[test]
+    fn a_bad_case_file_is_one_line_naming_the_key() {
+        let p = write("bad", "mass = \"10t\"\nwat = 1\n");
+        let e = CaseFile::read(&p, &[]).unwrap_err().to_string();
+        assert!(
+            e.starts_with("case: ") && e.contains("wat") && !e.contains('\n'),
+            "{e}"
+        );
+        let p2 = write("badmodel", "model = 3\n");
+        let e = CaseFile::read_long(&p2).unwrap_err().to_string();
+        assert_eq!(e, "model: must be a string (massless, bead, both)");
+        std::fs::remove_file(p).ok();
+        std::fs::remove_file(p2).ok();
+    }
+}

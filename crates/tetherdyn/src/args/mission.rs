@@ -6,8 +6,7 @@ use crate::errln;
 use anyhow::Result;
 use std::path::PathBuf;
 pub use tetherdyn_analysis::mission::{
-    body_constants, constants_body, constants_line, deprecation_note, exponential_note, fmt_num, kebab_keys,
-    MissionInput, Resolved,
+    body_constants, constants_body, constants_line, exponential_note, fmt_num, MissionInput, Resolved,
 };
 
 /// Mission flags.

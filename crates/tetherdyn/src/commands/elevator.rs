@@ -114,19 +114,8 @@ fn request(a: &Args) -> Result<(ElevatorRequest, Option<String>)> {
     let mut note = None;
     let custom_body = match &a.body_file {
         Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| input(format!("body-file: cannot read {}: {e}", path.display())))?;
-            let prefix = format!("body-file: {}: ", path.display());
-            let table: toml::Table = toml::from_str(&text).map_err(|e| {
-                input(format!(
-                    "{prefix}needs {} (SI numbers, name optional): {}",
-                    crate::args::case::BODY_KEYS,
-                    e.message().replace('\n', " ")
-                ))
-            })?;
-            let mut renamed = Vec::new();
-            let b = crate::args::case::body_table(table, Some("custom"), &prefix, &mut renamed)?;
-            note = crate::args::mission::deprecation_note("body-file", path, &renamed);
+            let (b, n) = tetherdyn_analysis::long::read_body_file(path, "body-file")?;
+            note = n;
             Some(b)
         }
         None => None,

@@ -34,12 +34,11 @@ use crate::output::OutputArgs;
 use crate::output::{csv_bytes, num, num_sig, short, sig, OutputGuard};
 use anyhow::Result;
 
-use crate::args::case::{check_integration, read_case_file, CaseArgs};
+use crate::args::case::{check_integration, CaseArgs};
 use crate::plot::lineplot::{save_plot, Curve};
 use serde::Serialize;
 use std::path::PathBuf;
 use tetherdyn_analysis::long::{run_case, stress_of, Case, CaseInput, ModelKind, RunResult, Section, Start};
-use tetherdyn_models::material::Material;
 /// Flags of `tetherdyn long`.
 #[derive(clap::Args)]
 pub struct Args {
@@ -213,39 +212,17 @@ struct CaseEcho<'a> {
 /// Runs the subcommand.
 pub fn run(args: Args) -> Result<()> {
     crate::output::check_given(args.output.out.as_deref())?;
-    let mut note = None;
-    let (file_args, file_body, file_model, file_material, file_area) = match &args.case_file {
-        Some(p) => {
-            let (a, b, t, n) = read_case_file(p, &["model", "material", "area"])?;
-            note = n;
-            let m = match t.get("model") {
-                None => None,
-                Some(toml::Value::String(s)) => Some(s.clone()),
-                Some(_) => input_bail!("model: must be a string (massless, bead, both)"),
-            };
-            let mat = match t.get("material") {
-                None => None,
-                Some(toml::Value::String(s)) => Some(s.clone()),
-                Some(_) => input_bail!("material: must be a string ({})", Material::NAMES.join(", ")),
-            };
-            let area = match t.get("area") {
-                None => None,
-                Some(toml::Value::String(s)) => Some(s.clone()),
-                Some(toml::Value::Float(f)) => Some(f.to_string()),
-                Some(toml::Value::Integer(i)) => Some(i.to_string()),
-                Some(_) => input_bail!("area: must be a cross-section, e.g. \"0.5mm2\""),
-            };
-            (a, b, m, mat, area)
-        }
-        None => (CaseArgs::default(), None, None, None, None),
+    let (file, note) = match &args.case_file {
+        Some(p) => CaseInput::from_file(p)?,
+        None => (CaseInput::default(), None),
     };
-    let spec = args.case.clone().over(file_args);
     let (cases, section) = CaseInput {
-        model: args.model.clone().or(file_model),
-        material: args.material.clone().or(file_material),
-        area: args.area.clone().or(file_area),
-        ..spec.input(file_body)
+        model: args.model.clone(),
+        material: args.material.clone(),
+        area: args.area.clone(),
+        ..args.case.input()
     }
+    .over(file)
     .cases()?;
     let base = cases[0].clone();
     // Run everything before any output exists.

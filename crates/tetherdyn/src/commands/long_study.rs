@@ -6,7 +6,7 @@
 //! fixed parameters plus the lists `mass-ratios`, `speeds`, `eccentricities`, `altitudes`,
 //! `thetas` (arrays of numbers or strings with units).
 
-use crate::args::case::{check_integration, number, quantity, read_case_file, CaseArgs};
+use crate::args::case::{check_integration, number, quantity, CaseArgs};
 use crate::args::mission::body_constants;
 use crate::error::input;
 use crate::input_bail;
@@ -17,7 +17,7 @@ use crate::units::Dim;
 use anyhow::Result;
 use serde::Serialize;
 use std::path::PathBuf;
-use tetherdyn_analysis::long::{run_study, Case, ModelKind, Study, StudyRow};
+use tetherdyn_analysis::long::{run_study, Case, CaseFile, CaseInput, ModelKind, Study, StudyRow};
 
 /// Flags of `tetherdyn long-study`.
 #[derive(clap::Args)]
@@ -160,15 +160,15 @@ fn row(r: &StudyRow) -> Row {
 /// Runs the subcommand.
 pub fn run(args: Args) -> Result<()> {
     crate::output::check_given(args.out.as_deref())?;
-    let (file_args, file_body, table, note) = match &args.case_file {
+    let (file, table, note) = match &args.case_file {
         Some(p) => {
-            let (a, b, t, n) = read_case_file(p, &LIST_KEYS)?;
-            (a, b, Some(t), n)
+            let f = CaseFile::read(p, &LIST_KEYS)?;
+            (f.input, Some(f.table), f.note)
         }
-        None => (CaseArgs::default(), None, None, None),
+        None => (CaseInput::default(), None, None),
     };
     let get = |k: &str| table.as_ref().and_then(|t| t.get(k));
-    let mut base = args.case.clone().over(file_args).case(file_body)?;
+    let mut base = args.case.input().over(file).case()?;
     let model_name = match (&args.model, get("model")) {
         (Some(m), _) => Some(m.clone()),
         (None, Some(toml::Value::String(s))) => Some(s.clone()),

@@ -143,3 +143,174 @@ pub fn run_study(study: &Study) -> Result<Vec<StudyRow>, CaseError> {
         .map(|(index, case)| run_case(&case).map(|result| StudyRow { index, case, result }))
         .collect()
 }
+
+/// The keys of a long-tether study's case file besides the case's own: the lists and the model.
+pub const STUDY_FILE_KEYS: [&str; 6] = [
+    "mass-ratios",
+    "speeds",
+    "eccentricities",
+    "altitudes",
+    "thetas",
+    "model",
+];
+
+/// A long-tether study as the user gives it (the CLI's flags, the Python keywords): the base case,
+/// the model and the lists, each list a comma-separated text (`"1m/s,5m/s"`); a case file
+/// ([`StudyInput::read_file`]) fills what is not given.
+#[derive(Debug, Clone, Default)]
+pub struct StudyInput {
+    /// The base case (each field over the file's).
+    pub case: CaseInput,
+    /// Model: massless (default) or bead.
+    pub model: Option<String>,
+    /// Mass ratios m~.
+    pub mass_ratios: Option<String>,
+    /// Deployment rates L'0 (quantities).
+    pub speeds: Option<String>,
+    /// Eccentricities of C's initial orbit.
+    pub eccentricities: Option<String>,
+    /// Starting altitudes (quantities).
+    pub altitudes: Option<String>,
+    /// Initial angles theta(0), degrees.
+    pub thetas: Option<String>,
+}
+
+impl StudyInput {
+    /// Reads a study's case file: the case keys and [`STUDY_FILE_KEYS`] (read by
+    /// [`StudyInput::study`] from the table).
+    pub fn read_file(path: &std::path::Path) -> Result<CaseFile, crate::InputError> {
+        CaseFile::read(path, &STUDY_FILE_KEYS)
+    }
+
+    /// The study of these fields over `file`'s, not yet validated as a whole ([`Study::validate`]):
+    /// the base case, the model, then each list (the study's defaults where neither gives one).
+    pub fn study(&self, file: Option<&CaseFile>) -> Result<Study, crate::InputError> {
+        use crate::error::input;
+        use crate::fields::{number, quantity};
+        use crate::units::Dim;
+        let get = |k: &str| file.and_then(|f| f.table.get(k));
+        let file_case = file.map(|f| f.input.clone()).unwrap_or_default();
+        let mut base = self.case.clone().over(file_case).case()?;
+        let model_name = match (&self.model, get("model")) {
+            (Some(m), _) => Some(m.clone()),
+            (None, Some(toml::Value::String(s))) => Some(s.clone()),
+            (None, Some(_)) => return Err(input("model: must be a string (massless, bead)")),
+            (None, None) => None,
+        };
+        base.model = match model_name.as_deref().unwrap_or("massless") {
+            "massless" => ModelKind::Massless,
+            "bead" => ModelKind::Bead,
+            other => {
+                return Err(input(format!(
+                    "model: unknown '{other}' (allowed: massless, bead)"
+                )))
+            }
+        };
+        let mut study = Study {
+            base: base.clone(),
+            ..Study::default()
+        };
+        study.eccentricities = vec![base.eccentricity];
+        study.altitudes_m = vec![base.altitude_m];
+        study.thetas_rad = vec![base.theta0_rad];
+        if let Some(v) = study_list("mass-ratios", &self.mass_ratios, get("mass-ratios"), number)? {
+            study.mass_ratios = v;
+        }
+        let speed = |f: &str, t: &Option<String>| quantity(f, t, Dim::Speed);
+        if let Some(v) = study_list("speeds", &self.speeds, get("speeds"), speed)? {
+            study.speeds_m_s = v;
+        }
+        if let Some(v) = study_list(
+            "eccentricities",
+            &self.eccentricities,
+            get("eccentricities"),
+            number,
+        )? {
+            study.eccentricities = v;
+        }
+        let alt = |f: &str, t: &Option<String>| quantity(f, t, Dim::Length);
+        if let Some(v) = study_list("altitudes", &self.altitudes, get("altitudes"), alt)? {
+            study.altitudes_m = v;
+        }
+        if let Some(v) = study_list("thetas", &self.thetas, get("thetas"), number)? {
+            study.thetas_rad = v.into_iter().map(f64::to_radians).collect();
+        }
+        Ok(study)
+    }
+}
+
+/// A study list from a flag (`"a,b,c"`) or a case file's TOML array (the flag wins); each item
+/// parsed by `item` (called with the list's `field`); at most 1000 values. `None` when neither
+/// gives one.
+pub fn study_list(
+    field: &str,
+    flag: &Option<String>,
+    file: Option<&toml::Value>,
+    item: impl Fn(&str, &Option<String>) -> Result<Option<f64>, crate::InputError>,
+) -> Result<Option<Vec<f64>>, crate::InputError> {
+    use crate::error::input;
+    let texts: Vec<String> = if let Some(f) = flag {
+        f.split(',').map(|s| s.trim().to_string()).collect()
+    } else if let Some(v) = file {
+        match v {
+            toml::Value::Array(a) => a
+                .iter()
+                .map(|x| match x {
+                    toml::Value::String(s) => Ok(s.clone()),
+                    toml::Value::Integer(i) => Ok(i.to_string()),
+                    toml::Value::Float(f) => Ok(f.to_string()),
+                    _ => Err(input(format!("{field}: items must be numbers or strings"))),
+                })
+                .collect::<Result<_, _>>()?,
+            _ => return Err(input(format!("{field}: must be an array"))),
+        }
+    } else {
+        return Ok(None);
+    };
+    if texts.is_empty() || texts.iter().any(|t| t.is_empty()) {
+        return Err(input(format!("{field}: a comma-separated list of values")));
+    }
+    let vals = texts
+        .iter()
+        .map(|t| item(field, &Some(t.clone())).map(|v| v.unwrap_or(f64::NAN)))
+        .collect::<Result<Vec<_>, _>>()?;
+    if vals.len() > 1000 {
+        return Err(input(format!("{field}: at most 1000 values")));
+    }
+    Ok(Some(vals))
+}
+
+#[cfg(test)]
+mod list_tests {
+    use super::*;
+
+    #[test]
+    fn study_lists_come_from_flags_over_the_file() {
+        let arr = toml::Value::Array(vec![toml::Value::Integer(1), toml::Value::String("2".into())]);
+        let n = crate::fields::number;
+        assert_eq!(
+            study_list("x", &None, Some(&arr), n).unwrap(),
+            Some(vec![1.0, 2.0])
+        );
+        assert_eq!(
+            study_list("x", &Some("3, 4".into()), Some(&arr), n).unwrap(),
+            Some(vec![3.0, 4.0])
+        );
+        assert_eq!(study_list("x", &None, None, n).unwrap(), None);
+        assert_eq!(
+            study_list("x", &Some("1,".into()), None, n)
+                .unwrap_err()
+                .to_string(),
+            "x: a comma-separated list of values"
+        );
+        let s = StudyInput {
+            speeds: Some("1m/s,2m/s".into()),
+            thetas: Some("90".into()),
+            ..StudyInput::default()
+        }
+        .study(None)
+        .unwrap();
+        assert_eq!(s.speeds_m_s, vec![1.0, 2.0]);
+        assert_eq!(s.thetas_rad, vec![90f64.to_radians()]);
+    }
+}

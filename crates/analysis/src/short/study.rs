@@ -253,3 +253,110 @@ pub fn table_2_1_missions(body: &tetherdyn_models::body::Body) -> Vec<DimMission
         })
         .collect()
 }
+
+impl Parameter {
+    /// The `--vary-*` flag (and file key) of the parameter's list.
+    pub fn flag(self) -> &'static str {
+        match self {
+            Parameter::Tension => "vary-tension",
+            Parameter::Mass => "vary-mass",
+            Parameter::Speed => "vary-speed",
+            Parameter::Altitude => "vary-altitude",
+            Parameter::Length => "vary-length",
+        }
+    }
+}
+
+/// A `--vary-*` list (`field` its flag): 1 to 1000 comma-separated quantities of dimension `dim`,
+/// each finite and > 0 (>= 0 for `vary-tension`).
+pub fn vary_list(field: &str, text: &str, dim: crate::units::Dim) -> Result<Vec<f64>, crate::InputError> {
+    use crate::error::input;
+    let v: Vec<f64> = text
+        .split(',')
+        .map(|s| crate::units::parse(s, dim).map_err(|e| input(format!("{field}: {e}"))))
+        .collect::<Result<_, _>>()?;
+    if v.is_empty() || v.len() > 1000 {
+        return Err(input(format!("{field}: give 1 to 1000 comma-separated values")));
+    }
+    let tension = field == "vary-tension";
+    for &x in &v {
+        if !(x.is_finite() && (x > 0.0 || (tension && x >= 0.0))) {
+            let rule = if tension { ">= 0" } else { "> 0" };
+            return Err(input(format!("{field}: values must be {rule}, got {x}")));
+        }
+    }
+    Ok(v)
+}
+
+/// Refuses a study mission made invalid by its list entry, naming the list and the value, then
+/// the derived quantity.
+pub fn check_cases(cases: &[(Parameter, DimMission)]) -> Result<(), crate::InputError> {
+    for (p, c) in cases {
+        c.validate().map_err(|e| {
+            let value = match p {
+                Parameter::Tension => format!("{} N", c.tension_n),
+                Parameter::Mass => format!("{} kg", c.mass_kg),
+                Parameter::Speed => format!("{} m/s", c.speed_m_s),
+                Parameter::Altitude => format!("{} m", c.altitude_m),
+                Parameter::Length => format!("{} m", c.length_m),
+            };
+            crate::error::input(format!(
+                "{}: the value {value} gives an invalid mission: {e}",
+                p.flag()
+            ))
+        })?;
+    }
+    Ok(())
+}
+
+/// A fixed static friction must be at least every mission's sliding friction T0.
+pub fn check_static_friction<'a>(
+    static_friction_n: Option<f64>,
+    missions: impl Iterator<Item = &'a DimMission>,
+) -> Result<(), crate::InputError> {
+    if let Some(f) = static_friction_n {
+        for c in missions {
+            if c.tension_n > f {
+                return Err(crate::error::input(format!(
+                    "static-friction: must be >= every mission's T0 ({} mN), got {} mN",
+                    c.tension_n * 1e3,
+                    f * 1e3
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod list_tests {
+    use super::*;
+    use crate::units::Dim;
+
+    #[test]
+    fn vary_lists_parse_units_and_refuse_bad_values() {
+        assert_eq!(
+            vary_list("vary-tension", "50mN,0", Dim::Force).unwrap(),
+            vec![0.05, 0.0]
+        );
+        assert_eq!(
+            vary_list("vary-mass", "0kg", Dim::Mass).unwrap_err().to_string(),
+            "vary-mass: values must be > 0, got 0"
+        );
+        assert!(vary_list("vary-speed", "1m/s,x", Dim::Speed)
+            .unwrap_err()
+            .to_string()
+            .starts_with("vary-speed: "));
+    }
+
+    #[test]
+    fn a_static_friction_below_a_missions_t0_is_refused() {
+        let m = crate::fixtures::table_2_1_base();
+        assert!(check_static_friction(Some(1.0), [&m].into_iter()).is_ok());
+        let e = check_static_friction(Some(0.01), [&m].into_iter()).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "static-friction: must be >= every mission's T0 (75 mN), got 10 mN"
+        );
+    }
+}

@@ -4,7 +4,6 @@
 //! `commands/long.rs`.
 
 use anyhow::Result;
-pub use tetherdyn_analysis::fields::{number, quantity};
 use tetherdyn_analysis::long::{CaseInput, Outcome, RunResult};
 
 /// Case flags shared by `long` and `long-study` (all optional; defaults in the help).

@@ -6,18 +6,17 @@
 //! fixed parameters plus the lists `mass-ratios`, `speeds`, `eccentricities`, `altitudes`,
 //! `thetas` (arrays of numbers or strings with units).
 
-use crate::args::case::{check_integration, number, quantity, CaseArgs};
+use crate::args::case::{check_integration, CaseArgs};
 use crate::args::mission::body_constants;
 use crate::error::input;
 use crate::input_bail;
 use crate::outln;
 use crate::output::{csv_bytes, num, num_sig, short, OutputGuard};
 use crate::plot::lineplot::{save_plot, Curve};
-use crate::units::Dim;
 use anyhow::Result;
 use serde::Serialize;
 use std::path::PathBuf;
-use tetherdyn_analysis::long::{run_study, Case, CaseFile, CaseInput, ModelKind, Study, StudyRow};
+use tetherdyn_analysis::long::{run_study, Case, Study, StudyInput, StudyRow};
 
 /// Flags of `tetherdyn long-study`.
 #[derive(clap::Args)]
@@ -57,53 +56,6 @@ pub struct Args {
     /// Also write the figures as SVG.
     #[arg(long, help_heading = "Output")]
     pub svg: bool,
-}
-
-const LIST_KEYS: [&str; 6] = [
-    "mass-ratios",
-    "speeds",
-    "eccentricities",
-    "altitudes",
-    "thetas",
-    "model",
-];
-
-/// A list from a flag ("a,b,c") or a TOML array; each item parsed by `item`.
-fn list(
-    field: &str,
-    flag: &Option<String>,
-    file: Option<&toml::Value>,
-    item: impl Fn(&str, &Option<String>) -> std::result::Result<Option<f64>, tetherdyn_analysis::InputError>,
-) -> Result<Option<Vec<f64>>> {
-    let texts: Vec<String> = if let Some(f) = flag {
-        f.split(',').map(|s| s.trim().to_string()).collect()
-    } else if let Some(v) = file {
-        match v {
-            toml::Value::Array(a) => a
-                .iter()
-                .map(|x| match x {
-                    toml::Value::String(s) => Ok(s.clone()),
-                    toml::Value::Integer(i) => Ok(i.to_string()),
-                    toml::Value::Float(f) => Ok(f.to_string()),
-                    _ => Err(input(format!("{field}: items must be numbers or strings"))),
-                })
-                .collect::<Result<_>>()?,
-            _ => input_bail!("{field}: must be an array"),
-        }
-    } else {
-        return Ok(None);
-    };
-    if texts.is_empty() || texts.iter().any(|t| t.is_empty()) {
-        input_bail!("{field}: a comma-separated list of values");
-    }
-    let vals = texts
-        .iter()
-        .map(|t| item(field, &Some(t.clone())).map(|v| v.unwrap_or(f64::NAN)))
-        .collect::<std::result::Result<Vec<_>, _>>()?;
-    if vals.len() > 1000 {
-        input_bail!("{field}: at most 1000 values");
-    }
-    Ok(Some(vals))
 }
 
 /// One row of summary.csv.
@@ -160,55 +112,21 @@ fn row(r: &StudyRow) -> Row {
 /// Runs the subcommand.
 pub fn run(args: Args) -> Result<()> {
     crate::output::check_given(args.out.as_deref())?;
-    let (file, table, note) = match &args.case_file {
-        Some(p) => {
-            let f = CaseFile::read(p, &LIST_KEYS)?;
-            (f.input, Some(f.table), f.note)
-        }
-        None => (CaseInput::default(), None, None),
+    let file = match &args.case_file {
+        Some(p) => Some(StudyInput::read_file(p)?),
+        None => None,
     };
-    let get = |k: &str| table.as_ref().and_then(|t| t.get(k));
-    let mut base = args.case.input().over(file).case()?;
-    let model_name = match (&args.model, get("model")) {
-        (Some(m), _) => Some(m.clone()),
-        (None, Some(toml::Value::String(s))) => Some(s.clone()),
-        (None, Some(_)) => input_bail!("model: must be a string (massless, bead)"),
-        (None, None) => None,
-    };
-    base.model = match model_name.as_deref().unwrap_or("massless") {
-        "massless" => ModelKind::Massless,
-        "bead" => ModelKind::Bead,
-        other => input_bail!("model: unknown '{other}' (allowed: massless, bead)"),
-    };
-    let mut study = Study {
-        base: base.clone(),
-        ..Study::default()
-    };
-    study.eccentricities = vec![base.eccentricity];
-    study.altitudes_m = vec![base.altitude_m];
-    study.thetas_rad = vec![base.theta0_rad];
-    if let Some(v) = list("mass-ratios", &args.mass_ratios, get("mass-ratios"), number)? {
-        study.mass_ratios = v;
+    let note = file.as_ref().and_then(|f| f.note.clone());
+    let study = StudyInput {
+        case: args.case.input(),
+        model: args.model.clone(),
+        mass_ratios: args.mass_ratios.clone(),
+        speeds: args.speeds.clone(),
+        eccentricities: args.eccentricities.clone(),
+        altitudes: args.altitudes.clone(),
+        thetas: args.thetas.clone(),
     }
-    let speed = |f: &str, t: &Option<String>| quantity(f, t, Dim::Speed);
-    if let Some(v) = list("speeds", &args.speeds, get("speeds"), speed)? {
-        study.speeds_m_s = v;
-    }
-    if let Some(v) = list(
-        "eccentricities",
-        &args.eccentricities,
-        get("eccentricities"),
-        number,
-    )? {
-        study.eccentricities = v;
-    }
-    let alt = |f: &str, t: &Option<String>| quantity(f, t, Dim::Length);
-    if let Some(v) = list("altitudes", &args.altitudes, get("altitudes"), alt)? {
-        study.altitudes_m = v;
-    }
-    if let Some(v) = list("thetas", &args.thetas, get("thetas"), number)? {
-        study.thetas_rad = v.into_iter().map(f64::to_radians).collect();
-    }
+    .study(file.as_ref())?;
     if let Some(n) = args.threads {
         if n == 0 || n > 1024 {
             input_bail!("threads: must lie in [1, 1024]");

@@ -11,12 +11,13 @@ use crate::input_bail;
 use crate::outln;
 use crate::output::{csv_bytes, OutputGuard};
 use crate::output::{num, num_sig, short, signed};
-use crate::units::{parse, Dim};
+use crate::units::Dim;
 use anyhow::Result;
 use serde::Serialize;
 use std::path::PathBuf;
 use tetherdyn_analysis::short::study::{
-    one_at_a_time, run_study_braked, table_2_1_missions, DimFriction, Parameter, StudyRow, TABLE_2_1,
+    check_cases, check_static_friction, one_at_a_time, run_study_braked, table_2_1_missions, vary_list,
+    DimFriction, Parameter, StudyRow, TABLE_2_1,
 };
 use tetherdyn_models::short::TensionLaw;
 
@@ -113,41 +114,9 @@ fn row(r: &StudyRow, varied: Option<Parameter>, published: Option<(f64, f64)>) -
     }
 }
 
+/// A `--vary-*` list: the library's rule ([`vary_list`]).
 fn list(field: &str, text: &str, dim: Dim) -> Result<Vec<f64>> {
-    let v: Vec<f64> = text
-        .split(',')
-        .map(|s| parse(s, dim).map_err(|e| input(format!("{field}: {e}"))))
-        .collect::<Result<_>>()?;
-    if v.is_empty() || v.len() > 1000 {
-        input_bail!("{field}: give 1 to 1000 comma-separated values");
-    }
-    let tension = field == "vary-tension";
-    for &x in &v {
-        if !(x.is_finite() && (x > 0.0 || (tension && x >= 0.0))) {
-            let rule = if tension { ">= 0" } else { "> 0" };
-            input_bail!("{field}: values must be {rule}, got {x}");
-        }
-    }
-    Ok(v)
-}
-
-/// A fixed static friction must be at least every mission's sliding friction T0.
-fn check_static_friction<'a>(
-    static_friction_n: Option<f64>,
-    missions: impl Iterator<Item = &'a tetherdyn_models::short::DimMission>,
-) -> Result<()> {
-    if let Some(f) = static_friction_n {
-        for c in missions {
-            if c.tension_n > f {
-                input_bail!(
-                    "static-friction: must be >= every mission's T0 ({} mN), got {} mN",
-                    c.tension_n * 1e3,
-                    f * 1e3
-                );
-            }
-        }
-    }
-    Ok(())
+    Ok(vary_list(field, text, dim)?)
 }
 
 /// Runs the subcommand.
@@ -231,19 +200,7 @@ pub fn run(args: Args) -> Result<()> {
             );
         }
         let cases = one_at_a_time(&base, &vary);
-        for (p, c) in &cases {
-            // Name the list entry that made the mission invalid, then the derived quantity.
-            c.validate().map_err(|e| {
-                let (flag, value) = match p {
-                    Parameter::Tension => ("vary-tension", format!("{} N", c.tension_n)),
-                    Parameter::Mass => ("vary-mass", format!("{} kg", c.mass_kg)),
-                    Parameter::Speed => ("vary-speed", format!("{} m/s", c.speed_m_s)),
-                    Parameter::Altitude => ("vary-altitude", format!("{} m", c.altitude_m)),
-                    Parameter::Length => ("vary-length", format!("{} m", c.length_m)),
-                };
-                input(format!("{flag}: the value {value} gives an invalid mission: {e}"))
-            })?;
-        }
+        check_cases(&cases)?;
         check_static_friction(m.static_friction_n, cases.iter().map(|(_, c)| c))?;
         let missions: Vec<_> = cases.iter().map(|(_, c)| c.clone()).collect();
         let res = run_study_braked(&missions, friction, m.static_friction_n, &grid, &opts);

@@ -636,3 +636,222 @@ impl ElevatorRequest {
         })
     }
 }
+
+/// Most points of a taper profile (`points`).
+pub const MAX_PROFILE_POINTS: usize = 100_000;
+
+/// Refuses a taper profile of fewer than 2 or more than [`MAX_PROFILE_POINTS`] points.
+pub fn check_points(points: usize) -> Result<(), crate::InputError> {
+    if !(2..=MAX_PROFILE_POINTS).contains(&points) {
+        return Err(crate::error::input(format!(
+            "points: must be in [2, {MAX_PROFILE_POINTS}] (got {points})"
+        )));
+    }
+    Ok(())
+}
+
+/// One row of taper_profile.csv.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct ProfileRow {
+    /// Altitude above the mean radius, km.
+    pub altitude_km: f64,
+    /// Radius from the body's centre, km.
+    pub radius_km: f64,
+    /// A(r)/A(R).
+    pub area_ratio: f64,
+    /// Cross-section, m^2.
+    pub area_m2: f64,
+    /// Tether linear density, kg/m.
+    pub linear_density_kg_m: f64,
+    /// Tension, N.
+    pub tension_n: f64,
+}
+
+/// The rows of taper_profile.csv of `profile` for the sizing `s` of a tether of density
+/// `density_kg_m3`.
+pub fn profile_rows(profile: &[ProfilePoint], s: &Sizing, density_kg_m3: f64) -> Vec<ProfileRow> {
+    profile
+        .iter()
+        .map(|p| ProfileRow {
+            altitude_km: p.altitude_m / 1e3,
+            radius_km: p.radius_m / 1e3,
+            area_ratio: p.area_ratio,
+            area_m2: p.area_ratio * s.base_area_m2,
+            linear_density_kg_m: p.area_ratio * s.base_area_m2 * density_kg_m3,
+            tension_n: p.area_ratio * s.anchor_tension_n,
+        })
+        .collect()
+}
+
+/// One row of the material comparison (material_comparison.csv, `--compare`).
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct CompareRow {
+    /// The material's name.
+    pub material: String,
+    /// Ultimate tensile strength, GPa.
+    pub strength_gpa: f64,
+    /// Density, kg/m^3.
+    pub density_kg_m3: f64,
+    /// Characteristic length Lc (safety factor 1), km.
+    pub characteristic_length_km: f64,
+    /// Taper ratio at safety factor 1 (`None`: overflows).
+    pub taper_ratio_sf1: Option<f64>,
+    /// Taper ratio at safety factor 2 (`None`: overflows).
+    pub taper_ratio_sf2: Option<f64>,
+    /// At the run's safety factor.
+    pub taper_ratio: Option<f64>,
+    /// log10 of the taper ratio at the run's safety factor.
+    pub log10_taper_ratio: f64,
+    /// Tether mass / payload (`None`: no feasible sizing).
+    pub mass_ratio: Option<f64>,
+    /// (Tether + counterweight) / payload.
+    pub total_mass_ratio: Option<f64>,
+}
+
+/// The comparison row of material `m` on the body, top radius and anchor of `input` at its
+/// safety factor.
+pub fn compare_row(input: &ElevatorInput, m: &Material) -> Result<CompareRow, crate::InputError> {
+    let (body, sf) = (&input.body, input.safety_factor);
+    let lc = characteristic_length_m(m, 1.0).map_err(|e| crate::error::input(e.to_string()))?;
+    let sw = m.strength_pa / sf;
+    let ln_tr = ln_area_ratio(body, sw, m.density_kg_m3, body.synchronous_radius_m());
+    let sizing = size(&ElevatorInput {
+        material: m.clone(),
+        ..input.clone()
+    })
+    .ok();
+    Ok(CompareRow {
+        material: m.name.clone(),
+        strength_gpa: m.strength_pa / 1e9,
+        density_kg_m3: m.density_kg_m3,
+        characteristic_length_km: lc / 1e3,
+        taper_ratio_sf1: taper_ratio(body, m, 1.0).ok(),
+        taper_ratio_sf2: taper_ratio(body, m, 2.0).ok(),
+        taper_ratio: taper_ratio(body, m, sf).ok(),
+        log10_taper_ratio: ln_tr / std::f64::consts::LN_10,
+        mass_ratio: sizing.as_ref().map(|s| s.mass_ratio),
+        total_mass_ratio: sizing.as_ref().map(|s| s.total_mass_ratio),
+    })
+}
+
+/// The built-in materials, and `selected` after them when it is none of them.
+pub fn compared_materials(selected: &Material) -> Vec<Material> {
+    let mut mats = Material::builtin();
+    if !mats.iter().any(|m| m == selected) {
+        mats.push(selected.clone());
+    }
+    mats
+}
+
+/// The material comparison of `input`: one row per [`compared_materials`].
+pub fn compare(input: &ElevatorInput) -> Result<Vec<CompareRow>, crate::InputError> {
+    compared_materials(&input.material)
+        .iter()
+        .map(|m| compare_row(input, m))
+        .collect()
+}
+
+/// Highest taper ratio of a built-in material drawn beside the selected one: steel's 1e49 would
+/// flatten every other curve.
+pub const MAX_DRAWN_TAPER_RATIO: f64 = 1e13;
+
+/// One curve of the taper figure: its label and its points (altitude km, area ratio).
+pub type TaperCurve = (String, Vec<(f64, f64)>);
+
+/// The taper figure's curves (`n` points each): the selected material and the built-in ones
+/// whose taper ratio stays at most [`MAX_DRAWN_TAPER_RATIO`]; with them, each built-in material
+/// left out and why (one line each: `<name> not drawn in taper_profile.png: <why>`). The selected
+/// material is always drawn, or an error.
+pub fn taper_curves(
+    body: &Body,
+    selected: &Material,
+    sf: f64,
+    top_radius_m: f64,
+    n: usize,
+) -> Result<(Vec<TaperCurve>, Vec<String>), crate::InputError> {
+    use crate::error::input;
+    use crate::numfmt::sig;
+    let mut curves = Vec::new();
+    let mut left_out = Vec::new();
+    for m in compared_materials(selected) {
+        let is_selected = &m == selected;
+        let tr = match taper_ratio(body, &m, sf) {
+            Ok(tr) => tr,
+            Err(_) if is_selected => return Err(input("taper: area ratio overflows; cannot plot")),
+            Err(_) => {
+                left_out.push(format!(
+                    "{} not drawn in taper_profile.png: its area ratio overflows at safety factor {sf}, no feasible taper",
+                    m.name
+                ));
+                continue;
+            }
+        };
+        if tr > MAX_DRAWN_TAPER_RATIO && !is_selected {
+            left_out.push(format!(
+                "{} not drawn in taper_profile.png: its taper ratio {} is above {} and would flatten \
+                 the other curves",
+                m.name,
+                sig(tr, 3),
+                sig(MAX_DRAWN_TAPER_RATIO, 1)
+            ));
+            continue;
+        }
+        let prof = match taper_profile(body, &m, sf, top_radius_m, n) {
+            Ok(p) => p,
+            Err(e) if is_selected => return Err(input(e.to_string())),
+            Err(e) => {
+                left_out.push(format!("{} not drawn in taper_profile.png: {e}", m.name));
+                continue;
+            }
+        };
+        let pts: Vec<(f64, f64)> = prof.iter().map(|p| (p.altitude_m / 1e3, p.area_ratio)).collect();
+        if !is_selected
+            && pts
+                .iter()
+                .any(|p| !(p.0.is_finite() && p.1.is_finite() && p.1 > 0.0))
+        {
+            left_out.push(format!(
+                "{} not drawn in taper_profile.png: its area ratio leaves the plotted range",
+                m.name
+            ));
+            continue;
+        }
+        curves.push((format!("{} (TR {})", m.name, sig(tr, 3)), pts));
+    }
+    Ok((curves, left_out))
+}
+
+#[cfg(test)]
+mod compare_tests {
+    use super::*;
+
+    #[test]
+    fn the_comparison_lists_every_builtin_material_and_a_custom_one() {
+        let custom = Material {
+            name: "custom".into(),
+            ..Material::by_name("kevlar").unwrap()
+        };
+        let body = Body::earth();
+        let input = ElevatorInput {
+            top_radius_m: balance_radius_m(&body).unwrap(),
+            body,
+            material: custom,
+            safety_factor: 1.0,
+            anchor: Anchor::TensionN(1e4),
+        };
+        let rows = compare(&input).unwrap();
+        assert_eq!(rows.len(), Material::builtin().len() + 1);
+        assert_eq!(rows.last().unwrap().material, "custom");
+        let (curves, left_out) =
+            taper_curves(&input.body, &input.material, 1.0, input.top_radius_m, 11).unwrap();
+        assert!(curves.iter().any(|c| c.0.starts_with("custom")));
+        assert!(left_out
+            .iter()
+            .all(|w| w.contains("not drawn in taper_profile.png")));
+        assert!(check_points(1)
+            .unwrap_err()
+            .to_string()
+            .starts_with("points: must be in [2, 100000]"));
+        assert!(check_points(501).is_ok());
+    }
+}

@@ -7,16 +7,10 @@ use crate::error::input;
 use crate::outln;
 use crate::output::{csv_bytes, num, num_sig, out_dir, short, sig, write_atomic, write_figure_atomic};
 use anyhow::Result;
-use serde::Serialize;
 use std::path::PathBuf;
-use tetherdyn_analysis::elevator::{
-    self as el, Anchor, ElevatorInput, ElevatorRequest, ResolvedElevator, Sizing,
-};
+use tetherdyn_analysis::elevator::{self as el, CompareRow, ElevatorRequest, ResolvedElevator, Sizing};
 use tetherdyn_models::body::Body;
 use tetherdyn_models::material::Material;
-
-/// Most points of the taper profile (`--points`).
-const MAX_POINTS: usize = 100_000;
 
 /// Flags of `tetherdyn elevator`.
 #[derive(clap::Args)]
@@ -82,33 +76,6 @@ pub struct Args {
     json: bool,
 }
 
-/// One row of the material comparison.
-#[derive(Serialize)]
-struct CompareRow {
-    material: String,
-    strength_gpa: f64,
-    density_kg_m3: f64,
-    characteristic_length_km: f64,
-    taper_ratio_sf1: Option<f64>,
-    taper_ratio_sf2: Option<f64>,
-    /// At the run's safety factor.
-    taper_ratio: Option<f64>,
-    log10_taper_ratio: f64,
-    mass_ratio: Option<f64>,
-    total_mass_ratio: Option<f64>,
-}
-
-/// One row of taper_profile.csv.
-#[derive(Serialize)]
-struct ProfileRow {
-    altitude_km: f64,
-    radius_km: f64,
-    area_ratio: f64,
-    area_m2: f64,
-    linear_density_kg_m: f64,
-    tension_n: f64,
-}
-
 /// The body (and the body file's deprecation note, printed once the run goes on).
 fn request(a: &Args) -> Result<(ElevatorRequest, Option<String>)> {
     let mut note = None;
@@ -139,32 +106,6 @@ fn request(a: &Args) -> Result<(ElevatorRequest, Option<String>)> {
     ))
 }
 
-fn compare_row(body: &Body, m: &Material, sf: f64, top_radius_m: f64, anchor: Anchor) -> Result<CompareRow> {
-    let lc = el::characteristic_length_m(m, 1.0).map_err(|e| input(e.to_string()))?;
-    let sw = m.strength_pa / sf;
-    let ln_tr = el::ln_area_ratio(body, sw, m.density_kg_m3, body.synchronous_radius_m());
-    let sizing = el::size(&ElevatorInput {
-        body: body.clone(),
-        material: m.clone(),
-        safety_factor: sf,
-        top_radius_m,
-        anchor,
-    })
-    .ok();
-    Ok(CompareRow {
-        material: m.name.clone(),
-        strength_gpa: m.strength_pa / 1e9,
-        density_kg_m3: m.density_kg_m3,
-        characteristic_length_km: lc / 1e3,
-        taper_ratio_sf1: el::taper_ratio(body, m, 1.0).ok(),
-        taper_ratio_sf2: el::taper_ratio(body, m, 2.0).ok(),
-        taper_ratio: el::taper_ratio(body, m, sf).ok(),
-        log10_taper_ratio: ln_tr / std::f64::consts::LN_10,
-        mass_ratio: sizing.as_ref().map(|s| s.mass_ratio),
-        total_mass_ratio: sizing.as_ref().map(|s| s.total_mass_ratio),
-    })
-}
-
 /// Runs the subcommand: validates every input, computes, then writes the files (into --out or a
 /// new folder under ./runs/).
 pub fn run(args: Args) -> Result<()> {
@@ -175,34 +116,20 @@ pub fn run(args: Args) -> Result<()> {
         input: inp,
         top_default,
     } = req.resolve()?;
-    let (body, material, sf, top_radius_m, anchor) = (
+    let (body, material, sf, top_radius_m) = (
         inp.body.clone(),
         inp.material.clone(),
         inp.safety_factor,
         inp.top_radius_m,
-        inp.anchor,
     );
     let rs = body.synchronous_radius_m();
-    if !(2..=MAX_POINTS).contains(&args.points) {
-        return Err(input(format!(
-            "points: must be in [2, {MAX_POINTS}] (got {})",
-            args.points
-        )));
-    }
+    el::check_points(args.points)?;
     let sizing = el::size(&inp).map_err(|e| input(e.to_string()))?;
     let tr1 = el::taper_ratio(&body, &material, 1.0).ok();
     let tr2 = el::taper_ratio(&body, &material, 2.0).ok();
 
     let compare = if args.compare {
-        let mut rows = Vec::new();
-        let mut mats = Material::builtin();
-        if !mats.iter().any(|m| m == &material) {
-            mats.push(material.clone());
-        }
-        for m in &mats {
-            rows.push(compare_row(&body, m, sf, top_radius_m, anchor)?);
-        }
-        Some(rows)
+        Some(el::compare(&inp)?)
     } else {
         None
     };
@@ -217,20 +144,10 @@ pub fn run(args: Args) -> Result<()> {
     {
         let profile = el::taper_profile(&body, &material, sf, top_radius_m, args.points)
             .map_err(|e| input(e.to_string()))?;
-        let rows: Vec<ProfileRow> = profile
-            .iter()
-            .map(|p| ProfileRow {
-                altitude_km: p.altitude_m / 1e3,
-                radius_km: p.radius_m / 1e3,
-                area_ratio: p.area_ratio,
-                area_m2: p.area_ratio * sizing.base_area_m2,
-                linear_density_kg_m: p.area_ratio * sizing.base_area_m2 * material.density_kg_m3,
-                tension_n: p.area_ratio * sizing.anchor_tension_n,
-            })
-            .collect();
+        let rows = el::profile_rows(&profile, &sizing, material.density_kg_m3);
         let profile_csv = csv_bytes(rows)?;
         let compare_csv = compare.as_ref().map(|c| csv_bytes(c.iter())).transpose()?;
-        let (curves, not_drawn) = figure_curves(&body, &material, sf, top_radius_m, args.points.min(801))?;
+        let (curves, not_drawn) = el::taper_curves(&body, &material, sf, top_radius_m, args.points.min(801))?;
         left_out = not_drawn;
 
         let dir = out_dir(args.out.as_deref(), "elevator")?;
@@ -470,73 +387,4 @@ fn print_text(
     Ok(())
 }
 
-/// Highest taper ratio of a built-in material drawn beside the selected one: steel's 1e49 would
-/// flatten every other curve.
-const MAX_DRAWN_TAPER_RATIO: f64 = 1e13;
-
-/// (label, points (altitude_km, area_ratio)) of one curve of the figure.
-use crate::plot::elevator::{draw_figure, Curve};
-
-/// The figure's curves: the selected material and the built-in ones whose taper ratio stays at
-/// most [`MAX_DRAWN_TAPER_RATIO`]; with them, each built-in material left out and why (one
-/// line each, for the `--compare` warning: `<name> not drawn in taper_profile.png: <why>`). The selected material is always drawn, or an error.
-fn figure_curves(
-    body: &Body,
-    selected: &Material,
-    sf: f64,
-    top_radius_m: f64,
-    n: usize,
-) -> Result<(Vec<Curve>, Vec<String>)> {
-    let mut curves = Vec::new();
-    let mut left_out = Vec::new();
-    let mut mats: Vec<Material> = Material::builtin();
-    if !mats.iter().any(|m| m == selected) {
-        mats.push(selected.clone());
-    }
-    for m in mats {
-        let is_selected = &m == selected;
-        let tr = match el::taper_ratio(body, &m, sf) {
-            Ok(tr) => tr,
-            Err(_) if is_selected => return Err(input("taper: area ratio overflows; cannot plot")),
-            Err(_) => {
-                left_out.push(format!(
-                    "{} not drawn in taper_profile.png: its area ratio overflows at safety factor {sf}, no feasible taper",
-                    m.name
-                ));
-                continue;
-            }
-        };
-        if tr > MAX_DRAWN_TAPER_RATIO && !is_selected {
-            left_out.push(format!(
-                "{} not drawn in taper_profile.png: its taper ratio {} is above {} and would flatten \
-                 the other curves",
-                m.name,
-                sig(tr, 3),
-                sig(MAX_DRAWN_TAPER_RATIO, 1)
-            ));
-            continue;
-        }
-        let prof = match el::taper_profile(body, &m, sf, top_radius_m, n) {
-            Ok(p) => p,
-            Err(e) if is_selected => return Err(input(e.to_string())),
-            Err(e) => {
-                left_out.push(format!("{} not drawn in taper_profile.png: {e}", m.name));
-                continue;
-            }
-        };
-        let pts: Vec<(f64, f64)> = prof.iter().map(|p| (p.altitude_m / 1e3, p.area_ratio)).collect();
-        if !is_selected
-            && pts
-                .iter()
-                .any(|p| !(p.0.is_finite() && p.1.is_finite() && p.1 > 0.0))
-        {
-            left_out.push(format!(
-                "{} not drawn in taper_profile.png: its area ratio leaves the plotted range",
-                m.name
-            ));
-            continue;
-        }
-        curves.push((format!("{} (TR {})", m.name, sig(tr, 3)), pts));
-    }
-    Ok((curves, left_out))
-}
+use crate::plot::elevator::draw_figure;

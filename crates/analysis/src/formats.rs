@@ -1,6 +1,6 @@
 //! The output formats that more than one front end writes: the rows of `map`'s ips.csv and its
-//! summary.json (either model, whole or one shard), and the rows of `grid`'s grid.csv and its
-//! summary.json. The CLI writes them into run folders, the server serves them (so a download from
+//! summary.json (either model, whole or one shard), the rows of `grid`'s grid.csv and its
+//! summary.json, and the sub-grid and ranges of `design` and `identify`. The CLI writes them into run folders, the server serves them (so a download from
 //! the page is byte for byte the CLI's file), and Python can write the same files.
 //!
 //! CSV and JSON keep Rust's round-trip float formatting (serde), so that a file read back gives
@@ -9,6 +9,7 @@
 use crate::map::MapResult;
 use crate::mission::Resolved;
 use crate::numfmt::short;
+use crate::short::design::{OperatingRanges, SubGrid};
 use crate::short::grid::{Axis, GridSpec, Shard};
 use crate::short::sweep::{IpGrid, IpResult, Summary, Sweep, SweepOptions};
 use serde::{Deserialize, Serialize};
@@ -625,4 +626,55 @@ pub fn with_points(mut summary: GridSummary, spec: &GridSpec, points: &[(usize, 
             .collect(),
     );
     summary
+}
+
+/// The operating ranges of `design` and `identify` in display units (summary.json, `--json`).
+#[derive(Serialize)]
+pub struct RangesOut {
+    /// T0 range, mN.
+    pub tension_mn: [f64; 2],
+    /// mbar range, kg.
+    pub mass_kg: [f64; 2],
+    /// L'0 range, m/s.
+    pub speed_ms: [f64; 2],
+}
+
+impl RangesOut {
+    /// The ranges `r` (SI) in display units.
+    pub fn from(r: &OperatingRanges) -> Self {
+        RangesOut {
+            tension_mn: [r.tension_n.min * 1e3, r.tension_n.max * 1e3],
+            mass_kg: [r.mass_kg.min, r.mass_kg.max],
+            speed_ms: [r.speed_m_s.min, r.speed_m_s.max],
+        }
+    }
+}
+
+/// One row of subgrid.csv (`design`, `identify`).
+#[derive(Serialize)]
+pub struct SubGridRow {
+    /// Nondimensional tension T~0.
+    pub nd_tension: f64,
+    /// Nondimensional deployment speed L~'0.
+    pub nd_speed: f64,
+    /// Average deployment, %.
+    pub ad: f64,
+    /// Probability of full deployment, %.
+    pub pfd: f64,
+    /// IPs that did not finish within the time limit.
+    pub did_not_finish: usize,
+    /// Whether the point meets the design target.
+    pub meets_target: bool,
+}
+
+/// subgrid.csv of the sub-grid `sg`, in memory.
+pub fn subgrid_csv(sg: &SubGrid) -> std::io::Result<Vec<u8>> {
+    csv_bytes(sg.points.iter().map(|p| SubGridRow {
+        nd_tension: p.nd_tension,
+        nd_speed: p.nd_speed,
+        ad: p.ad,
+        pfd: p.pfd,
+        did_not_finish: p.did_not_finish,
+        meets_target: p.meets,
+    }))
 }

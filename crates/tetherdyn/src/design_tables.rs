@@ -1,56 +1,22 @@
 //! What `design` and `identify` print and write alike: ranges in display units, and the
-//! sub-grid's CSV and text tables.
+//! sub-grid's CSV and text tables (the rows are the library's, `tetherdyn_analysis::formats`).
 
-use crate::output::{csv_bytes, num, num_sig, short};
+use crate::output::{num, num_sig, short};
 use crate::{out, outln};
 use anyhow::Result;
-use serde::Serialize;
-use tetherdyn_analysis::short::design::{OperatingRanges, Parameter, SubGrid, Target};
+use tetherdyn_analysis::short::design::{Parameter, SubGrid, Target};
 
 /// A value in the unit the CLI shows for a parameter (T0 in mN, mbar in kg, L'0 in m/s).
 pub fn shown(p: Parameter, si: f64) -> (f64, &'static str) {
     p.shown(si)
 }
 
-/// Ranges in display units.
-#[derive(Serialize)]
-pub struct RangesOut {
-    pub tension_mn: [f64; 2],
-    pub mass_kg: [f64; 2],
-    pub speed_ms: [f64; 2],
-}
+/// The ranges and the sub-grid's rows as `design` and `identify` write them: the library's.
+pub use tetherdyn_analysis::formats::RangesOut;
 
-impl RangesOut {
-    pub fn from(r: &OperatingRanges) -> Self {
-        RangesOut {
-            tension_mn: [r.tension_n.min * 1e3, r.tension_n.max * 1e3],
-            mass_kg: [r.mass_kg.min, r.mass_kg.max],
-            speed_ms: [r.speed_m_s.min, r.speed_m_s.max],
-        }
-    }
-}
-
-/// One row of subgrid.csv.
-#[derive(Serialize)]
-pub struct SubGridRow {
-    pub nd_tension: f64,
-    pub nd_speed: f64,
-    pub ad: f64,
-    pub pfd: f64,
-    pub did_not_finish: usize,
-    pub meets_target: bool,
-}
-
-/// subgrid.csv bytes.
+/// subgrid.csv bytes (the library's format).
 pub fn subgrid_csv(sg: &SubGrid) -> Result<Vec<u8>> {
-    csv_bytes(sg.points.iter().map(|p| SubGridRow {
-        nd_tension: p.nd_tension,
-        nd_speed: p.nd_speed,
-        ad: p.ad,
-        pfd: p.pfd,
-        did_not_finish: p.did_not_finish,
-        meets_target: p.meets,
-    }))
+    Ok(tetherdyn_analysis::formats::subgrid_csv(sg)?)
 }
 
 /// Prints AD and PFD tables of a sub-grid: T~0 by rows (largest on top, as in the figures),

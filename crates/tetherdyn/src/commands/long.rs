@@ -38,7 +38,8 @@ use crate::args::case::{check_integration, CaseArgs};
 use crate::plot::lineplot::{save_plot, Curve};
 use serde::Serialize;
 use std::path::PathBuf;
-use tetherdyn_analysis::long::{run_case, stress_of, Case, CaseInput, ModelKind, RunResult, Section, Start};
+use tetherdyn_analysis::formats::{trajectory_rows, LongRunReport, TrajectoryRow};
+use tetherdyn_analysis::long::{run_case, Case, CaseInput, ModelKind, Start};
 /// Flags of `tetherdyn long`.
 #[derive(clap::Args)]
 pub struct Args {
@@ -70,119 +71,12 @@ pub struct Args {
     pub output: OutputArgs,
 }
 
-/// One row of trajectory.csv.
-#[derive(Serialize)]
-struct Row {
-    model: &'static str,
-    t_s: f64,
-    t_days: f64,
-    length_km: f64,
-    r_km: f64,
-    nu_deg: f64,
-    theta_deg: f64,
-    r_rate_m_s: f64,
-    nu_rate_deg_s: f64,
-    theta_rate_deg_s: f64,
-    length_rate_m_s: f64,
-    altitude_a_km: f64,
-    altitude_b_km: f64,
-    angular_momentum_kg_m2_s: f64,
-    energy_j: f64,
-    specific_energy_c_j_kg: f64,
-    beads: usize,
-    tension_deployer_n: f64,
-    tension_end_n: f64,
-    tension_max_n: f64,
-    tension_min_n: f64,
-}
-
-/// The report of one run (JSON and text).
-#[derive(Serialize)]
-pub(crate) struct RunReport {
-    model: &'static str,
-    outcome: &'static str,
-    event_time_s: f64,
-    event_time_days: f64,
-    full_length_time_s: Option<f64>,
-    final_length_km: f64,
-    r_min_km: f64,
-    r_max_km: f64,
-    r_final_km: f64,
-    theta_max_deg: f64,
-    min_end_altitude_km: f64,
-    contact_end: Option<char>,
-    contact_longitude_deg: Option<f64>,
-    contact_ground_speed_m_s: Option<f64>,
-    contact_descent_speed_m_s: Option<f64>,
-    angular_momentum_rel_drift: f64,
-    beads_final: usize,
-    max_tension_n: f64,
-    max_tension_time_s: f64,
-    max_tension_deployer_n: f64,
-    max_tension_end_n: f64,
-    min_tension_n: f64,
-    min_tension_time_s: f64,
-    slack_first_time_s: Option<f64>,
-    slack_intervals: usize,
-    slack_duration_s: f64,
-    area_m2: Option<f64>,
-    max_stress_pa: Option<f64>,
-    strength_pa: Option<f64>,
-    safety_factor: Option<f64>,
-    steps: usize,
-    rhs_evals: usize,
-    wall_time_s: f64,
-}
-
-impl RunReport {
-    /// The report of `r`, with the stress over `section` when one is given.
-    pub(crate) fn new(r: &RunResult, wall_time_s: f64, section: Option<&Section>) -> Self {
-        let t = &r.tension;
-        let stress = section.map(|s| stress_of(t, s));
-        RunReport {
-            model: r.model.name(),
-            outcome: r.outcome.name(),
-            event_time_s: r.event_time_s,
-            event_time_days: r.event_time_s / 86_400.0,
-            full_length_time_s: r.full_length_time_s,
-            final_length_km: r.final_length_m / 1e3,
-            r_min_km: r.r_min_m / 1e3,
-            r_max_km: r.r_max_m / 1e3,
-            r_final_km: r.r_final_m / 1e3,
-            theta_max_deg: r.theta_max_rad.to_degrees(),
-            min_end_altitude_km: r.min_end_altitude_m / 1e3,
-            contact_end: r.contact.map(|c| c.end),
-            contact_longitude_deg: r.contact.map(|c| c.longitude_deg),
-            contact_ground_speed_m_s: r.contact.map(|c| c.ground_speed_m_s),
-            contact_descent_speed_m_s: r.contact.map(|c| c.descent_speed_m_s),
-            angular_momentum_rel_drift: r.angular_momentum_rel_drift,
-            beads_final: r.beads_final,
-            max_tension_n: t.max_n,
-            max_tension_time_s: t.max_time_s,
-            max_tension_deployer_n: t.max_a_n,
-            max_tension_end_n: t.max_b_n,
-            min_tension_n: t.min_n,
-            min_tension_time_s: t.min_time_s,
-            slack_first_time_s: t.slack_first_time_s,
-            slack_intervals: t.slack_intervals,
-            slack_duration_s: t.slack_duration_s,
-            area_m2: section.map(|s| s.area_m2),
-            max_stress_pa: stress.map(|s| s.max_stress_pa),
-            strength_pa: section.and_then(|s| s.strength_pa),
-            safety_factor: stress.and_then(|s| s.safety_factor),
-            steps: r.steps,
-            rhs_evals: r.rhs_evals,
-            wall_time_s,
-        }
-    }
-}
-
 #[derive(Serialize)]
 struct Report<'a> {
     /// The first (or only) run's figures at the top level.
     #[serde(flatten)]
-    first: &'a RunReport,
-    runs: &'a [RunReport],
+    first: &'a LongRunReport,
+    runs: &'a [LongRunReport],
     case: CaseEcho<'a>,
     out_dir: String,
 }
@@ -233,7 +127,7 @@ pub fn run(args: Args) -> Result<()> {
         results.push((r, t0.elapsed().as_secs_f64()));
     }
     check_integration(results.iter().map(|(r, _)| r))?;
-    let rows: Vec<Row> = results.iter().flat_map(|(r, _)| rows_of(r)).collect();
+    let rows: Vec<TrajectoryRow> = results.iter().flat_map(|(r, _)| trajectory_rows(r)).collect();
     if rows.iter().any(|r| {
         !(r.r_km.is_finite()
             && r.theta_deg.is_finite()
@@ -325,9 +219,9 @@ pub fn run(args: Args) -> Result<()> {
         &tension_curves,
     )?;
 
-    let reports: Vec<RunReport> = results
+    let reports: Vec<LongRunReport> = results
         .iter()
-        .map(|(r, w)| RunReport::new(r, *w, section.as_ref()))
+        .map(|(r, w)| LongRunReport::new(r, *w, section.as_ref()))
         .collect();
     let report = Report {
         first: &reports[0],
@@ -483,35 +377,6 @@ pub(crate) fn title_of(c: &Case) -> String {
         t += &format!(" ({})", c.body.name);
     }
     t
-}
-
-fn rows_of(r: &RunResult) -> Vec<Row> {
-    r.samples
-        .iter()
-        .map(|s| Row {
-            model: r.model.name(),
-            t_s: s.t_s,
-            t_days: s.t_s / 86_400.0,
-            length_km: s.length_m / 1e3,
-            r_km: s.r_m / 1e3,
-            nu_deg: s.nu_rad.to_degrees(),
-            theta_deg: s.theta_rad.to_degrees(),
-            r_rate_m_s: s.r_rate_m_s,
-            nu_rate_deg_s: s.nu_rate_rad_s.to_degrees(),
-            theta_rate_deg_s: s.theta_rate_rad_s.to_degrees(),
-            length_rate_m_s: s.length_rate_m_s,
-            altitude_a_km: s.altitude_a_m / 1e3,
-            altitude_b_km: s.altitude_b_m / 1e3,
-            angular_momentum_kg_m2_s: s.angular_momentum_kg_m2_s,
-            energy_j: s.energy_j,
-            specific_energy_c_j_kg: s.specific_energy_c_j_kg,
-            beads: s.beads,
-            tension_deployer_n: s.tension_a_n,
-            tension_end_n: s.tension_b_n,
-            tension_max_n: s.tension_max_n,
-            tension_min_n: s.tension_min_n,
-        })
-        .collect()
 }
 
 /// A force for the text report: N with 5 significant digits (`245.28 N`, `7.8490e-3 N`).

@@ -7,12 +7,13 @@
 //! CSV and JSON keep Rust's round-trip float formatting (serde), so that a file read back gives
 //! the same numbers bit for bit.
 
-use crate::long::{stress_of, RunResult, Section};
+use crate::long::{stress_of, RunResult, Section, StudyRow as LongStudyRow};
 use crate::map::MapResult;
 use crate::mission::Resolved;
 use crate::numfmt::short;
 use crate::short::design::{OperatingRanges, SubGrid};
 use crate::short::grid::{Axis, GridSpec, Shard};
+use crate::short::study::{Parameter, StudyRow};
 use crate::short::sweep::{IpGrid, IpResult, Summary, Sweep, SweepOptions};
 use serde::{Deserialize, Serialize};
 use tetherdyn_models::short::{Brake, DimMission, TensionLaw};
@@ -870,4 +871,146 @@ pub fn trajectory_rows(r: &RunResult) -> Vec<TrajectoryRow> {
             tension_min_n: s.tension_min_n,
         })
         .collect()
+}
+
+/// One row of `long-study`'s summary.csv.
+#[derive(Serialize)]
+pub struct LongStudyCsvRow {
+    /// Position in the study (mass ratio slowest, then speed, e, altitude, theta).
+    pub index: usize,
+    /// The model's name.
+    pub model: &'static str,
+    /// Mass ratio m~.
+    pub mass_ratio: f64,
+    /// Deployment rate L'0, m/s.
+    pub speed_m_s: f64,
+    /// Eccentricity of C's initial orbit.
+    pub eccentricity: f64,
+    /// Starting altitude, km.
+    pub altitude_km: f64,
+    /// Initial tether angle theta(0), deg.
+    pub theta0_deg: f64,
+    /// The outcome's name.
+    pub outcome: &'static str,
+    /// Time of the ending event, s.
+    pub event_time_s: f64,
+    /// The same, days.
+    pub event_time_days: f64,
+    /// When the full length was reached, s.
+    pub full_length_time_s: Option<f64>,
+    /// Final deployed length, km.
+    pub final_length_km: f64,
+    /// Smallest distance of C from the body's centre, km.
+    pub r_min_km: f64,
+    /// Largest distance, km.
+    pub r_max_km: f64,
+    /// Final distance, km.
+    pub r_final_km: f64,
+    /// Largest tether angle from the local vertical, deg.
+    pub theta_max_deg: f64,
+    /// Lowest altitude of an end body, km.
+    pub min_end_altitude_km: f64,
+    /// Longitude of a surface contact, deg.
+    pub contact_longitude_deg: Option<f64>,
+    /// Speed over the ground at contact, m/s.
+    pub contact_ground_speed_m_s: Option<f64>,
+    /// Integration steps.
+    pub steps: usize,
+}
+
+/// The summary.csv row of one case of a long-tether study.
+pub fn long_study_row(r: &LongStudyRow) -> LongStudyCsvRow {
+    let (c, x) = (&r.case, &r.result);
+    LongStudyCsvRow {
+        index: r.index,
+        model: x.model.name(),
+        mass_ratio: c.mass_ratio,
+        speed_m_s: c.speed_m_s,
+        eccentricity: c.eccentricity,
+        altitude_km: c.altitude_m / 1e3,
+        theta0_deg: c.theta0_rad.to_degrees(),
+        outcome: x.outcome.name(),
+        event_time_s: x.event_time_s,
+        event_time_days: x.event_time_s / 86_400.0,
+        full_length_time_s: x.full_length_time_s,
+        final_length_km: x.final_length_m / 1e3,
+        r_min_km: x.r_min_m / 1e3,
+        r_max_km: x.r_max_m / 1e3,
+        r_final_km: x.r_final_m / 1e3,
+        theta_max_deg: x.theta_max_rad.to_degrees(),
+        min_end_altitude_km: x.min_end_altitude_m / 1e3,
+        contact_longitude_deg: x.contact.map(|k| k.longitude_deg),
+        contact_ground_speed_m_s: x.contact.map(|k| k.ground_speed_m_s),
+        steps: x.steps,
+    }
+}
+
+/// One row of `study`'s study.csv and `--json` output.
+#[derive(Serialize)]
+pub struct StudyCsvRow {
+    /// The parameter varied (none for Table 2.1).
+    pub varied: Option<Parameter>,
+    /// T0, mN.
+    pub tension_mn: f64,
+    /// mbar, kg.
+    pub mass_kg: f64,
+    /// L'0, m/s.
+    pub speed_ms: f64,
+    /// Orbital altitude h, km.
+    pub altitude_km: f64,
+    /// Tether length Lf, km.
+    pub length_km: f64,
+    /// Nondimensional tension T~0.
+    pub nd_tension: f64,
+    /// Nondimensional deployment speed L~'0.
+    pub nd_speed: f64,
+    /// Average deployment, %.
+    pub ad: f64,
+    /// Probability of full deployment, %.
+    pub pfd: f64,
+    /// AD weighted by solid angle, %.
+    pub ad_solid_angle: f64,
+    /// PFD weighted by solid angle, %.
+    pub pfd_solid_angle: f64,
+    /// IPs that did not finish within the time limit.
+    pub did_not_finish: usize,
+    /// IPs held by the brake at the time limit.
+    pub held: usize,
+    #[serde(skip)]
+    /// IPs whose integration failed (not written).
+    pub failed: usize,
+    /// Table 2.1: the published AD, %.
+    pub published_ad: Option<f64>,
+    /// Table 2.1: the published PFD, %.
+    pub published_pfd: Option<f64>,
+    /// Table 2.1: AD minus the published AD.
+    pub ad_diff: Option<f64>,
+    /// Table 2.1: PFD minus the published PFD.
+    pub pfd_diff: Option<f64>,
+}
+
+/// The study.csv row of one study mission: the parameter `varied`, Table 2.1's published
+/// (AD, PFD) when given.
+pub fn study_row(r: &StudyRow, varied: Option<Parameter>, published: Option<(f64, f64)>) -> StudyCsvRow {
+    StudyCsvRow {
+        varied,
+        tension_mn: r.tension_mn,
+        mass_kg: r.mass_kg,
+        speed_ms: r.speed_ms,
+        altitude_km: r.altitude_km,
+        length_km: r.length_km,
+        nd_tension: r.nd_tension,
+        nd_speed: r.nd_speed,
+        ad: r.ad,
+        pfd: r.pfd,
+        ad_solid_angle: r.ad_solid_angle,
+        pfd_solid_angle: r.pfd_solid_angle,
+        did_not_finish: r.did_not_finish,
+        held: r.summary.held,
+        failed: r.summary.failed,
+        published_ad: published.map(|p| p.0),
+        published_pfd: published.map(|p| p.1),
+        ad_diff: published.map(|p| r.ad - p.0),
+        pfd_diff: published.map(|p| r.pfd - p.1),
+    }
 }

@@ -16,6 +16,7 @@ use crate::plot::lineplot::{save_plot, Curve};
 use anyhow::Result;
 use serde::Serialize;
 use std::path::PathBuf;
+use tetherdyn_analysis::formats::{long_study_row, LongStudyCsvRow};
 use tetherdyn_analysis::long::{run_study, Case, Study, StudyInput, StudyRow};
 
 /// Flags of `tetherdyn long-study`.
@@ -56,57 +57,6 @@ pub struct Args {
     /// Also write the figures as SVG.
     #[arg(long, help_heading = "Output")]
     pub svg: bool,
-}
-
-/// One row of summary.csv.
-#[derive(Serialize)]
-struct Row {
-    index: usize,
-    model: &'static str,
-    mass_ratio: f64,
-    speed_m_s: f64,
-    eccentricity: f64,
-    altitude_km: f64,
-    theta0_deg: f64,
-    outcome: &'static str,
-    event_time_s: f64,
-    event_time_days: f64,
-    full_length_time_s: Option<f64>,
-    final_length_km: f64,
-    r_min_km: f64,
-    r_max_km: f64,
-    r_final_km: f64,
-    theta_max_deg: f64,
-    min_end_altitude_km: f64,
-    contact_longitude_deg: Option<f64>,
-    contact_ground_speed_m_s: Option<f64>,
-    steps: usize,
-}
-
-fn row(r: &StudyRow) -> Row {
-    let (c, x) = (&r.case, &r.result);
-    Row {
-        index: r.index,
-        model: x.model.name(),
-        mass_ratio: c.mass_ratio,
-        speed_m_s: c.speed_m_s,
-        eccentricity: c.eccentricity,
-        altitude_km: c.altitude_m / 1e3,
-        theta0_deg: c.theta0_rad.to_degrees(),
-        outcome: x.outcome.name(),
-        event_time_s: x.event_time_s,
-        event_time_days: x.event_time_s / 86_400.0,
-        full_length_time_s: x.full_length_time_s,
-        final_length_km: x.final_length_m / 1e3,
-        r_min_km: x.r_min_m / 1e3,
-        r_max_km: x.r_max_m / 1e3,
-        r_final_km: x.r_final_m / 1e3,
-        theta_max_deg: x.theta_max_rad.to_degrees(),
-        min_end_altitude_km: x.min_end_altitude_m / 1e3,
-        contact_longitude_deg: x.contact.map(|k| k.longitude_deg),
-        contact_ground_speed_m_s: x.contact.map(|k| k.ground_speed_m_s),
-        steps: x.steps,
-    }
 }
 
 /// Runs the subcommand.
@@ -168,7 +118,7 @@ pub fn run(args: Args) -> Result<()> {
     }
     let mut out = OutputGuard::create(args.out.as_deref(), "long-study")?;
     let dir = out.dir().to_path_buf();
-    let table_rows: Vec<Row> = rows.iter().map(row).collect();
+    let table_rows: Vec<LongStudyCsvRow> = rows.iter().map(long_study_row).collect();
     out.write("summary.csv", &csv_bytes(&table_rows)?)?;
     let figures = figures(&mut out, &study, &rows, args.svg)?;
     out.commit();
@@ -176,7 +126,7 @@ pub fn run(args: Args) -> Result<()> {
     if args.json {
         #[derive(Serialize)]
         struct Out<'a> {
-            cases: &'a [Row],
+            cases: &'a [LongStudyCsvRow],
             figures: &'a [String],
             out_dir: String,
         }

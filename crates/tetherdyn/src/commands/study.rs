@@ -13,11 +13,11 @@ use crate::output::{csv_bytes, OutputGuard};
 use crate::output::{num, num_sig, short, signed};
 use crate::units::Dim;
 use anyhow::Result;
-use serde::Serialize;
 use std::path::PathBuf;
+use tetherdyn_analysis::formats::{study_row, StudyCsvRow};
 use tetherdyn_analysis::short::study::{
     check_cases, check_static_friction, one_at_a_time, run_study_braked, table_2_1_missions, vary_list,
-    DimFriction, Parameter, StudyRow, TABLE_2_1,
+    DimFriction, Parameter, TABLE_2_1,
 };
 use tetherdyn_models::short::TensionLaw;
 
@@ -63,55 +63,6 @@ pub struct Args {
     /// Print a JSON array of rows on stdout instead of the table.
     #[arg(long, help_heading = "Output")]
     pub json: bool,
-}
-
-/// One CSV/JSON row.
-#[derive(Serialize)]
-struct Row {
-    varied: Option<Parameter>,
-    tension_mn: f64,
-    mass_kg: f64,
-    speed_ms: f64,
-    altitude_km: f64,
-    length_km: f64,
-    nd_tension: f64,
-    nd_speed: f64,
-    ad: f64,
-    pfd: f64,
-    ad_solid_angle: f64,
-    pfd_solid_angle: f64,
-    did_not_finish: usize,
-    held: usize,
-    #[serde(skip)]
-    failed: usize,
-    published_ad: Option<f64>,
-    published_pfd: Option<f64>,
-    ad_diff: Option<f64>,
-    pfd_diff: Option<f64>,
-}
-
-fn row(r: &StudyRow, varied: Option<Parameter>, published: Option<(f64, f64)>) -> Row {
-    Row {
-        varied,
-        tension_mn: r.tension_mn,
-        mass_kg: r.mass_kg,
-        speed_ms: r.speed_ms,
-        altitude_km: r.altitude_km,
-        length_km: r.length_km,
-        nd_tension: r.nd_tension,
-        nd_speed: r.nd_speed,
-        ad: r.ad,
-        pfd: r.pfd,
-        ad_solid_angle: r.ad_solid_angle,
-        pfd_solid_angle: r.pfd_solid_angle,
-        did_not_finish: r.did_not_finish,
-        held: r.summary.held,
-        failed: r.summary.failed,
-        published_ad: published.map(|p| p.0),
-        published_pfd: published.map(|p| p.1),
-        ad_diff: published.map(|p| r.ad - p.0),
-        pfd_diff: published.map(|p| r.pfd - p.1),
-    }
 }
 
 /// A `--vary-*` list: the library's rule ([`vary_list`]).
@@ -184,14 +135,14 @@ pub fn run(args: Args) -> Result<()> {
         input_bail!("table-2-1: cannot be combined with --vary-* flags");
     }
 
-    let rows: Vec<Row> = if args.table_2_1 {
+    let rows: Vec<StudyCsvRow> = if args.table_2_1 {
         let body = constants_body(args.mission.constants.as_deref().unwrap_or("mantri2007"))?;
         let missions = table_2_1_missions(&body);
         check_static_friction(m.static_friction_n, missions.iter())?;
         let res = run_study_braked(&missions, friction, m.static_friction_n, &grid, &opts);
         res.iter()
             .zip(TABLE_2_1.iter())
-            .map(|(r, p)| row(r, None, Some((p.ad, p.pfd))))
+            .map(|(r, p)| study_row(r, None, Some((p.ad, p.pfd))))
             .collect()
     } else {
         if vary.is_empty() {
@@ -206,7 +157,7 @@ pub fn run(args: Args) -> Result<()> {
         let res = run_study_braked(&missions, friction, m.static_friction_n, &grid, &opts);
         res.iter()
             .zip(&cases)
-            .map(|(r, (p, _))| row(r, Some(*p), None))
+            .map(|(r, (p, _))| study_row(r, Some(*p), None))
             .collect()
     };
 

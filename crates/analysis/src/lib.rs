@@ -1,6 +1,8 @@
 //! Analyses composed from models and numerics: IP sweeps, AD/PFD metrics, grids, studies,
 //! mission design and identification, elevator sizing. Pure functions from typed inputs to typed
-//! results; no terminal or file I/O here.
+//! results; no terminal I/O here. Files are read and written only where every front end needs the
+//! same bytes: the input files (mission and case files), the output formats ([`formats`]) and the
+//! run folders of resumable and sharded runs ([`resume`]).
 //!
 //! A whole map of one dimensional mission (the dissertation's Table 2.1, row 5):
 //!

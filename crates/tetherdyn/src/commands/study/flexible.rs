@@ -9,70 +9,9 @@ use crate::progress::bar;
 use crate::units::Dim;
 use crate::{errln, input_bail, outln};
 use anyhow::Result;
-use serde::Serialize;
-use tetherdyn_analysis::flexible::{self as flexible_lib, FlexParameter, FlexStudyRow};
+use tetherdyn_analysis::flexible::{self as flexible_lib, FlexParameter};
+use tetherdyn_analysis::formats::{flex_study_row, FlexStudyCsvRow};
 use tetherdyn_analysis::short::sweep::SweepOptions;
-
-/// One CSV/JSON row: the dumbbell study's columns (`varied` to `held`), then the flexible
-/// model's and the dumbbell's of the same mission.
-#[derive(Serialize)]
-struct Row {
-    varied: &'static str,
-    tension_mn: f64,
-    mass_kg: f64,
-    speed_ms: f64,
-    altitude_km: f64,
-    length_km: f64,
-    nd_tension: f64,
-    nd_speed: f64,
-    ad: f64,
-    pfd: f64,
-    ad_solid_angle: f64,
-    pfd_solid_angle: f64,
-    did_not_finish: usize,
-    held: usize,
-    mass_a_kg: f64,
-    mass_b_kg: f64,
-    segments: usize,
-    max_tension_n: f64,
-    dumbbell_ad: f64,
-    dumbbell_pfd: f64,
-    dumbbell_ad_solid_angle: f64,
-    dumbbell_pfd_solid_angle: f64,
-    dumbbell_did_not_finish: usize,
-    #[serde(skip)]
-    failed: usize,
-}
-
-fn row(r: &FlexStudyRow) -> Row {
-    let s = &r.row;
-    Row {
-        varied: r.varied.name(),
-        tension_mn: s.tension_mn,
-        mass_kg: s.mass_kg,
-        speed_ms: s.speed_ms,
-        altitude_km: s.altitude_km,
-        length_km: s.length_km,
-        nd_tension: s.nd_tension,
-        nd_speed: s.nd_speed,
-        ad: s.ad,
-        pfd: s.pfd,
-        ad_solid_angle: s.ad_solid_angle,
-        pfd_solid_angle: s.pfd_solid_angle,
-        did_not_finish: s.did_not_finish,
-        held: s.summary.held,
-        mass_a_kg: r.mass_a_kg,
-        mass_b_kg: r.mass_b_kg,
-        segments: r.segments,
-        max_tension_n: r.max_tension_n,
-        dumbbell_ad: r.dumbbell.ad,
-        dumbbell_pfd: r.dumbbell.pfd,
-        dumbbell_ad_solid_angle: r.dumbbell.ad_solid_angle,
-        dumbbell_pfd_solid_angle: r.dumbbell.pfd_solid_angle,
-        dumbbell_did_not_finish: r.dumbbell.did_not_finish,
-        failed: s.summary.failed,
-    }
-}
 
 /// `study --model flexible`.
 pub fn study(args: super::Args) -> Result<()> {
@@ -131,7 +70,7 @@ pub fn study(args: super::Args) -> Result<()> {
     let pb = bar((n_ips * cases.len()) as u64, args.json, "study", "IPs");
     let res = flexible_lib::study(&cases, &grid, &SweepOptions::default(), &|k| pb.inc(k as u64))?;
     pb.finish_and_clear();
-    let rows: Vec<Row> = res.iter().map(row).collect();
+    let rows: Vec<FlexStudyCsvRow> = res.iter().map(flex_study_row).collect();
     let failed: usize = rows.iter().map(|r| r.failed).sum();
     let first = rows
         .iter()

@@ -8,7 +8,7 @@
 //! the same numbers bit for bit.
 
 use crate::flexible::FlexStudyRow;
-use crate::long::{stress_of, RunResult, Section, StudyRow as LongStudyRow};
+use crate::long::{stress_of, Case, RunResult, Section, Start, StudyRow as LongStudyRow};
 use crate::map::MapResult;
 use crate::mission::Resolved;
 use crate::numfmt::short;
@@ -1099,5 +1099,78 @@ pub fn flex_study_row(r: &FlexStudyRow) -> FlexStudyCsvRow {
         dumbbell_pfd_solid_angle: r.dumbbell.pfd_solid_angle,
         dumbbell_did_not_finish: r.dumbbell.did_not_finish,
         failed: s.summary.failed,
+    }
+}
+
+/// summary.json and the `--json` output of `long`: the first (or only) run's figures at the top
+/// level, every run, the case's main parameters and the output folder.
+#[derive(Serialize)]
+pub struct LongReport<'a> {
+    /// The first (or only) run's figures at the top level.
+    #[serde(flatten)]
+    first: &'a LongRunReport,
+    runs: &'a [LongRunReport],
+    case: CaseEcho<'a>,
+    out_dir: String,
+}
+
+/// The case's main parameters, echoed in the report.
+#[derive(Serialize)]
+struct CaseEcho<'a> {
+    body: &'a str,
+    mass_kg: f64,
+    mass_ratio: f64,
+    speed_m_s: f64,
+    initial_length_m: f64,
+    final_length_km: f64,
+    altitude_km: f64,
+    eccentricity: f64,
+    start: &'static str,
+    theta0_deg: f64,
+    duration_s: Option<f64>,
+    linear_density_kg_m: f64,
+    bead_spacing_km: f64,
+    material: Option<&'a str>,
+    area_m2: Option<f64>,
+    /// "area" (given) or "linear-density/density".
+    area_from: Option<&'static str>,
+}
+
+impl<'a> LongReport<'a> {
+    /// The report of the runs `reports` (at least one) of the case `base` (its cross-section
+    /// `section`, if any), written into `out_dir`.
+    pub fn new(
+        reports: &'a [LongRunReport],
+        base: &'a Case,
+        section: Option<&'a Section>,
+        out_dir: String,
+    ) -> Self {
+        LongReport {
+            first: &reports[0],
+            runs: reports,
+            case: CaseEcho {
+                body: &base.body.name,
+                mass_kg: base.mass_kg,
+                mass_ratio: base.mass_ratio,
+                speed_m_s: base.speed_m_s,
+                initial_length_m: base.initial_length_m,
+                final_length_km: base.final_length_m / 1e3,
+                altitude_km: base.altitude_m / 1e3,
+                eccentricity: base.eccentricity,
+                start: if base.start == Start::Perigee {
+                    "perigee"
+                } else {
+                    "apogee"
+                },
+                theta0_deg: base.theta0_rad.to_degrees(),
+                duration_s: base.duration_s,
+                linear_density_kg_m: base.linear_density_kg_m,
+                bead_spacing_km: base.bead_spacing_m / 1e3,
+                material: section.and_then(|s| s.material.as_deref()),
+                area_m2: section.map(|s| s.area_m2),
+                area_from: section.map(|s| s.area_from),
+            },
+            out_dir,
+        }
     }
 }

@@ -36,9 +36,8 @@ use anyhow::Result;
 
 use crate::args::case::{check_integration, CaseArgs};
 use crate::plot::lineplot::{save_plot, Curve};
-use serde::Serialize;
 use std::path::PathBuf;
-use tetherdyn_analysis::formats::{trajectory_rows, LongRunReport, TrajectoryRow};
+use tetherdyn_analysis::formats::{trajectory_rows, LongReport, LongRunReport, TrajectoryRow};
 use tetherdyn_analysis::long::{run_case, Case, CaseInput, ModelKind, Start};
 /// Flags of `tetherdyn long`.
 #[derive(clap::Args)]
@@ -69,38 +68,6 @@ pub struct Args {
     pub area: Option<String>,
     #[command(flatten)]
     pub output: OutputArgs,
-}
-
-#[derive(Serialize)]
-struct Report<'a> {
-    /// The first (or only) run's figures at the top level.
-    #[serde(flatten)]
-    first: &'a LongRunReport,
-    runs: &'a [LongRunReport],
-    case: CaseEcho<'a>,
-    out_dir: String,
-}
-
-/// The case's main parameters, echoed in the report.
-#[derive(Serialize)]
-struct CaseEcho<'a> {
-    body: &'a str,
-    mass_kg: f64,
-    mass_ratio: f64,
-    speed_m_s: f64,
-    initial_length_m: f64,
-    final_length_km: f64,
-    altitude_km: f64,
-    eccentricity: f64,
-    start: &'static str,
-    theta0_deg: f64,
-    duration_s: Option<f64>,
-    linear_density_kg_m: f64,
-    bead_spacing_km: f64,
-    material: Option<&'a str>,
-    area_m2: Option<f64>,
-    /// "area" (given) or "linear-density/density".
-    area_from: Option<&'static str>,
 }
 
 /// Runs the subcommand.
@@ -223,33 +190,7 @@ pub fn run(args: Args) -> Result<()> {
         .iter()
         .map(|(r, w)| LongRunReport::new(r, *w, section.as_ref()))
         .collect();
-    let report = Report {
-        first: &reports[0],
-        runs: &reports,
-        case: CaseEcho {
-            body: &base.body.name,
-            mass_kg: base.mass_kg,
-            mass_ratio: base.mass_ratio,
-            speed_m_s: base.speed_m_s,
-            initial_length_m: base.initial_length_m,
-            final_length_km: base.final_length_m / 1e3,
-            altitude_km: base.altitude_m / 1e3,
-            eccentricity: base.eccentricity,
-            start: if base.start == Start::Perigee {
-                "perigee"
-            } else {
-                "apogee"
-            },
-            theta0_deg: base.theta0_rad.to_degrees(),
-            duration_s: base.duration_s,
-            linear_density_kg_m: base.linear_density_kg_m,
-            bead_spacing_km: base.bead_spacing_m / 1e3,
-            material: section.as_ref().and_then(|s| s.material.as_deref()),
-            area_m2: section.as_ref().map(|s| s.area_m2),
-            area_from: section.as_ref().map(|s| s.area_from),
-        },
-        out_dir: dir.display().to_string(),
-    };
+    let report = LongReport::new(&reports, &base, section.as_ref(), dir.display().to_string());
     let json = serde_json::to_string_pretty(&report)?;
     out.write("summary.json", json.as_bytes())?;
     out.commit();

@@ -821,6 +821,54 @@ pub fn taper_curves(
     Ok((curves, left_out))
 }
 
+/// The elevator's summary as JSON (the CLI's `--json` object, without its `files`): the sizing
+/// `s` of `input`, whether the top radius is Pearson's balance radius (`top_default`), the
+/// taper ratios at safety factors 1 and 2 and, when given, the material comparison.
+pub fn summary_json(
+    input: &ElevatorInput,
+    top_default: bool,
+    s: &Sizing,
+    compare: Option<&[CompareRow]>,
+) -> Result<serde_json::Value, serde_json::Error> {
+    let (body, material, sf) = (&input.body, &input.material, input.safety_factor);
+    let tr1 = taper_ratio(body, material, 1.0).ok();
+    let tr2 = taper_ratio(body, material, 2.0).ok();
+    let mut v = serde_json::json!({
+        "body": body,
+        "material": material,
+        "safety_factor": sf,
+        "synchronous_radius_km": s.synchronous_radius_m / 1e3,
+        "synchronous_altitude_km": (s.synchronous_radius_m - body.radius_m) / 1e3,
+        "top_radius_km": s.top_radius_m / 1e3,
+        "top_radius_is_balance_radius": top_default,
+        "working_strength_pa": s.working_strength_pa,
+        "characteristic_length_km": s.characteristic_length_m / 1e3,
+        "working_characteristic_length_km": s.working_characteristic_length_m / 1e3,
+        "free_standing_height_1g_km": s.characteristic_length_m / 1e3,
+        "free_standing_height_surface_gravity_km": s.free_standing_height_surface_gravity_m / 1e3,
+        "taper_bracket": s.taper_bracket,
+        "taper_ratio": s.taper_ratio,
+        "log10_taper_ratio": s.ln_taper_ratio / std::f64::consts::LN_10,
+        "taper_ratio_sf1": tr1,
+        "taper_ratio_sf2": tr2,
+        "top_area_ratio": s.top_area_ratio,
+        "anchor_tension_n": s.anchor_tension_n,
+        "payload_mass_kg": s.payload_mass_kg,
+        "effective_surface_gravity_m_s2": s.effective_surface_gravity_m_s2,
+        "base_area_m2": s.base_area_m2,
+        "tether_mass_kg": s.tether_mass_kg,
+        "tether_mass_to_synchronous_kg": s.tether_mass_to_synchronous_kg,
+        "counterweight_mass_kg": s.counterweight_mass_kg,
+        "mass_ratio": s.mass_ratio,
+        "mass_ratio_to_synchronous": s.mass_ratio_to_synchronous,
+        "total_mass_ratio": s.total_mass_ratio,
+    });
+    if let Some(c) = compare {
+        v["materials"] = serde_json::to_value(c)?;
+    }
+    Ok(v)
+}
+
 #[cfg(test)]
 mod compare_tests {
     use super::*;

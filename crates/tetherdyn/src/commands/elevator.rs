@@ -8,7 +8,9 @@ use crate::outln;
 use crate::output::{csv_bytes, num, num_sig, out_dir, short, sig, write_atomic, write_figure_atomic};
 use anyhow::Result;
 use std::path::PathBuf;
-use tetherdyn_analysis::elevator::{self as el, CompareRow, ElevatorRequest, ResolvedElevator, Sizing};
+use tetherdyn_analysis::elevator::{
+    self as el, CompareRow, ElevatorInput, ElevatorRequest, ResolvedElevator, Sizing,
+};
 use tetherdyn_models::body::Body;
 use tetherdyn_models::material::Material;
 
@@ -179,17 +181,7 @@ pub fn run(args: Args) -> Result<()> {
         }
     }
     if args.json {
-        print_json(
-            &body,
-            &material,
-            sf,
-            &sizing,
-            tr1,
-            tr2,
-            top_default,
-            compare.as_deref(),
-            &written,
-        )?;
+        print_json(&inp, top_default, &sizing, compare.as_deref(), &written)?;
     } else {
         print_text(
             &body,
@@ -206,51 +198,14 @@ pub fn run(args: Args) -> Result<()> {
     Ok(())
 }
 
-#[allow(clippy::too_many_arguments)]
 fn print_json(
-    body: &Body,
-    material: &Material,
-    sf: f64,
-    s: &Sizing,
-    tr1: Option<f64>,
-    tr2: Option<f64>,
+    inp: &ElevatorInput,
     top_default: bool,
+    s: &Sizing,
     compare: Option<&[CompareRow]>,
     written: &[PathBuf],
 ) -> Result<()> {
-    let mut v = serde_json::json!({
-        "body": body,
-        "material": material,
-        "safety_factor": sf,
-        "synchronous_radius_km": s.synchronous_radius_m / 1e3,
-        "synchronous_altitude_km": (s.synchronous_radius_m - body.radius_m) / 1e3,
-        "top_radius_km": s.top_radius_m / 1e3,
-        "top_radius_is_balance_radius": top_default,
-        "working_strength_pa": s.working_strength_pa,
-        "characteristic_length_km": s.characteristic_length_m / 1e3,
-        "working_characteristic_length_km": s.working_characteristic_length_m / 1e3,
-        "free_standing_height_1g_km": s.characteristic_length_m / 1e3,
-        "free_standing_height_surface_gravity_km": s.free_standing_height_surface_gravity_m / 1e3,
-        "taper_bracket": s.taper_bracket,
-        "taper_ratio": s.taper_ratio,
-        "log10_taper_ratio": s.ln_taper_ratio / std::f64::consts::LN_10,
-        "taper_ratio_sf1": tr1,
-        "taper_ratio_sf2": tr2,
-        "top_area_ratio": s.top_area_ratio,
-        "anchor_tension_n": s.anchor_tension_n,
-        "payload_mass_kg": s.payload_mass_kg,
-        "effective_surface_gravity_m_s2": s.effective_surface_gravity_m_s2,
-        "base_area_m2": s.base_area_m2,
-        "tether_mass_kg": s.tether_mass_kg,
-        "tether_mass_to_synchronous_kg": s.tether_mass_to_synchronous_kg,
-        "counterweight_mass_kg": s.counterweight_mass_kg,
-        "mass_ratio": s.mass_ratio,
-        "mass_ratio_to_synchronous": s.mass_ratio_to_synchronous,
-        "total_mass_ratio": s.total_mass_ratio,
-    });
-    if let Some(c) = compare {
-        v["materials"] = serde_json::to_value(c)?;
-    }
+    let mut v = el::summary_json(inp, top_default, s, compare)?;
     if !written.is_empty() {
         v["files"] = serde_json::to_value(
             written

@@ -188,3 +188,114 @@ pub fn dropped_note(dropped: usize, items: &str) -> Option<String> {
 pub fn total_runtime<T>(done: &[Finished<T>]) -> f64 {
     done.iter().map(|f| f.runtime_s).sum()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::short::grid::{Axis, GridSpec};
+    use crate::short::sweep::{IpGrid, Summary, SweepOptions};
+    use std::path::PathBuf;
+
+    fn scratch(name: &str) -> PathBuf {
+        let d = std::env::temp_dir().join(format!("tetherdyn-resume-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        d
+    }
+
+    fn spec(points: usize) -> GridSpec {
+        let axis = Axis {
+            min: 1.0,
+            max: 2.0,
+            points,
+            log: false,
+        };
+        GridSpec {
+            nd_tension: axis,
+            nd_speed: axis,
+            nd_k: None,
+            ip_grid: IpGrid::default(),
+            options: SweepOptions::default(),
+        }
+    }
+
+    #[test]
+    fn a_run_folder_starts_resumes_and_refuses_another_run() {
+        let d = scratch("run");
+        let m = grid::Manifest::new(&spec(2), Shard::default()).unwrap();
+        check_start(&m, Some(&d), false).unwrap();
+        std::fs::create_dir_all(&d).unwrap();
+        let lock = RunDir::lock(d.clone(), true).unwrap();
+        let b = begin::<_, Summary>(&lock, &m, 4, false).unwrap();
+        assert!(b.resumed.is_empty() && d.join(grid::MANIFEST).exists());
+        assert_eq!(std::fs::read(d.join(CHECKPOINT)).unwrap(), b"");
+        drop(lock);
+        assert!(!d.join(LOCK).exists());
+        // The same folder again without --resume: refused with the hint.
+        let e = check_start(&m, Some(&d), false).unwrap_err().to_string();
+        assert!(
+            e.contains("already holds a grid run") && e.contains("--resume"),
+            "{e}"
+        );
+        // With --resume: the same grid is accepted, another is refused naming the difference.
+        check_start(&m, Some(&d), true).unwrap();
+        let other = grid::Manifest::new(&spec(3), Shard::default()).unwrap();
+        let e = check_start(&other, Some(&d), true).unwrap_err().to_string();
+        assert!(
+            e.starts_with("resume: the grid differs") && e.contains("2 vs 3"),
+            "{e}"
+        );
+        // A torn line is dropped and the clean checkpoint rewritten.
+        let f = Finished {
+            index: 1,
+            summary: Summary::default(),
+            runtime_s: 0.5,
+        };
+        let line = f.to_line();
+        std::fs::write(d.join(CHECKPOINT), format!("{line}{}", &line[..10])).unwrap();
+        let b = begin::<_, Summary>(&d, &m, 4, true).unwrap();
+        assert_eq!((b.resumed.len(), b.dropped), (1, 1));
+        assert_eq!(std::fs::read_to_string(d.join(CHECKPOINT)).unwrap(), line);
+        assert!(dropped_note(b.dropped, "points")
+            .unwrap()
+            .contains("those points are recomputed"));
+        std::fs::remove_dir_all(&d).ok();
+    }
+
+    #[test]
+    fn a_stale_lock_is_taken_over_with_a_note_and_a_live_one_refused() {
+        let d = scratch("lock");
+        std::fs::create_dir_all(&d).unwrap();
+        std::fs::write(d.join(LOCK), "999999999").unwrap();
+        let mut lock = RunDir::lock(d.clone(), true).unwrap();
+        let note = lock.take_note().unwrap();
+        assert!(
+            note.starts_with("note: took over the stale lock of pid 999999999"),
+            "{note}"
+        );
+        assert!(lock.take_note().is_none());
+        drop(lock);
+        if Path::new("/proc/1").exists() {
+            std::fs::write(d.join(LOCK), "1").unwrap();
+            let e = RunDir::lock(d.clone(), false).unwrap_err().to_string();
+            assert!(e.ends_with("is in use by a running tetherdyn (pid 1)"), "{e}");
+            std::fs::remove_file(d.join(LOCK)).unwrap();
+        }
+        std::fs::remove_dir_all(&d).ok();
+    }
+
+    #[test]
+    fn atomic_writes_leave_no_temporary_file() {
+        let d = scratch("atomic");
+        std::fs::create_dir_all(&d).unwrap();
+        write_atomic(&d.join("a.txt"), b"x").unwrap();
+        let names: Vec<_> = std::fs::read_dir(&d)
+            .unwrap()
+            .flatten()
+            .map(|e| e.file_name())
+            .collect();
+        assert_eq!(names, vec![std::ffi::OsString::from("a.txt")]);
+        let e = write_atomic(&d.join("missing/a.txt"), b"x").unwrap_err();
+        assert!(matches!(e, ResumeError::Io { .. }) && e.to_string().starts_with("cannot create"));
+        std::fs::remove_dir_all(&d).ok();
+    }
+}

@@ -17,10 +17,8 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
-use tetherdyn_analysis::numfmt::short;
 use tetherdyn_analysis::short::design::SubGrid;
 use tetherdyn_analysis::short::grid::{Axis, GridResult, GridSpec};
-use tetherdyn_models::short::Brake;
 
 /// Which metric a heatmap shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -184,23 +182,7 @@ impl<'a> GridValues<'a> {
     }
 }
 
-/// The first caption line of a `grid` run's heatmaps: the law (constant friction, or quadratic
-/// friction with its k~) and the stick-slip brake where it is on.
-pub fn grid_title(spec: &GridSpec) -> String {
-    let law = match spec.nd_k {
-        None => "constant friction".to_string(),
-        Some(k) => format!("quadratic friction, k~ = {}", short(k)),
-    };
-    match spec.options.brake {
-        Brake::Locking => law,
-        Brake::StickSlip {
-            nd_static_friction: None,
-        } => format!("{law}, stick-slip brake (T~s = T~0)"),
-        Brake::StickSlip {
-            nd_static_friction: Some(v),
-        } => format!("{law}, stick-slip brake (T~s = {})", short(v)),
-    }
-}
+pub use tetherdyn_analysis::formats::grid_title;
 
 /// Writes `<base>_ad.png` and `<base>_pfd.png` (and `.svg` with `svg`) of a complete grid into
 /// `dir`, each atomically; `title` is the first caption line (the mission family, a zoom, ...).

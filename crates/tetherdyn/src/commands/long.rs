@@ -34,12 +34,11 @@ use crate::output::OutputArgs;
 use crate::output::{csv_bytes, num, num_sig, short, sig, OutputGuard};
 use anyhow::Result;
 
-use crate::args::case::{check_integration, read_case_file, CaseArgs};
-use serde::Serialize;
-use std::path::PathBuf;
-use tetherdyn_analysis::long::{run_case, stress_of, Case, CaseInput, ModelKind, RunResult, Section, Start};
+use crate::args::case::{check_integration, CaseArgs};
 use tetherdyn_figures::lineplot::{save_plot, Curve};
-use tetherdyn_models::material::Material;
+use std::path::PathBuf;
+use tetherdyn_analysis::formats::{trajectory_rows, LongReport, LongRunReport, TrajectoryRow};
+use tetherdyn_analysis::long::{run_case, Case, CaseInput, ModelKind, Start};
 /// Flags of `tetherdyn long`.
 #[derive(clap::Args)]
 pub struct Args {
@@ -71,181 +70,20 @@ pub struct Args {
     pub output: OutputArgs,
 }
 
-/// One row of trajectory.csv.
-#[derive(Serialize)]
-struct Row {
-    model: &'static str,
-    t_s: f64,
-    t_days: f64,
-    length_km: f64,
-    r_km: f64,
-    nu_deg: f64,
-    theta_deg: f64,
-    r_rate_m_s: f64,
-    nu_rate_deg_s: f64,
-    theta_rate_deg_s: f64,
-    length_rate_m_s: f64,
-    altitude_a_km: f64,
-    altitude_b_km: f64,
-    angular_momentum_kg_m2_s: f64,
-    energy_j: f64,
-    specific_energy_c_j_kg: f64,
-    beads: usize,
-    tension_deployer_n: f64,
-    tension_end_n: f64,
-    tension_max_n: f64,
-    tension_min_n: f64,
-}
-
-/// The report of one run (JSON and text).
-#[derive(Serialize)]
-pub(crate) struct RunReport {
-    model: &'static str,
-    outcome: &'static str,
-    event_time_s: f64,
-    event_time_days: f64,
-    full_length_time_s: Option<f64>,
-    final_length_km: f64,
-    r_min_km: f64,
-    r_max_km: f64,
-    r_final_km: f64,
-    theta_max_deg: f64,
-    min_end_altitude_km: f64,
-    contact_end: Option<char>,
-    contact_longitude_deg: Option<f64>,
-    contact_ground_speed_m_s: Option<f64>,
-    contact_descent_speed_m_s: Option<f64>,
-    angular_momentum_rel_drift: f64,
-    beads_final: usize,
-    max_tension_n: f64,
-    max_tension_time_s: f64,
-    max_tension_deployer_n: f64,
-    max_tension_end_n: f64,
-    min_tension_n: f64,
-    min_tension_time_s: f64,
-    slack_first_time_s: Option<f64>,
-    slack_intervals: usize,
-    slack_duration_s: f64,
-    area_m2: Option<f64>,
-    max_stress_pa: Option<f64>,
-    strength_pa: Option<f64>,
-    safety_factor: Option<f64>,
-    steps: usize,
-    rhs_evals: usize,
-    wall_time_s: f64,
-}
-
-impl RunReport {
-    /// The report of `r`, with the stress over `section` when one is given.
-    pub(crate) fn new(r: &RunResult, wall_time_s: f64, section: Option<&Section>) -> Self {
-        let t = &r.tension;
-        let stress = section.map(|s| stress_of(t, s));
-        RunReport {
-            model: r.model.name(),
-            outcome: r.outcome.name(),
-            event_time_s: r.event_time_s,
-            event_time_days: r.event_time_s / 86_400.0,
-            full_length_time_s: r.full_length_time_s,
-            final_length_km: r.final_length_m / 1e3,
-            r_min_km: r.r_min_m / 1e3,
-            r_max_km: r.r_max_m / 1e3,
-            r_final_km: r.r_final_m / 1e3,
-            theta_max_deg: r.theta_max_rad.to_degrees(),
-            min_end_altitude_km: r.min_end_altitude_m / 1e3,
-            contact_end: r.contact.map(|c| c.end),
-            contact_longitude_deg: r.contact.map(|c| c.longitude_deg),
-            contact_ground_speed_m_s: r.contact.map(|c| c.ground_speed_m_s),
-            contact_descent_speed_m_s: r.contact.map(|c| c.descent_speed_m_s),
-            angular_momentum_rel_drift: r.angular_momentum_rel_drift,
-            beads_final: r.beads_final,
-            max_tension_n: t.max_n,
-            max_tension_time_s: t.max_time_s,
-            max_tension_deployer_n: t.max_a_n,
-            max_tension_end_n: t.max_b_n,
-            min_tension_n: t.min_n,
-            min_tension_time_s: t.min_time_s,
-            slack_first_time_s: t.slack_first_time_s,
-            slack_intervals: t.slack_intervals,
-            slack_duration_s: t.slack_duration_s,
-            area_m2: section.map(|s| s.area_m2),
-            max_stress_pa: stress.map(|s| s.max_stress_pa),
-            strength_pa: section.and_then(|s| s.strength_pa),
-            safety_factor: stress.and_then(|s| s.safety_factor),
-            steps: r.steps,
-            rhs_evals: r.rhs_evals,
-            wall_time_s,
-        }
-    }
-}
-
-#[derive(Serialize)]
-struct Report<'a> {
-    /// The first (or only) run's figures at the top level.
-    #[serde(flatten)]
-    first: &'a RunReport,
-    runs: &'a [RunReport],
-    case: CaseEcho<'a>,
-    out_dir: String,
-}
-
-/// The case's main parameters, echoed in the report.
-#[derive(Serialize)]
-struct CaseEcho<'a> {
-    body: &'a str,
-    mass_kg: f64,
-    mass_ratio: f64,
-    speed_m_s: f64,
-    initial_length_m: f64,
-    final_length_km: f64,
-    altitude_km: f64,
-    eccentricity: f64,
-    start: &'static str,
-    theta0_deg: f64,
-    duration_s: Option<f64>,
-    linear_density_kg_m: f64,
-    bead_spacing_km: f64,
-    material: Option<&'a str>,
-    area_m2: Option<f64>,
-    /// "area" (given) or "linear-density/density".
-    area_from: Option<&'static str>,
-}
-
 /// Runs the subcommand.
 pub fn run(args: Args) -> Result<()> {
     crate::output::check_given(args.output.out.as_deref())?;
-    let mut note = None;
-    let (file_args, file_body, file_model, file_material, file_area) = match &args.case_file {
-        Some(p) => {
-            let (a, b, t, n) = read_case_file(p, &["model", "material", "area"])?;
-            note = n;
-            let m = match t.get("model") {
-                None => None,
-                Some(toml::Value::String(s)) => Some(s.clone()),
-                Some(_) => input_bail!("model: must be a string (massless, bead, both)"),
-            };
-            let mat = match t.get("material") {
-                None => None,
-                Some(toml::Value::String(s)) => Some(s.clone()),
-                Some(_) => input_bail!("material: must be a string ({})", Material::NAMES.join(", ")),
-            };
-            let area = match t.get("area") {
-                None => None,
-                Some(toml::Value::String(s)) => Some(s.clone()),
-                Some(toml::Value::Float(f)) => Some(f.to_string()),
-                Some(toml::Value::Integer(i)) => Some(i.to_string()),
-                Some(_) => input_bail!("area: must be a cross-section, e.g. \"0.5mm2\""),
-            };
-            (a, b, m, mat, area)
-        }
-        None => (CaseArgs::default(), None, None, None, None),
+    let (file, note) = match &args.case_file {
+        Some(p) => CaseInput::from_file(p)?,
+        None => (CaseInput::default(), None),
     };
-    let spec = args.case.clone().over(file_args);
     let (cases, section) = CaseInput {
-        model: args.model.clone().or(file_model),
-        material: args.material.clone().or(file_material),
-        area: args.area.clone().or(file_area),
-        ..spec.input(file_body)
+        model: args.model.clone(),
+        material: args.material.clone(),
+        area: args.area.clone(),
+        ..args.case.input()
     }
+    .over(file)
     .cases()?;
     let base = cases[0].clone();
     // Run everything before any output exists.
@@ -256,7 +94,7 @@ pub fn run(args: Args) -> Result<()> {
         results.push((r, t0.elapsed().as_secs_f64()));
     }
     check_integration(results.iter().map(|(r, _)| r))?;
-    let rows: Vec<Row> = results.iter().flat_map(|(r, _)| rows_of(r)).collect();
+    let rows: Vec<TrajectoryRow> = results.iter().flat_map(|(r, _)| trajectory_rows(r)).collect();
     if rows.iter().any(|r| {
         !(r.r_km.is_finite()
             && r.theta_deg.is_finite()
@@ -348,37 +186,11 @@ pub fn run(args: Args) -> Result<()> {
         &tension_curves,
     )?;
 
-    let reports: Vec<RunReport> = results
+    let reports: Vec<LongRunReport> = results
         .iter()
-        .map(|(r, w)| RunReport::new(r, *w, section.as_ref()))
+        .map(|(r, w)| LongRunReport::new(r, *w, section.as_ref()))
         .collect();
-    let report = Report {
-        first: &reports[0],
-        runs: &reports,
-        case: CaseEcho {
-            body: &base.body.name,
-            mass_kg: base.mass_kg,
-            mass_ratio: base.mass_ratio,
-            speed_m_s: base.speed_m_s,
-            initial_length_m: base.initial_length_m,
-            final_length_km: base.final_length_m / 1e3,
-            altitude_km: base.altitude_m / 1e3,
-            eccentricity: base.eccentricity,
-            start: if base.start == Start::Perigee {
-                "perigee"
-            } else {
-                "apogee"
-            },
-            theta0_deg: base.theta0_rad.to_degrees(),
-            duration_s: base.duration_s,
-            linear_density_kg_m: base.linear_density_kg_m,
-            bead_spacing_km: base.bead_spacing_m / 1e3,
-            material: section.as_ref().and_then(|s| s.material.as_deref()),
-            area_m2: section.as_ref().map(|s| s.area_m2),
-            area_from: section.as_ref().map(|s| s.area_from),
-        },
-        out_dir: dir.display().to_string(),
-    };
+    let report = LongReport::new(&reports, &base, section.as_ref(), dir.display().to_string());
     let json = serde_json::to_string_pretty(&report)?;
     out.write("summary.json", json.as_bytes())?;
     out.commit();
@@ -506,35 +318,6 @@ pub(crate) fn title_of(c: &Case) -> String {
         t += &format!(" ({})", c.body.name);
     }
     t
-}
-
-fn rows_of(r: &RunResult) -> Vec<Row> {
-    r.samples
-        .iter()
-        .map(|s| Row {
-            model: r.model.name(),
-            t_s: s.t_s,
-            t_days: s.t_s / 86_400.0,
-            length_km: s.length_m / 1e3,
-            r_km: s.r_m / 1e3,
-            nu_deg: s.nu_rad.to_degrees(),
-            theta_deg: s.theta_rad.to_degrees(),
-            r_rate_m_s: s.r_rate_m_s,
-            nu_rate_deg_s: s.nu_rate_rad_s.to_degrees(),
-            theta_rate_deg_s: s.theta_rate_rad_s.to_degrees(),
-            length_rate_m_s: s.length_rate_m_s,
-            altitude_a_km: s.altitude_a_m / 1e3,
-            altitude_b_km: s.altitude_b_m / 1e3,
-            angular_momentum_kg_m2_s: s.angular_momentum_kg_m2_s,
-            energy_j: s.energy_j,
-            specific_energy_c_j_kg: s.specific_energy_c_j_kg,
-            beads: s.beads,
-            tension_deployer_n: s.tension_a_n,
-            tension_end_n: s.tension_b_n,
-            tension_max_n: s.tension_max_n,
-            tension_min_n: s.tension_min_n,
-        })
-        .collect()
 }
 
 /// A force for the text report: N with 5 significant digits (`245.28 N`, `7.8490e-3 N`).

@@ -6,18 +6,18 @@
 //! fixed parameters plus the lists `mass-ratios`, `speeds`, `eccentricities`, `altitudes`,
 //! `thetas` (arrays of numbers or strings with units).
 
-use crate::args::case::{check_integration, number, quantity, read_case_file, CaseArgs};
+use crate::args::case::{check_integration, CaseArgs};
 use crate::args::mission::body_constants;
 use crate::error::input;
 use crate::input_bail;
 use crate::outln;
 use crate::output::{csv_bytes, num, num_sig, short, OutputGuard};
-use crate::units::Dim;
+use tetherdyn_figures::lineplot::{save_plot, Curve};
 use anyhow::Result;
 use serde::Serialize;
 use std::path::PathBuf;
-use tetherdyn_analysis::long::{run_study, Case, ModelKind, Study, StudyRow};
-use tetherdyn_figures::lineplot::{save_plot, Curve};
+use tetherdyn_analysis::formats::{long_study_row, LongStudyCsvRow};
+use tetherdyn_analysis::long::{run_study, Case, Study, StudyInput, StudyRow};
 
 /// Flags of `tetherdyn long-study`.
 #[derive(clap::Args)]
@@ -59,156 +59,24 @@ pub struct Args {
     pub svg: bool,
 }
 
-const LIST_KEYS: [&str; 6] = [
-    "mass-ratios",
-    "speeds",
-    "eccentricities",
-    "altitudes",
-    "thetas",
-    "model",
-];
-
-/// A list from a flag ("a,b,c") or a TOML array; each item parsed by `item`.
-fn list(
-    field: &str,
-    flag: &Option<String>,
-    file: Option<&toml::Value>,
-    item: impl Fn(&str, &Option<String>) -> std::result::Result<Option<f64>, tetherdyn_analysis::InputError>,
-) -> Result<Option<Vec<f64>>> {
-    let texts: Vec<String> = if let Some(f) = flag {
-        f.split(',').map(|s| s.trim().to_string()).collect()
-    } else if let Some(v) = file {
-        match v {
-            toml::Value::Array(a) => a
-                .iter()
-                .map(|x| match x {
-                    toml::Value::String(s) => Ok(s.clone()),
-                    toml::Value::Integer(i) => Ok(i.to_string()),
-                    toml::Value::Float(f) => Ok(f.to_string()),
-                    _ => Err(input(format!("{field}: items must be numbers or strings"))),
-                })
-                .collect::<Result<_>>()?,
-            _ => input_bail!("{field}: must be an array"),
-        }
-    } else {
-        return Ok(None);
-    };
-    if texts.is_empty() || texts.iter().any(|t| t.is_empty()) {
-        input_bail!("{field}: a comma-separated list of values");
-    }
-    let vals = texts
-        .iter()
-        .map(|t| item(field, &Some(t.clone())).map(|v| v.unwrap_or(f64::NAN)))
-        .collect::<std::result::Result<Vec<_>, _>>()?;
-    if vals.len() > 1000 {
-        input_bail!("{field}: at most 1000 values");
-    }
-    Ok(Some(vals))
-}
-
-/// One row of summary.csv.
-#[derive(Serialize)]
-struct Row {
-    index: usize,
-    model: &'static str,
-    mass_ratio: f64,
-    speed_m_s: f64,
-    eccentricity: f64,
-    altitude_km: f64,
-    theta0_deg: f64,
-    outcome: &'static str,
-    event_time_s: f64,
-    event_time_days: f64,
-    full_length_time_s: Option<f64>,
-    final_length_km: f64,
-    r_min_km: f64,
-    r_max_km: f64,
-    r_final_km: f64,
-    theta_max_deg: f64,
-    min_end_altitude_km: f64,
-    contact_longitude_deg: Option<f64>,
-    contact_ground_speed_m_s: Option<f64>,
-    steps: usize,
-}
-
-fn row(r: &StudyRow) -> Row {
-    let (c, x) = (&r.case, &r.result);
-    Row {
-        index: r.index,
-        model: x.model.name(),
-        mass_ratio: c.mass_ratio,
-        speed_m_s: c.speed_m_s,
-        eccentricity: c.eccentricity,
-        altitude_km: c.altitude_m / 1e3,
-        theta0_deg: c.theta0_rad.to_degrees(),
-        outcome: x.outcome.name(),
-        event_time_s: x.event_time_s,
-        event_time_days: x.event_time_s / 86_400.0,
-        full_length_time_s: x.full_length_time_s,
-        final_length_km: x.final_length_m / 1e3,
-        r_min_km: x.r_min_m / 1e3,
-        r_max_km: x.r_max_m / 1e3,
-        r_final_km: x.r_final_m / 1e3,
-        theta_max_deg: x.theta_max_rad.to_degrees(),
-        min_end_altitude_km: x.min_end_altitude_m / 1e3,
-        contact_longitude_deg: x.contact.map(|k| k.longitude_deg),
-        contact_ground_speed_m_s: x.contact.map(|k| k.ground_speed_m_s),
-        steps: x.steps,
-    }
-}
-
 /// Runs the subcommand.
 pub fn run(args: Args) -> Result<()> {
     crate::output::check_given(args.out.as_deref())?;
-    let (file_args, file_body, table, note) = match &args.case_file {
-        Some(p) => {
-            let (a, b, t, n) = read_case_file(p, &LIST_KEYS)?;
-            (a, b, Some(t), n)
-        }
-        None => (CaseArgs::default(), None, None, None),
+    let file = match &args.case_file {
+        Some(p) => Some(StudyInput::read_file(p)?),
+        None => None,
     };
-    let get = |k: &str| table.as_ref().and_then(|t| t.get(k));
-    let mut base = args.case.clone().over(file_args).case(file_body)?;
-    let model_name = match (&args.model, get("model")) {
-        (Some(m), _) => Some(m.clone()),
-        (None, Some(toml::Value::String(s))) => Some(s.clone()),
-        (None, Some(_)) => input_bail!("model: must be a string (massless, bead)"),
-        (None, None) => None,
-    };
-    base.model = match model_name.as_deref().unwrap_or("massless") {
-        "massless" => ModelKind::Massless,
-        "bead" => ModelKind::Bead,
-        other => input_bail!("model: unknown '{other}' (allowed: massless, bead)"),
-    };
-    let mut study = Study {
-        base: base.clone(),
-        ..Study::default()
-    };
-    study.eccentricities = vec![base.eccentricity];
-    study.altitudes_m = vec![base.altitude_m];
-    study.thetas_rad = vec![base.theta0_rad];
-    if let Some(v) = list("mass-ratios", &args.mass_ratios, get("mass-ratios"), number)? {
-        study.mass_ratios = v;
+    let note = file.as_ref().and_then(|f| f.note.clone());
+    let study = StudyInput {
+        case: args.case.input(),
+        model: args.model.clone(),
+        mass_ratios: args.mass_ratios.clone(),
+        speeds: args.speeds.clone(),
+        eccentricities: args.eccentricities.clone(),
+        altitudes: args.altitudes.clone(),
+        thetas: args.thetas.clone(),
     }
-    let speed = |f: &str, t: &Option<String>| quantity(f, t, Dim::Speed);
-    if let Some(v) = list("speeds", &args.speeds, get("speeds"), speed)? {
-        study.speeds_m_s = v;
-    }
-    if let Some(v) = list(
-        "eccentricities",
-        &args.eccentricities,
-        get("eccentricities"),
-        number,
-    )? {
-        study.eccentricities = v;
-    }
-    let alt = |f: &str, t: &Option<String>| quantity(f, t, Dim::Length);
-    if let Some(v) = list("altitudes", &args.altitudes, get("altitudes"), alt)? {
-        study.altitudes_m = v;
-    }
-    if let Some(v) = list("thetas", &args.thetas, get("thetas"), number)? {
-        study.thetas_rad = v.into_iter().map(f64::to_radians).collect();
-    }
+    .study(file.as_ref())?;
     if let Some(n) = args.threads {
         if n == 0 || n > 1024 {
             input_bail!("threads: must lie in [1, 1024]");
@@ -250,7 +118,7 @@ pub fn run(args: Args) -> Result<()> {
     }
     let mut out = OutputGuard::create(args.out.as_deref(), "long-study")?;
     let dir = out.dir().to_path_buf();
-    let table_rows: Vec<Row> = rows.iter().map(row).collect();
+    let table_rows: Vec<LongStudyCsvRow> = rows.iter().map(long_study_row).collect();
     out.write("summary.csv", &csv_bytes(&table_rows)?)?;
     let figures = figures(&mut out, &study, &rows, args.svg)?;
     out.commit();
@@ -258,7 +126,7 @@ pub fn run(args: Args) -> Result<()> {
     if args.json {
         #[derive(Serialize)]
         struct Out<'a> {
-            cases: &'a [Row],
+            cases: &'a [LongStudyCsvRow],
             figures: &'a [String],
             out_dir: String,
         }

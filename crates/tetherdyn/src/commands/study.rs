@@ -11,12 +11,13 @@ use crate::input_bail;
 use crate::outln;
 use crate::output::{csv_bytes, OutputGuard};
 use crate::output::{num, num_sig, short, signed};
-use crate::units::{parse, Dim};
+use crate::units::Dim;
 use anyhow::Result;
-use serde::Serialize;
 use std::path::PathBuf;
+use tetherdyn_analysis::formats::{study_row, StudyCsvRow};
 use tetherdyn_analysis::short::study::{
-    one_at_a_time, run_study_braked, table_2_1_missions, DimFriction, Parameter, StudyRow, TABLE_2_1,
+    check_cases, check_static_friction, one_at_a_time, run_study_braked, table_2_1_missions, vary_list,
+    DimFriction, Parameter, TABLE_2_1,
 };
 use tetherdyn_models::short::TensionLaw;
 
@@ -64,90 +65,9 @@ pub struct Args {
     pub json: bool,
 }
 
-/// One CSV/JSON row.
-#[derive(Serialize)]
-struct Row {
-    varied: Option<Parameter>,
-    tension_mn: f64,
-    mass_kg: f64,
-    speed_ms: f64,
-    altitude_km: f64,
-    length_km: f64,
-    nd_tension: f64,
-    nd_speed: f64,
-    ad: f64,
-    pfd: f64,
-    ad_solid_angle: f64,
-    pfd_solid_angle: f64,
-    did_not_finish: usize,
-    held: usize,
-    #[serde(skip)]
-    failed: usize,
-    published_ad: Option<f64>,
-    published_pfd: Option<f64>,
-    ad_diff: Option<f64>,
-    pfd_diff: Option<f64>,
-}
-
-fn row(r: &StudyRow, varied: Option<Parameter>, published: Option<(f64, f64)>) -> Row {
-    Row {
-        varied,
-        tension_mn: r.tension_mn,
-        mass_kg: r.mass_kg,
-        speed_ms: r.speed_ms,
-        altitude_km: r.altitude_km,
-        length_km: r.length_km,
-        nd_tension: r.nd_tension,
-        nd_speed: r.nd_speed,
-        ad: r.ad,
-        pfd: r.pfd,
-        ad_solid_angle: r.ad_solid_angle,
-        pfd_solid_angle: r.pfd_solid_angle,
-        did_not_finish: r.did_not_finish,
-        held: r.summary.held,
-        failed: r.summary.failed,
-        published_ad: published.map(|p| p.0),
-        published_pfd: published.map(|p| p.1),
-        ad_diff: published.map(|p| r.ad - p.0),
-        pfd_diff: published.map(|p| r.pfd - p.1),
-    }
-}
-
+/// A `--vary-*` list: the library's rule ([`vary_list`]).
 fn list(field: &str, text: &str, dim: Dim) -> Result<Vec<f64>> {
-    let v: Vec<f64> = text
-        .split(',')
-        .map(|s| parse(s, dim).map_err(|e| input(format!("{field}: {e}"))))
-        .collect::<Result<_>>()?;
-    if v.is_empty() || v.len() > 1000 {
-        input_bail!("{field}: give 1 to 1000 comma-separated values");
-    }
-    let tension = field == "vary-tension";
-    for &x in &v {
-        if !(x.is_finite() && (x > 0.0 || (tension && x >= 0.0))) {
-            let rule = if tension { ">= 0" } else { "> 0" };
-            input_bail!("{field}: values must be {rule}, got {x}");
-        }
-    }
-    Ok(v)
-}
-
-/// A fixed static friction must be at least every mission's sliding friction T0.
-fn check_static_friction<'a>(
-    static_friction_n: Option<f64>,
-    missions: impl Iterator<Item = &'a tetherdyn_models::short::DimMission>,
-) -> Result<()> {
-    if let Some(f) = static_friction_n {
-        for c in missions {
-            if c.tension_n > f {
-                input_bail!(
-                    "static-friction: must be >= every mission's T0 ({} mN), got {} mN",
-                    c.tension_n * 1e3,
-                    f * 1e3
-                );
-            }
-        }
-    }
-    Ok(())
+    Ok(vary_list(field, text, dim)?)
 }
 
 /// Runs the subcommand.
@@ -215,14 +135,14 @@ pub fn run(args: Args) -> Result<()> {
         input_bail!("table-2-1: cannot be combined with --vary-* flags");
     }
 
-    let rows: Vec<Row> = if args.table_2_1 {
+    let rows: Vec<StudyCsvRow> = if args.table_2_1 {
         let body = constants_body(args.mission.constants.as_deref().unwrap_or("mantri2007"))?;
         let missions = table_2_1_missions(&body);
         check_static_friction(m.static_friction_n, missions.iter())?;
         let res = run_study_braked(&missions, friction, m.static_friction_n, &grid, &opts);
         res.iter()
             .zip(TABLE_2_1.iter())
-            .map(|(r, p)| row(r, None, Some((p.ad, p.pfd))))
+            .map(|(r, p)| study_row(r, None, Some((p.ad, p.pfd))))
             .collect()
     } else {
         if vary.is_empty() {
@@ -231,25 +151,13 @@ pub fn run(args: Args) -> Result<()> {
             );
         }
         let cases = one_at_a_time(&base, &vary);
-        for (p, c) in &cases {
-            // Name the list entry that made the mission invalid, then the derived quantity.
-            c.validate().map_err(|e| {
-                let (flag, value) = match p {
-                    Parameter::Tension => ("vary-tension", format!("{} N", c.tension_n)),
-                    Parameter::Mass => ("vary-mass", format!("{} kg", c.mass_kg)),
-                    Parameter::Speed => ("vary-speed", format!("{} m/s", c.speed_m_s)),
-                    Parameter::Altitude => ("vary-altitude", format!("{} m", c.altitude_m)),
-                    Parameter::Length => ("vary-length", format!("{} m", c.length_m)),
-                };
-                input(format!("{flag}: the value {value} gives an invalid mission: {e}"))
-            })?;
-        }
+        check_cases(&cases)?;
         check_static_friction(m.static_friction_n, cases.iter().map(|(_, c)| c))?;
         let missions: Vec<_> = cases.iter().map(|(_, c)| c.clone()).collect();
         let res = run_study_braked(&missions, friction, m.static_friction_n, &grid, &opts);
         res.iter()
             .zip(&cases)
-            .map(|(r, (p, _))| row(r, Some(*p), None))
+            .map(|(r, (p, _))| study_row(r, Some(*p), None))
             .collect()
     };
 

@@ -1,5 +1,14 @@
-//! Parsers of user-input fields shared by every input type (missions, long-tether cases, elevator
-//! requests): each names its field in the one-line [`InputError`].
+//! The mission's field table ([`FIELDS`]: every field's name, section, kind, unit, range, default,
+//! help and group, defined once, with [`MissionInput`] generated from it), the one conversion of
+//! front ends' values ([`Value`], [`MissionInput::from_fields`]), and parsers of user-input fields
+//! shared by every input type (missions, long-tether cases, elevator requests): each names its
+//! field in the one-line [`InputError`].
+
+mod table;
+mod value;
+
+pub use table::{field, server_count, server_names, toml_field, Field, FlexFields, Group, Kind, MissionInput, Section, FIELDS};
+pub use value::{unknown_key, values_of, Dialect, FromValue, Value};
 
 use crate::error::input;
 use crate::units::{parse, Dim};

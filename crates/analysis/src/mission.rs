@@ -56,7 +56,7 @@
 use crate::error::{bail_input, input, InputError};
 use crate::short::control::FeedbackSettings;
 use crate::units::{parse, Dim};
-use serde::Deserialize;
+use crate::fields::{toml_field, Dialect, Section, Value, FIELDS};
 use std::path::{Path, PathBuf};
 use tetherdyn_models::body::Body;
 use tetherdyn_models::short::prescribed::LengthProfile;
@@ -74,128 +74,7 @@ pub const DEFAULT_MISSION: [(&str, &str); 5] = [
     ("length", "2.85km"),
 ];
 
-/// A number or a string with a unit, as found in a TOML file.
-#[derive(Debug, Clone)]
-enum Quantity {
-    Num(f64),
-    Text(String),
-}
-
-impl<'de> Deserialize<'de> for Quantity {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
-        struct V;
-        impl serde::de::Visitor<'_> for V {
-            type Value = Quantity;
-            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-                f.write_str("a number (SI) or a string with a unit such as \"75mN\"")
-            }
-            fn visit_f64<E: serde::de::Error>(self, v: f64) -> std::result::Result<Quantity, E> {
-                Ok(Quantity::Num(v))
-            }
-            fn visit_i64<E: serde::de::Error>(self, v: i64) -> std::result::Result<Quantity, E> {
-                Ok(Quantity::Num(v as f64))
-            }
-            fn visit_u64<E: serde::de::Error>(self, v: u64) -> std::result::Result<Quantity, E> {
-                Ok(Quantity::Num(v as f64))
-            }
-            fn visit_str<E: serde::de::Error>(self, v: &str) -> std::result::Result<Quantity, E> {
-                Ok(Quantity::Text(v.to_string()))
-            }
-        }
-        d.deserialize_any(V)
-    }
-}
-
-impl Quantity {
-    fn text(&self) -> String {
-        match self {
-            Quantity::Num(x) => format!("{x}"),
-            Quantity::Text(s) => s.clone(),
-        }
-    }
-}
-
-#[derive(Debug, Default, Deserialize)]
-#[serde(rename_all = "kebab-case", deny_unknown_fields)]
-struct DeployerFile {
-    law: Option<String>,
-    k: Option<Quantity>,
-    a: Option<f64>,
-    b: Option<f64>,
-    c: Option<f64>,
-    lc: Option<Quantity>,
-    t_min: Option<Quantity>,
-    t_max: Option<Quantity>,
-    reach_tol: Option<f64>,
-    reach_speed: Option<Quantity>,
-    settle_orbits: Option<f64>,
-    rate: Option<Quantity>,
-    exp_c: Option<f64>,
-    length_table: Option<PathBuf>,
-    start_length: Option<Quantity>,
-    reference_duration: Option<Quantity>,
-    reference_shape: Option<f64>,
-    reference_speed: Option<Quantity>,
-    turns: Option<f64>,
-    wrap_friction: Option<f64>,
-    brake: Option<String>,
-    static_friction: Option<Quantity>,
-    nd_static_friction: Option<f64>,
-}
-
-/// `[tether]` of a mission file (the flexible model, `--model flexible`).
-#[derive(Debug, Default, Deserialize)]
-#[serde(rename_all = "kebab-case", deny_unknown_fields)]
-struct TetherFile {
-    linear_density: Option<Quantity>,
-    stiffness: Option<Quantity>,
-    material: Option<String>,
-    diameter: Option<Quantity>,
-    damping_ratio: Option<f64>,
-    segments: Option<u64>,
-}
-
-/// `[orbit]` of a mission file (the flexible model, `--model flexible`).
-#[derive(Debug, Default, Deserialize)]
-#[serde(rename_all = "kebab-case", deny_unknown_fields)]
-struct OrbitFile {
-    perigee: Option<Quantity>,
-    apogee: Option<Quantity>,
-    eccentricity: Option<f64>,
-    inclination: Option<f64>,
-    j2: Option<bool>,
-    drag: Option<bool>,
-    area_a: Option<Quantity>,
-    area_b: Option<Quantity>,
-    cd_a: Option<f64>,
-    cd_b: Option<f64>,
-    tether_cd: Option<f64>,
-}
-
-#[derive(Debug, Default, Deserialize)]
-#[serde(rename_all = "kebab-case", deny_unknown_fields)]
-struct MissionFile {
-    name: Option<String>,
-    tension: Option<Quantity>,
-    mass: Option<Quantity>,
-    mass_a: Option<Quantity>,
-    mass_b: Option<Quantity>,
-    theta: Option<f64>,
-    phi: Option<f64>,
-    start: Option<String>,
-    stretch: Option<f64>,
-    duration: Option<Quantity>,
-    max_duration: Option<Quantity>,
-    tether: Option<TetherFile>,
-    orbit: Option<OrbitFile>,
-    speed: Option<Quantity>,
-    altitude: Option<Quantity>,
-    length: Option<Quantity>,
-    nd_tension: Option<f64>,
-    nd_speed: Option<f64>,
-    constants: Option<String>,
-    deployer: Option<DeployerFile>,
-}
+pub use crate::fields::{FlexFields, MissionInput};
 
 /// The snake_case keys of the mission file's first format, still read (with a deprecation note):
 /// top level and `[deployer]`. Every other key is kebab-case, like the flags.
@@ -249,15 +128,18 @@ pub fn deprecation_note(what: &str, path: &std::path::Path, renamed: &[(String, 
 }
 
 /// Reads a mission file: kebab-case keys (the deprecated snake_case ones renamed, see
-/// [`kebab_keys`]), unknown keys refused. Returns the file and its deprecation note, if any.
-fn read_mission_file(p: &Path) -> Result<(MissionFile, Option<String>)> {
+/// [`kebab_keys`]), unknown keys refused. Returns the fields and the deprecation note, if any.
+fn read_mission_file(p: &Path) -> Result<(MissionInput, Option<String>)> {
     let text = std::fs::read_to_string(p)
         .map_err(|e| input(format!("mission: cannot read {}: {e}", p.display())))?;
     parse_mission_file(&text, p)
 }
 
-/// [`read_mission_file`] on the file's text; `p` names it in errors.
-fn parse_mission_file(text: &str, p: &Path) -> Result<(MissionFile, Option<String>)> {
+/// [`read_mission_file`] on the file's text; `p` names it in errors. Each key is a field of the
+/// table ([`crate::fields::FIELDS`]) in its section, converted as every front end converts it;
+/// the errors are serde's wording, as when the file was read into structs: the sections first,
+/// each alone (an error in one is named by its table), then the top level, each in key order.
+fn parse_mission_file(text: &str, p: &Path) -> Result<(MissionInput, Option<String>)> {
     let fail = |msg: String| input(format!("mission: {}: {}", p.display(), one_line(&msg)));
     let mut table: toml::Table = toml::from_str(text).map_err(|e| fail(e.message().to_string()))?;
     let prefix = format!("mission: {}: ", p.display());
@@ -270,25 +152,55 @@ fn parse_mission_file(text: &str, p: &Path) -> Result<(MissionFile, Option<Strin
             &format!("{prefix}[deployer] "),
             &mut renamed,
         )?;
-        // Read alone first, so that an error in it is named as in [deployer].
-        toml::Value::Table(d.clone())
-            .try_into::<DeployerFile>()
-            .map_err(|e| fail(format!("[deployer] {}", e.message())))?;
     }
-    if let Some(toml::Value::Table(t)) = table.get("tether") {
-        toml::Value::Table(t.clone())
-            .try_into::<TetherFile>()
-            .map_err(|e| fail(format!("[tether] {}", e.message())))?;
+    let mut m = MissionInput::default();
+    for section in Section::TABLES {
+        if let Some(toml::Value::Table(t)) = table.get(section.key()) {
+            read_section(&mut m, section, t)
+                .map_err(|e| fail(format!("[{}] {e}", section.key())))?;
+        }
     }
-    if let Some(toml::Value::Table(t)) = table.get("orbit") {
-        toml::Value::Table(t.clone())
-            .try_into::<OrbitFile>()
-            .map_err(|e| fail(format!("[orbit] {}", e.message())))?;
+    for (key, v) in &table {
+        if let Some(section) = Section::TABLES.into_iter().find(|s| s.key() == key) {
+            if !v.is_table() {
+                let e = <serde::de::value::Error as serde::de::Error>::invalid_type(
+                    Value::from_toml(v).unexpected(),
+                    &section.serde_name(),
+                );
+                return Err(fail(e.to_string()));
+            }
+            continue;
+        }
+        read_key(&mut m, Section::Top, key, v).map_err(|e| fail(e.to_string()))?;
     }
-    let file: MissionFile = toml::Value::Table(table)
-        .try_into()
-        .map_err(|e: toml::de::Error| fail(e.message().to_string()))?;
-    Ok((file, deprecation_note("mission", p, &renamed)))
+    Ok((m, deprecation_note("mission", p, &renamed)))
+}
+
+/// Reads the keys of one section of a mission file into `m`.
+fn read_section(m: &mut MissionInput, section: Section, t: &toml::Table) -> Result<()> {
+    for (key, v) in t {
+        read_key(m, section, key, v)?;
+    }
+    Ok(())
+}
+
+/// Reads one key of `section`: a field of the table, or serde's unknown-field error listing the
+/// section's keys (the top level's with its tables).
+fn read_key(m: &mut MissionInput, section: Section, key: &str, v: &toml::Value) -> Result<()> {
+    match toml_field(section, key) {
+        Some(f) => m.set(f, &Value::from_toml(v), Dialect::Toml),
+        None => {
+            let mut keys: Vec<&str> = FIELDS
+                .iter()
+                .filter(|f| f.section == section)
+                .map(|f| f.toml_key)
+                .collect();
+            if section == Section::Top {
+                keys.extend(Section::TABLES.map(Section::key));
+            }
+            Err(input(crate::fields::unknown_key(key, &keys)))
+        }
+    }
 }
 
 /// The text on one line (runs of whitespace, newlines included, become one space).
@@ -445,56 +357,6 @@ struct LawInput {
     wrap_friction: Option<f64>,
 }
 
-impl LawInput {
-    /// Refuses parameters that belong to another law (they would be silently ignored).
-    fn check_applicable(&self) -> Result<()> {
-        let law = self.name.as_str();
-        let controlled = [
-            ("feedback-a", self.a.is_some()),
-            ("feedback-b", self.b.is_some()),
-            ("feedback-lc", self.lc.is_some()),
-            ("t-min", self.t_min.is_some()),
-            ("t-max", self.t_max.is_some()),
-            ("reach-tol", self.reach_tol.is_some()),
-            ("reach-speed", self.reach_speed.is_some()),
-            ("settle-orbits", self.settle_orbits.is_some()),
-        ];
-        let prescribed = [
-            ("rate", self.rate.is_some()),
-            ("exp-c", self.exp_c.is_some()),
-            ("length-table", self.length_table.is_some()),
-            ("start-length", self.start_length.is_some()),
-        ];
-        let reference = [
-            ("reference-duration", self.reference_duration.is_some()),
-            ("reference-shape", self.reference_shape.is_some()),
-            ("reference-speed", self.reference_speed.is_some()),
-        ];
-        let barberpole = [
-            ("turns", self.turns.is_some()),
-            ("wrap-friction", self.wrap_friction.is_some()),
-        ];
-        // (the laws that use them, the fields and whether each was given)
-        type Group<'a> = (&'a [&'a str], &'a [(&'a str, bool)]);
-        let groups: [Group; 6] = [
-            (&["quadratic", "barberpole"], &[("friction-k", self.k.is_some())]),
-            (&["feedback", "reference"], &controlled),
-            (&["feedback"], &[("feedback-c", self.c.is_some())]),
-            (&["reference"], &reference),
-            (&["barberpole"], &barberpole),
-            (&["prescribed"], &prescribed),
-        ];
-        for (owners, fields) in groups {
-            if !owners.contains(&law) {
-                if let Some((f, _)) = fields.iter().find(|(_, given)| *given) {
-                    bail_input!("{f}: only used by law {} (the law is {law})", owners.join(" or "));
-                }
-            }
-        }
-        Ok(())
-    }
-}
-
 /// Converts the law's quantities to nondimensional numbers: from SI with the mission's scales, or
 /// as bare nondimensional numbers for a nondimensional mission.
 enum Scale {
@@ -631,206 +493,6 @@ fn read_table(path: &std::path::Path, scale: &Scale) -> Result<LengthProfile> {
     Ok(p)
 }
 
-/// A short-tether mission as the user gives it: every field optional, quantities as text with a
-/// unit (`"75mN"`) or a bare SI number (`"0.075"`); a field not given takes the default
-/// mission's value ([`DEFAULT_MISSION`]). Field names are the CLI's flags and the mission file's
-/// keys (`friction_k` is `--friction-k` and `[deployer] k`); errors name them in kebab-case.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct MissionInput {
-    /// Name shown before the label (mission files only).
-    pub name: Option<String>,
-    /// Deployer friction T0.
-    pub tension: Option<String>,
-    /// Effective mass mbar = ma mb / (ma + mb).
-    pub mass: Option<String>,
-    /// Initial separation velocity L'0.
-    pub speed: Option<String>,
-    /// Circular-orbit altitude h.
-    pub altitude: Option<String>,
-    /// Total tether length Lf.
-    pub length: Option<String>,
-    /// Nondimensional T~0 (instead of the dimensional mission).
-    pub nd_tension: Option<f64>,
-    /// Nondimensional L~'0 (instead of the dimensional mission).
-    pub nd_speed: Option<f64>,
-    /// Constants set: `earth` (default) or `mantri2007`.
-    pub constants: Option<String>,
-    /// Deployer law: `constant` (default), `quadratic`, `feedback` or `prescribed`.
-    pub law: Option<String>,
-    /// Quadratic friction coefficient k (N s^2/m^2; bare k~ for a nondimensional mission).
-    pub friction_k: Option<String>,
-    /// Feedback gain a on L - Lc.
-    pub feedback_a: Option<f64>,
-    /// Feedback gain b on L'/Omega.
-    pub feedback_b: Option<f64>,
-    /// Feedback gain c on L.
-    pub feedback_c: Option<f64>,
-    /// Commanded length Lc of the feedback law.
-    pub feedback_lc: Option<String>,
-    /// Smallest feedback tension.
-    pub t_min: Option<String>,
-    /// Largest feedback tension (required for the feedback law).
-    pub t_max: Option<String>,
-    /// length_reached: |L - Lc| within this fraction of Lc.
-    pub reach_tol: Option<f64>,
-    /// length_reached: |L'| below this speed.
-    pub reach_speed: Option<String>,
-    /// Orbits integrated after length_reached.
-    pub settle_orbits: Option<f64>,
-    /// Prescribed law: constant deployment rate L'.
-    pub rate: Option<String>,
-    /// Prescribed law: exponential deployment L' = c Omega L.
-    pub exp_c: Option<f64>,
-    /// Prescribed law: piecewise-linear length table (CSV t_s,length_m or t_nd,length_frac).
-    pub length_table: Option<PathBuf>,
-    /// Prescribed law (rate, exp-c): length at t = 0.
-    pub start_length: Option<String>,
-    /// Reference law: duration tf of the reference (it reaches feedback-lc at tf).
-    pub reference_duration: Option<String>,
-    /// Reference law: shape exponent m of the reference's rate.
-    pub reference_shape: Option<f64>,
-    /// Reference law: the reference's rate at t = 0 (default: the mission's speed).
-    pub reference_speed: Option<String>,
-    /// Barberpole law: brake turns n (the tether's wrap around the post, 2 pi n rad).
-    pub turns: Option<f64>,
-    /// Barberpole law: friction coefficient mu of the tether on the post (capstan e^(2 pi mu n)).
-    pub wrap_friction: Option<f64>,
-    /// Brake at L' = 0: `locking` (default) or `stick-slip`.
-    pub brake: Option<String>,
-    /// Static friction Ts of the stick-slip brake.
-    pub static_friction: Option<String>,
-    /// Static friction of the stick-slip brake, nondimensional.
-    pub nd_static_friction: Option<f64>,
-    /// Mass of A (the deployer side, with the undeployed tether); with `mass_b` instead of
-    /// `mass` (mbar = ma mb / (ma + mb)); required by the flexible model.
-    pub mass_a: Option<String>,
-    /// Mass of the end body B.
-    pub mass_b: Option<String>,
-    /// One deployment's initial in-plane angle theta0, degrees (`deploy`; `map` sweeps it).
-    pub theta: Option<f64>,
-    /// One deployment's initial out-of-plane angle phi0, degrees (`deploy`; `map` sweeps it).
-    pub phi: Option<f64>,
-    /// The flexible model's fields (`--model flexible`; [`crate::flexible::resolve_mission`]).
-    pub flex: FlexFields,
-}
-
-/// The fields only the flexible model uses (`--model flexible`), flags and mission-file keys of
-/// the same names: top level `start`, `stretch`, `duration`, `max-duration`; `[tether]`
-/// `linear-density`, `stiffness`, `material`, `diameter`, `damping-ratio`, `segments`; `[orbit]`
-/// `perigee`, `apogee`, `eccentricity`, `inclination`, `j2`, `drag`, `area-a`, `area-b`, `cd-a`,
-/// `cd-b`, `tether-cd`. Meaning and defaults: docs/flexible.md, "Command line and mission file".
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct FlexFields {
-    /// Tether linear density (kg/m).
-    pub linear_density: Option<String>,
-    /// Axial stiffness EA (N).
-    pub stiffness: Option<String>,
-    /// Material with a Young's modulus (EA = E pi d^2 / 4).
-    pub material: Option<String>,
-    /// Tether diameter (m).
-    pub diameter: Option<String>,
-    /// Damping ratio of a segment's axial mode.
-    pub damping_ratio: Option<f64>,
-    /// Segments N.
-    pub segments: Option<u64>,
-    /// Perigee altitude (instead of `altitude`).
-    pub perigee: Option<String>,
-    /// Apogee altitude (with `perigee`).
-    pub apogee: Option<String>,
-    /// Eccentricity (with `perigee`, instead of `apogee`).
-    pub eccentricity: Option<f64>,
-    /// Inclination, degrees.
-    pub inclination: Option<f64>,
-    /// J2 on.
-    pub j2: Option<bool>,
-    /// Aerodynamic drag on.
-    pub drag: Option<bool>,
-    /// A's drag area (m^2).
-    pub area_a: Option<String>,
-    /// B's drag area (m^2).
-    pub area_b: Option<String>,
-    /// A's drag coefficient.
-    pub cd_a: Option<f64>,
-    /// B's drag coefficient.
-    pub cd_b: Option<f64>,
-    /// The tether's drag coefficient.
-    pub tether_cd: Option<f64>,
-    /// `deploying` (default) or `deployed`.
-    pub start: Option<String>,
-    /// Deployed start: extra relative stretch.
-    pub stretch: Option<f64>,
-    /// Deployed start: run length (s).
-    pub duration: Option<String>,
-    /// Deploying start: time limit (s).
-    pub max_duration: Option<String>,
-    /// Interval between samples (s).
-    pub sample_interval: Option<String>,
-}
-
-impl FlexFields {
-    /// This input's fields over `base`'s (flags over a mission file).
-    pub fn over(self, base: FlexFields) -> FlexFields {
-        macro_rules! pick {
-            ($($f:ident),*) => { FlexFields { $($f: self.$f.or(base.$f)),* } };
-        }
-        pick!(
-            linear_density,
-            stiffness,
-            material,
-            diameter,
-            damping_ratio,
-            segments,
-            perigee,
-            apogee,
-            eccentricity,
-            inclination,
-            j2,
-            drag,
-            area_a,
-            area_b,
-            cd_a,
-            cd_b,
-            tether_cd,
-            start,
-            stretch,
-            duration,
-            max_duration,
-            sample_interval
-        )
-    }
-
-    /// The first field given, by its flag name (to refuse them for the dumbbell).
-    pub fn first_given(&self) -> Option<&'static str> {
-        [
-            ("linear-density", self.linear_density.is_some()),
-            ("stiffness", self.stiffness.is_some()),
-            ("material", self.material.is_some()),
-            ("diameter", self.diameter.is_some()),
-            ("damping-ratio", self.damping_ratio.is_some()),
-            ("segments", self.segments.is_some()),
-            ("perigee", self.perigee.is_some()),
-            ("apogee", self.apogee.is_some()),
-            ("eccentricity", self.eccentricity.is_some()),
-            ("inclination", self.inclination.is_some()),
-            ("j2", self.j2.is_some()),
-            ("drag", self.drag.is_some()),
-            ("area-a", self.area_a.is_some()),
-            ("area-b", self.area_b.is_some()),
-            ("cd-a", self.cd_a.is_some()),
-            ("cd-b", self.cd_b.is_some()),
-            ("tether-cd", self.tether_cd.is_some()),
-            ("start", self.start.is_some()),
-            ("stretch", self.stretch.is_some()),
-            ("duration", self.duration.is_some()),
-            ("max-duration", self.max_duration.is_some()),
-            ("sample-interval", self.sample_interval.is_some()),
-        ]
-        .into_iter()
-        .find(|(_, g)| *g)
-        .map(|(f, _)| f)
-    }
-}
-
 /// A mission file read: its fields and the one deprecation note for old-style keys, if any
 /// (print it once the mission is accepted, never before an error line).
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -844,133 +506,53 @@ pub struct MissionFileInput {
 impl MissionInput {
     /// Reads a TOML mission file (format in the module documentation).
     pub fn from_file(path: &Path) -> Result<MissionFileInput> {
-        let (file, note) = read_mission_file(path)?;
-        Ok(Self::from_parsed(file, note, path))
+        let (input, note) = read_mission_file(path)?;
+        Ok(Self::from_parsed(input, note, path))
     }
 
     /// A mission file's text as if read from `path` (errors name it; a relative length table
     /// is taken from its folder): the example missions the validation cases compile in.
     pub fn from_toml(text: &str, path: &Path) -> Result<MissionFileInput> {
-        let (file, note) = parse_mission_file(text, path)?;
-        Ok(Self::from_parsed(file, note, path))
+        let (input, note) = parse_mission_file(text, path)?;
+        Ok(Self::from_parsed(input, note, path))
     }
 
-    fn from_parsed(file: MissionFile, note: Option<String>, path: &Path) -> MissionFileInput {
+    /// A relative length table taken from the file's folder.
+    fn from_parsed(mut input: MissionInput, note: Option<String>, path: &Path) -> MissionFileInput {
         let base_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-        let dep = file.deployer.unwrap_or_default();
-        let tf = file.tether.unwrap_or_default();
-        let of = file.orbit.unwrap_or_default();
-        let t = |q: Option<Quantity>| q.map(|x| x.text());
-        let input = MissionInput {
-            name: file.name,
-            tension: t(file.tension),
-            mass: t(file.mass),
-            speed: t(file.speed),
-            altitude: t(file.altitude),
-            length: t(file.length),
-            nd_tension: file.nd_tension,
-            nd_speed: file.nd_speed,
-            constants: file.constants,
-            law: dep.law,
-            friction_k: t(dep.k),
-            feedback_a: dep.a,
-            feedback_b: dep.b,
-            feedback_c: dep.c,
-            feedback_lc: t(dep.lc),
-            t_min: t(dep.t_min),
-            t_max: t(dep.t_max),
-            reach_tol: dep.reach_tol,
-            reach_speed: t(dep.reach_speed),
-            settle_orbits: dep.settle_orbits,
-            rate: t(dep.rate),
-            exp_c: dep.exp_c,
-            length_table: dep
-                .length_table
-                .map(|p| if p.is_relative() { base_dir.join(p) } else { p }),
-            start_length: t(dep.start_length),
-            reference_duration: t(dep.reference_duration),
-            reference_shape: dep.reference_shape,
-            reference_speed: t(dep.reference_speed),
-            turns: dep.turns,
-            wrap_friction: dep.wrap_friction,
-            brake: dep.brake,
-            static_friction: t(dep.static_friction),
-            nd_static_friction: dep.nd_static_friction,
-            mass_a: t(file.mass_a),
-            mass_b: t(file.mass_b),
-            theta: file.theta,
-            phi: file.phi,
-            flex: FlexFields {
-                linear_density: t(tf.linear_density),
-                stiffness: t(tf.stiffness),
-                material: tf.material,
-                diameter: t(tf.diameter),
-                damping_ratio: tf.damping_ratio,
-                segments: tf.segments,
-                perigee: t(of.perigee),
-                apogee: t(of.apogee),
-                eccentricity: of.eccentricity,
-                inclination: of.inclination,
-                j2: of.j2,
-                drag: of.drag,
-                area_a: t(of.area_a),
-                area_b: t(of.area_b),
-                cd_a: of.cd_a,
-                cd_b: of.cd_b,
-                tether_cd: of.tether_cd,
-                start: file.start,
-                stretch: file.stretch,
-                duration: t(file.duration),
-                max_duration: t(file.max_duration),
-                sample_interval: None,
-            },
-        };
+        if let Some(t) = &mut input.length_table {
+            if t.is_relative() {
+                *t = base_dir.join(&*t);
+            }
+        }
         MissionFileInput { input, note }
     }
 
-    /// This input's fields over `base`'s (flags over a mission file).
-    pub fn over(self, base: MissionInput) -> MissionInput {
-        macro_rules! pick {
-            ($($f:ident),*) => { MissionInput { $($f: self.$f.or(base.$f)),*, flex: self.flex.over(base.flex) } };
+    /// Refuses the law parameters that belong to another law (they would be silently ignored):
+    /// each names the laws that use it in the table ([`crate::fields::Field::laws`]); the first
+    /// given of the first such group of laws, in table order, is named.
+    fn check_applicable(&self, law: &str) -> Result<()> {
+        let given = self.given();
+        let mut groups: Vec<&[&str]> = Vec::new();
+        for f in FIELDS {
+            if !f.laws.is_empty() && !groups.contains(&f.laws) {
+                groups.push(f.laws);
+            }
         }
-        pick!(
-            name,
-            tension,
-            mass,
-            speed,
-            altitude,
-            length,
-            nd_tension,
-            nd_speed,
-            constants,
-            law,
-            friction_k,
-            feedback_a,
-            feedback_b,
-            feedback_c,
-            feedback_lc,
-            t_min,
-            t_max,
-            reach_tol,
-            reach_speed,
-            settle_orbits,
-            rate,
-            exp_c,
-            length_table,
-            start_length,
-            reference_duration,
-            reference_shape,
-            reference_speed,
-            turns,
-            wrap_friction,
-            brake,
-            static_friction,
-            nd_static_friction,
-            mass_a,
-            mass_b,
-            theta,
-            phi
-        )
+        for owners in groups.into_iter().filter(|o| !o.contains(&law)) {
+            if let Some((f, _)) = FIELDS
+                .iter()
+                .zip(&given)
+                .find(|(f, g)| **g && f.laws == owners)
+            {
+                bail_input!(
+                    "{}: only used by law {} (the law is {law})",
+                    f.name,
+                    owners.join(" or ")
+                );
+            }
+        }
+        Ok(())
     }
 
     /// The effective mass as given: `mass`, or mbar = ma mb / (ma + mb) from `mass-a` and
@@ -1054,7 +636,7 @@ impl MissionInput {
                 crate::fields::choices::LAW.join(", ")
             );
         }
-        li.check_applicable()?;
+        self.check_applicable(&law_name)?;
         let feedback = law_name == "feedback" || law_name == "reference";
         let prescribed = law_name == "prescribed";
         // Mission fields the law does not use are refused rather than ignored.

@@ -1,0 +1,578 @@
+//! The mission's field table: every field of a short-tether mission (the dumbbell's mission and
+//! deployer law, the brake, the end masses, the flexible model's tether, orbit and run, `deploy`'s
+//! initial position) defined once, with its key, TOML section, kind, unit, range, default, help
+//! and group. The mission file's keys, the server's JSON fields, the Python keyword arguments and
+//! the CLI's flags are these names (the CLI's clap definitions are checked against the table by a
+//! test of the CLI crate); [`MissionInput`] and [`FlexFields`] are generated from the same
+//! definitions, so that no front end lists the fields again. Meaning of the flexible fields:
+//! docs/flexible.md, "Command line and mission file"; of the laws: docs/laws.md.
+
+use super::choices;
+use super::value::{Dialect, FromValue, Value};
+use crate::units::Dim;
+use crate::InputError;
+use std::path::PathBuf;
+
+/// The TOML section of a mission file that holds a field.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Section {
+    /// The top level.
+    Top,
+    /// `[deployer]`: the tension law and the brake.
+    Deployer,
+    /// `[tether]`: the flexible tether.
+    Tether,
+    /// `[orbit]`: the flexible model's orbit.
+    Orbit,
+    /// Not a mission-file key (a flag or keyword only).
+    None,
+}
+
+impl Section {
+    /// The sections that are TOML tables, in the order a mission file is read.
+    pub const TABLES: [Section; 3] = [Section::Deployer, Section::Tether, Section::Orbit];
+
+    /// The table's name (`deployer`); empty for the top level.
+    pub const fn key(self) -> &'static str {
+        match self {
+            Section::Deployer => "deployer",
+            Section::Tether => "tether",
+            Section::Orbit => "orbit",
+            Section::Top | Section::None => "",
+        }
+    }
+
+    /// The type serde names for a section that is not a table (`expected struct DeployerFile`).
+    pub const fn serde_name(self) -> &'static str {
+        match self {
+            Section::Deployer => "struct DeployerFile",
+            Section::Tether => "struct TetherFile",
+            Section::Orbit => "struct OrbitFile",
+            Section::Top | Section::None => "struct MissionFile",
+        }
+    }
+}
+
+/// What a field holds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    /// A quantity of a dimension: text with a unit, or a bare SI number.
+    Quantity(Dim),
+    /// A plain finite number.
+    Number,
+    /// An angle in degrees: a number (or, on the command line and in JSON, text such as `5deg`).
+    Angle,
+    /// A whole number >= 0.
+    Count,
+    /// true or false.
+    Bool,
+    /// One of the listed names.
+    Choice(&'static [&'static str]),
+    /// A file path.
+    Path,
+    /// Free text.
+    Text,
+}
+
+/// The group a field belongs to: the CLI's flag groups and the commands that take them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Group {
+    /// The mission (dimensional or nondimensional) and its constants.
+    Mission,
+    /// The deployer's tension law and its parameters.
+    DeployerLaw,
+    /// The brake at L' = 0.
+    Brake,
+    /// The model: dumbbell or flexible.
+    Model,
+    /// The end masses (mbar from them; required by the flexible model).
+    EndMasses,
+    /// The flexible tether.
+    FlexibleTether,
+    /// The flexible model's orbit.
+    FlexibleOrbit,
+    /// One flexible run's start and sampling (`deploy --model flexible` only).
+    FlexibleRun,
+    /// The flexible model's time limit of a deploying start.
+    FlexibleLimit,
+    /// `deploy`'s initial position.
+    InitialPosition,
+}
+
+/// One field of the mission.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Field {
+    /// The name: the flag (`--nd-tension`), the JSON field and (in snake_case) the Python keyword.
+    pub name: &'static str,
+    /// The mission file's key in [`Field::section`] (the name, or a short one: `[deployer] k`).
+    pub toml_key: &'static str,
+    /// The mission file's section.
+    pub section: Section,
+    /// What it holds.
+    pub kind: Kind,
+    /// The SI unit of a quantity or the unit of a number (empty if none).
+    pub unit: &'static str,
+    /// The range the library checks, as text (`[0, 20]`), if any.
+    pub range: Option<&'static str>,
+    /// The default, as text, if any.
+    pub default: Option<&'static str>,
+    /// One line of help.
+    pub help: &'static str,
+    /// The group.
+    pub group: Group,
+    /// The laws that use it (deployer-law parameters); empty: every law.
+    pub laws: &'static [&'static str],
+    /// Whether the CLI has a flag of this name.
+    pub cli: bool,
+    /// Whether a server request takes it.
+    pub json: bool,
+    /// Why the server refuses it, if it does (it names the CLI's flag in its message).
+    pub json_refused: Option<&'static str>,
+    /// Whether the Python package takes it as a keyword.
+    pub python: bool,
+}
+
+/// A field of `group` named `name`, as text, in its group's section, taken by every front end
+/// (the builders below set the rest).
+const fn f(name: &'static str, group: Group) -> Field {
+    let section = match group {
+        Group::DeployerLaw | Group::Brake => Section::Deployer,
+        Group::FlexibleTether => Section::Tether,
+        Group::FlexibleOrbit => Section::Orbit,
+        _ => Section::Top,
+    };
+    let json = matches!(
+        group,
+        Group::Mission | Group::DeployerLaw | Group::Brake | Group::InitialPosition
+    );
+    Field {
+        name,
+        toml_key: name,
+        section,
+        kind: Kind::Text,
+        unit: "",
+        range: None,
+        default: None,
+        help: "",
+        group,
+        laws: &[],
+        cli: true,
+        json,
+        json_refused: None,
+        python: !matches!(group, Group::InitialPosition),
+    }
+}
+
+impl Field {
+    const fn q(self, dim: Dim, unit: &'static str) -> Self {
+        Field {
+            kind: Kind::Quantity(dim),
+            unit,
+            ..self
+        }
+    }
+    const fn num(self) -> Self {
+        Field { kind: Kind::Number, ..self }
+    }
+    const fn kind(self, kind: Kind) -> Self {
+        Field { kind, ..self }
+    }
+    const fn unit(self, unit: &'static str) -> Self {
+        Field { unit, ..self }
+    }
+    const fn range(self, r: &'static str) -> Self {
+        Field { range: Some(r), ..self }
+    }
+    const fn default(self, d: &'static str) -> Self {
+        Field {
+            default: Some(d),
+            ..self
+        }
+    }
+    const fn key(self, toml_key: &'static str) -> Self {
+        Field { toml_key, ..self }
+    }
+    const fn laws(self, laws: &'static [&'static str]) -> Self {
+        Field { laws, ..self }
+    }
+    const fn no_cli(self) -> Self {
+        Field { cli: false, ..self }
+    }
+    const fn no_json(self) -> Self {
+        Field { json: false, ..self }
+    }
+    const fn no_toml(self) -> Self {
+        Field {
+            section: Section::None,
+            ..self
+        }
+    }
+    const fn refused_by_server(self, why: &'static str) -> Self {
+        Field {
+            json: false,
+            json_refused: Some(why),
+            ..self
+        }
+    }
+    const fn help(self, help: &'static str) -> Self {
+        Field {
+            help: help.trim_ascii(),
+            ..self
+        }
+    }
+
+    /// The Python keyword: the name in snake_case.
+    pub fn python_name(&self) -> String {
+        self.name.replace('-', "_")
+    }
+
+    /// Whether a mission file holds it.
+    pub const fn in_file(&self) -> bool {
+        !matches!(self.section, Section::None)
+    }
+}
+
+const FEEDBACK: &[&str] = &["feedback", "reference"];
+const PRESCRIBED: &[&str] = &["prescribed"];
+
+/// Generates [`FIELDS`], [`MissionInput`] and [`FlexFields`] from one list: each entry is a
+/// field's help (its doc comment), its member in the struct with its type, and its table entry.
+macro_rules! mission_fields {
+    (
+        top { $( #[doc = $th:literal] $tid:ident : $tty:ty = $tf:expr; )* }
+        flex { $( #[doc = $fh:literal] $fid:ident : $fty:ty = $ff:expr; )* }
+        tail { $( #[doc = $lh:literal] $lid:ident : $lty:ty = $lf:expr; )* }
+    ) => {
+        /// Every field of the mission, in the order front ends list them.
+        pub static FIELDS: &[Field] = &[
+            $( $tf.help($th), )*
+            $( $ff.help($fh), )*
+            $( $lf.help($lh), )*
+        ];
+
+        /// The number of fields before the flexible ones in [`FIELDS`].
+        const TOP_N: usize = [$(stringify!($tid)),*].len();
+
+        /// A short-tether mission as the user gives it: every field optional, quantities as text
+        /// with a unit (`"75mN"`) or a bare SI number (`"0.075"`); a field not given takes the
+        /// default mission's value ([`crate::mission::DEFAULT_MISSION`]). The members are the
+        /// fields of [`FIELDS`] in snake_case (`friction_k` is `--friction-k` and `[deployer]
+        /// k`); errors name them in kebab-case. Set them by name with
+        /// [`MissionInput::from_fields`].
+        #[derive(Debug, Clone, Default, PartialEq)]
+        pub struct MissionInput {
+            $( #[doc = $th] pub $tid: Option<$tty>, )*
+            $( #[doc = $lh] pub $lid: Option<$lty>, )*
+            /// The flexible model's fields (`--model flexible`; [`crate::flexible::resolve_mission`]).
+            pub flex: FlexFields,
+        }
+
+        /// The fields only the flexible model uses (`--model flexible`): the groups
+        /// [`Group::FlexibleTether`], [`Group::FlexibleOrbit`], [`Group::FlexibleRun`] and
+        /// [`Group::FlexibleLimit`] of [`FIELDS`]. Meaning and defaults: docs/flexible.md,
+        /// "Command line and mission file".
+        #[derive(Debug, Clone, Default, PartialEq)]
+        pub struct FlexFields {
+            $( #[doc = $fh] pub $fid: Option<$fty>, )*
+        }
+
+        impl MissionInput {
+            /// Sets field `FIELDS[index]` from `v`, converted by its kind.
+            #[allow(unused_assignments)]
+            fn set_index(&mut self, index: usize, v: &Value, d: Dialect) -> Result<(), InputError> {
+                let f = &FIELDS[index];
+                let mut i = 0usize;
+                $( if i == index { self.$tid = Some(<$tty as FromValue>::from_value(v, f, d)?); return Ok(()); } i += 1; )*
+                $( if i == index { self.flex.$fid = Some(<$fty as FromValue>::from_value(v, f, d)?); return Ok(()); } i += 1; )*
+                $( if i == index { self.$lid = Some(<$lty as FromValue>::from_value(v, f, d)?); return Ok(()); } i += 1; )*
+                unreachable!("FIELDS has {i} fields")
+            }
+
+            /// Whether each field of [`FIELDS`] is given, in its order.
+            pub fn given(&self) -> Vec<bool> {
+                vec![
+                    $( self.$tid.is_some(), )*
+                    $( self.flex.$fid.is_some(), )*
+                    $( self.$lid.is_some(), )*
+                ]
+            }
+
+            /// This input's fields over `base`'s (flags over a mission file).
+            pub fn over(self, base: MissionInput) -> MissionInput {
+                MissionInput {
+                    $( $tid: self.$tid.or(base.$tid), )*
+                    $( $lid: self.$lid.or(base.$lid), )*
+                    flex: self.flex.over(base.flex),
+                }
+            }
+        }
+
+        impl FlexFields {
+            /// This input's fields over `base`'s (flags over a mission file).
+            pub fn over(self, base: FlexFields) -> FlexFields {
+                FlexFields { $( $fid: self.$fid.or(base.$fid), )* }
+            }
+
+            /// The first field given, by its name (to refuse them for the dumbbell).
+            pub fn first_given(&self) -> Option<&'static str> {
+                [$( self.$fid.is_some() ),*]
+                    .iter()
+                    .position(|&g| g)
+                    .map(|j| FIELDS[TOP_N + j].name)
+            }
+        }
+    };
+}
+
+mission_fields! {
+    top {
+        /// Name shown before the label (mission files and Python).
+        name: String = f("name", Group::Mission).no_cli().no_json();
+        /// Deployer friction tension T0.
+        tension: String = f("tension", Group::Mission).q(Dim::Force, "N").default("75mN");
+        /// Effective mass mbar = ma mb / (ma + mb).
+        mass: String = f("mass", Group::Mission).q(Dim::Mass, "kg").default("17.5kg");
+        /// Initial separation velocity L'0.
+        speed: String = f("speed", Group::Mission).q(Dim::Speed, "m/s").default("4m/s");
+        /// Altitude h of the circular orbit.
+        altitude: String = f("altitude", Group::Mission).q(Dim::Length, "m").default("1200km");
+        /// Total tether length Lf.
+        length: String = f("length", Group::Mission).q(Dim::Length, "m").default("2.85km");
+        /// Nondimensional tension T~0 = T0 / (mbar Lf Omega^2) (instead of the dimensional mission).
+        nd_tension: f64 = f("nd-tension", Group::Mission).num();
+        /// Nondimensional initial speed L~'0 = L'0 / (Omega Lf).
+        nd_speed: f64 = f("nd-speed", Group::Mission).num();
+        /// Physical constants: earth (modern) or mantri2007 (the dissertation's).
+        constants: String = f("constants", Group::Mission).kind(Kind::Choice(choices::CONSTANTS)).default("earth");
+        /// Deployer tension law.
+        law: String = f("law", Group::DeployerLaw).kind(Kind::Choice(choices::LAW)).default("constant");
+        /// Quadratic friction coefficient k (bare k~ for a nondimensional mission).
+        friction_k: String = f("friction-k", Group::DeployerLaw).key("k").q(Dim::QuadraticDrag, "N s^2/m^2")
+            .range(">= 0").laws(&["quadratic", "barberpole"]);
+        /// Feedback gain a on L - Lc.
+        feedback_a: f64 = f("feedback-a", Group::DeployerLaw).key("a").num().default("1 (reference: 64)").laws(FEEDBACK);
+        /// Feedback gain b on L'/Omega.
+        feedback_b: f64 = f("feedback-b", Group::DeployerLaw).key("b").num().default("3 (reference: 16)").laws(FEEDBACK);
+        /// Feedback gain c on L.
+        feedback_c: f64 = f("feedback-c", Group::DeployerLaw).key("c").num().default("3").laws(&["feedback"]);
+        /// Commanded length Lc of the feedback law.
+        feedback_lc: String = f("feedback-lc", Group::DeployerLaw).key("lc").q(Dim::Length, "m")
+            .range("(0, Lf]").default("Lf").laws(FEEDBACK);
+        /// Smallest tension of the feedback law.
+        t_min: String = f("t-min", Group::DeployerLaw).q(Dim::Force, "N").range(">= 0").default("0").laws(FEEDBACK);
+        /// Largest tension of the feedback law (required by it).
+        t_max: String = f("t-max", Group::DeployerLaw).q(Dim::Force, "N").range(">= t-min").laws(FEEDBACK);
+        /// length_reached: |L - Lc| within this fraction of Lc.
+        reach_tol: f64 = f("reach-tol", Group::DeployerLaw).num().range("(0, 1)").default("0.01").laws(FEEDBACK);
+        /// length_reached: |L'| below this speed.
+        reach_speed: String = f("reach-speed", Group::DeployerLaw).q(Dim::Speed, "m/s").range("> 0")
+            .default("1e-3 Omega Lf").laws(FEEDBACK);
+        /// Orbits integrated after length_reached to measure the residual libration.
+        settle_orbits: f64 = f("settle-orbits", Group::DeployerLaw).num().unit("orbits").range(">= 0")
+            .default("1").laws(FEEDBACK);
+        /// Prescribed law: constant deployment rate L' (0 = fixed length).
+        rate: String = f("rate", Group::DeployerLaw).q(Dim::Speed, "m/s").range(">= 0").laws(PRESCRIBED);
+        /// Prescribed law: exponential deployment L' = c Omega L with this c.
+        exp_c: f64 = f("exp-c", Group::DeployerLaw).num().range("> 0").laws(PRESCRIBED);
+        /// Prescribed law: piecewise-linear length table (CSV t_s,length_m or t_nd,length_frac).
+        length_table: PathBuf = f("length-table", Group::DeployerLaw).kind(Kind::Path).laws(PRESCRIBED)
+            .refused_by_server("the server reads no files; give rate or exp-c");
+        /// Prescribed law (rate, exp-c): length at t = 0.
+        start_length: String = f("start-length", Group::DeployerLaw).q(Dim::Length, "m").range("> 0")
+            .default("eps Lf").laws(PRESCRIBED);
+        /// Reference law: duration tf of the reference (it reaches feedback-lc at tf).
+        reference_duration: String = f("reference-duration", Group::DeployerLaw).q(Dim::Duration, "s")
+            .range("(0, 3 Lc / v0]").laws(&["reference"]);
+        /// Reference law: shape exponent m of the reference's rate.
+        reference_shape: f64 = f("reference-shape", Group::DeployerLaw).num().range("[1, 20]").default("4")
+            .laws(&["reference"]);
+        /// Reference law: the reference's rate at t = 0.
+        reference_speed: String = f("reference-speed", Group::DeployerLaw).q(Dim::Speed, "m/s").range(">= 0")
+            .default("speed").laws(&["reference"]);
+        /// Barberpole law: brake turns n of the tether round the post.
+        turns: f64 = f("turns", Group::DeployerLaw).num().unit("turns").range("[0, 20]").laws(&["barberpole"]);
+        /// Barberpole law: friction coefficient mu of the tether on the post.
+        wrap_friction: f64 = f("wrap-friction", Group::DeployerLaw).num().range("[0, 2]").default("0.2")
+            .laws(&["barberpole"]);
+        /// Brake at L' = 0 (friction laws).
+        brake: String = f("brake", Group::Brake).kind(Kind::Choice(choices::BRAKE)).default("locking");
+        /// Static friction Ts of the stick-slip brake.
+        static_friction: String = f("static-friction", Group::Brake).q(Dim::Force, "N").range(">= tension")
+            .default("tension");
+        /// Static friction of the stick-slip brake, nondimensional T~s.
+        nd_static_friction: f64 = f("nd-static-friction", Group::Brake).num().range("[T~0, 1e6]")
+            .default("nd-tension");
+        /// Model: dumbbell or flexible (the front end picks the model; the mission ignores it).
+        model: String = f("model", Group::Model).kind(Kind::Choice(choices::SHORT_MODEL)).default("dumbbell")
+            .no_toml().no_json();
+        /// Mass of A, the deployer side with the undeployed tether (with mass-b instead of mass).
+        mass_a: String = f("mass-a", Group::EndMasses).q(Dim::Mass, "kg").range("(0, 1e12]");
+        /// Mass of the end body B.
+        mass_b: String = f("mass-b", Group::EndMasses).q(Dim::Mass, "kg").range("(0, 1e12]");
+    }
+    flex {
+        /// Tether linear density.
+        linear_density: String = f("linear-density", Group::FlexibleTether).q(Dim::LinearDensity, "kg/m")
+            .default("0.33kg/km");
+        /// Axial stiffness EA (instead of material).
+        stiffness: String = f("stiffness", Group::FlexibleTether).q(Dim::Force, "N");
+        /// Tether material with a Young's modulus (EA = E pi d^2 / 4).
+        material: String = f("material", Group::FlexibleTether).kind(Kind::Choice(choices::ELASTIC_MATERIAL))
+            .default("spectra");
+        /// Tether diameter (EA with material; drag width).
+        diameter: String = f("diameter", Group::FlexibleTether).q(Dim::Length, "m").default("0.75mm");
+        /// Damping ratio of a segment's axial mode.
+        damping_ratio: f64 = f("damping-ratio", Group::FlexibleTether).num().range("[0, 10]").default("0.1");
+        /// Segments N of the full tether.
+        segments: u64 = f("segments", Group::FlexibleTether).kind(Kind::Count).range("[1, 2000]").default("10");
+        /// Perigee altitude (instead of altitude; with apogee or eccentricity).
+        perigee: String = f("perigee", Group::FlexibleOrbit).q(Dim::Length, "m");
+        /// Apogee altitude (with perigee).
+        apogee: String = f("apogee", Group::FlexibleOrbit).q(Dim::Length, "m");
+        /// Eccentricity (with perigee, instead of apogee).
+        eccentricity: f64 = f("eccentricity", Group::FlexibleOrbit).num().range("[0, 0.9]");
+        /// Orbit inclination, degrees.
+        inclination: f64 = f("inclination", Group::FlexibleOrbit).num().unit("deg").default("0");
+        /// Include the body's J2.
+        j2: bool = f("j2", Group::FlexibleOrbit).kind(Kind::Bool).default("false");
+        /// Aerodynamic drag (exponential atmosphere; perigee >= 100 km).
+        drag: bool = f("drag", Group::FlexibleOrbit).kind(Kind::Bool).default("false");
+        /// Drag: A's area.
+        area_a: String = f("area-a", Group::FlexibleOrbit).q(Dim::Area, "m^2").default("1m2");
+        /// Drag: B's area.
+        area_b: String = f("area-b", Group::FlexibleOrbit).q(Dim::Area, "m^2").default("0.25m2");
+        /// Drag: A's drag coefficient.
+        cd_a: f64 = f("cd-a", Group::FlexibleOrbit).num().default("2.2");
+        /// Drag: B's drag coefficient.
+        cd_b: f64 = f("cd-b", Group::FlexibleOrbit).num().default("2.2");
+        /// Drag: the tether's coefficient on the normal wind.
+        tether_cd: f64 = f("tether-cd", Group::FlexibleOrbit).num().default("2.2");
+        /// Start: deploying (B leaves A at speed along theta, phi) or deployed (the full length).
+        start: String = f("start", Group::FlexibleRun).kind(Kind::Choice(choices::FLEX_START)).default("deploying");
+        /// Deployed start: extra relative stretch of every segment.
+        stretch: f64 = f("stretch", Group::FlexibleRun).num().range("(-0.5, 1]").default("0");
+        /// Deployed start: run length.
+        duration: String = f("duration", Group::FlexibleRun).q(Dim::Duration, "s").default("one orbit");
+        /// Deploying start: time limit.
+        max_duration: String = f("max-duration", Group::FlexibleLimit).q(Dim::Duration, "s").default("4h");
+        /// Interval between samples of the trajectory and the nodes.
+        sample_interval: String = f("sample-interval", Group::FlexibleRun).q(Dim::Duration, "s").default("10s")
+            .no_toml();
+    }
+    tail {
+        /// One deployment's initial in-plane angle theta0, degrees (`deploy`; `map` sweeps it).
+        theta: f64 = f("theta", Group::InitialPosition).kind(Kind::Angle).unit("deg")
+            .range("[-90, 90] (flexible: [-360, 360])").default("0");
+        /// One deployment's initial out-of-plane angle phi0, degrees (`deploy`; `map` sweeps it).
+        phi: f64 = f("phi", Group::InitialPosition).kind(Kind::Angle).unit("deg").range("[-90, 90]").default("0");
+    }
+}
+
+/// The field named `name`.
+pub fn field(name: &str) -> Option<&'static Field> {
+    FIELDS.iter().find(|f| f.name == name)
+}
+
+/// The mission file's field at `key` of `section`.
+pub fn toml_field(section: Section, key: &str) -> Option<&'static Field> {
+    FIELDS
+        .iter()
+        .find(|f| f.section == section && f.toml_key == key)
+}
+
+/// Whether a server request takes `f` among the mission's fields (`position` false) or
+/// `deploy`'s initial position (`position` true).
+const fn server_takes(f: &Field, position: bool) -> bool {
+    f.json && matches!(f.group, Group::InitialPosition) == position
+}
+
+/// The number of fields a server request takes ([`server_names`]).
+pub const fn server_count(position: bool) -> usize {
+    let (mut n, mut i) = (0, 0);
+    while i < FIELDS.len() {
+        if server_takes(&FIELDS[i], position) {
+            n += 1;
+        }
+        i += 1;
+    }
+    n
+}
+
+/// The names of the `N` fields (`N` from [`server_count`]) a server request takes, in table
+/// order: the mission's fields (`position` false) or `deploy`'s initial position (true).
+pub const fn server_names<const N: usize>(position: bool) -> [&'static str; N] {
+    let mut out = [""; N];
+    let (mut n, mut i) = (0, 0);
+    while i < FIELDS.len() {
+        if server_takes(&FIELDS[i], position) {
+            out[n] = FIELDS[i].name;
+            n += 1;
+        }
+        i += 1;
+    }
+    out
+}
+
+impl MissionInput {
+    /// Sets `field` from a front end's value, converted by the field's kind (the errors name
+    /// the field, worded for the dialect `d`).
+    pub fn set(&mut self, field: &Field, v: &Value, d: Dialect) -> Result<(), InputError> {
+        let index = FIELDS
+            .iter()
+            .position(|f| f.name == field.name)
+            .expect("a field of FIELDS");
+        self.set_index(index, v, d)
+    }
+
+    /// Sets the fields `(name, value)` in order. A name is the field's name ([`Dialect::Python`]:
+    /// in snake_case) among those the dialect takes; an unknown one is `mission: unknown field
+    /// 'x' (allowed: ...)`.
+    pub fn set_fields<K: AsRef<str>>(
+        &mut self,
+        fields: impl IntoIterator<Item = (K, Value)>,
+        d: Dialect,
+    ) -> Result<(), InputError> {
+        for (key, v) in fields {
+            let key = key.as_ref();
+            let taken = |f: &&Field| match d {
+                Dialect::Python => f.python && f.python_name() == key,
+                Dialect::Cli => f.cli && f.name == key,
+                Dialect::Json => f.json && f.name == key,
+                Dialect::Toml => f.in_file() && f.name == key,
+            };
+            match FIELDS.iter().find(taken) {
+                Some(f) => self.set(f, &v, d)?,
+                None => {
+                    let allowed: Vec<String> = FIELDS
+                        .iter()
+                        .filter(|f| match d {
+                            Dialect::Python => f.python,
+                            Dialect::Cli => f.cli,
+                            Dialect::Json => f.json,
+                            Dialect::Toml => f.in_file(),
+                        })
+                        .map(|f| match d {
+                            Dialect::Python => f.python_name(),
+                            _ => f.name.to_string(),
+                        })
+                        .collect();
+                    crate::error::bail_input!(
+                        "mission: unknown field '{key}' (allowed: {})",
+                        allowed.join(", ")
+                    );
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// A mission input from a front end's fields ([`MissionInput::set_fields`]).
+    pub fn from_fields<K: AsRef<str>>(
+        fields: impl IntoIterator<Item = (K, Value)>,
+        d: Dialect,
+    ) -> Result<MissionInput, InputError> {
+        let mut m = MissionInput::default();
+        m.set_fields(fields, d)?;
+        Ok(m)
+    }
+}

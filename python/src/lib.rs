@@ -12,7 +12,7 @@ use pyo3::types::{PyBool, PyDict};
 use serde::Serialize;
 use tetherdyn_analysis::elevator::{self as el, ElevatorRequest};
 use tetherdyn_analysis::error::compact_numbers;
-use tetherdyn_analysis::fields::choices;
+use tetherdyn_analysis::fields::{choices, Dialect, Value};
 use tetherdyn_analysis::flexible::{
     self as flex, refuse_dumbbell_numerics, FlexMission, FlexOutcome, FlexReport,
 };
@@ -48,66 +48,23 @@ const OUTCOMES: [Outcome; 5] = [
     Outcome::Failed,
 ];
 
-/// The field names of a mission, as Python keyword arguments (the CLI's flags in snake_case).
-const MISSION_FIELDS: &[&str] = &[
-    "name",
-    "tension",
-    "mass",
-    "speed",
-    "altitude",
-    "length",
-    "nd_tension",
-    "nd_speed",
-    "constants",
-    "law",
-    "friction_k",
-    "feedback_a",
-    "feedback_b",
-    "feedback_c",
-    "feedback_lc",
-    "t_min",
-    "t_max",
-    "reach_tol",
-    "reach_speed",
-    "settle_orbits",
-    "rate",
-    "exp_c",
-    "length_table",
-    "start_length",
-    "reference_duration",
-    "reference_shape",
-    "reference_speed",
-    "turns",
-    "wrap_friction",
-    "brake",
-    "static_friction",
-    "nd_static_friction",
-    "model",
-    "mass_a",
-    "mass_b",
-    "linear_density",
-    "stiffness",
-    "material",
-    "diameter",
-    "damping_ratio",
-    "segments",
-    "perigee",
-    "apogee",
-    "eccentricity",
-    "inclination",
-    "j2",
-    "drag",
-    "area_a",
-    "area_b",
-    "cd_a",
-    "cd_b",
-    "tether_cd",
-    "start",
-    "stretch",
-    "duration",
-    "max_duration",
-    "sample_interval",
-];
+/// A keyword's value as the library's loosely typed [`Value`] (the library converts it by the
+/// field's kind, as it converts a flag, a JSON field or a mission-file key).
+fn py_value(v: &Bound<'_, PyAny>) -> Value {
+    if v.is_instance_of::<PyBool>() {
+        return Value::Bool(v.extract().unwrap_or(false));
+    }
+    if let Ok(s) = v.extract::<String>() {
+        return Value::Text(s);
+    }
+    if let Ok(i) = v.extract::<i64>() {
+        return Value::Int(i);
+    }
+    if let Ok(x) = v.extract::<f64>() {
+        return Value::Float(x);
+    }
+    Value::Other(type_name(v))
+}
 
 /// The flag spelling of a keyword (`nd_tension` -> `nd-tension`), as the library's messages use.
 fn flag(field: &str) -> String {
@@ -156,32 +113,6 @@ fn number(v: &Bound<'_, PyAny>, field: &str) -> PyResult<f64> {
         "{}: expected a number, got {}",
         flag(field),
         v.get_type().name()?
-    )))
-}
-
-/// A flag (`j2`, `drag`): True or False.
-fn boolean(v: &Bound<'_, PyAny>, field: &str) -> PyResult<bool> {
-    if v.is_instance_of::<PyBool>() {
-        return v.extract::<bool>();
-    }
-    Err(value_error(format!(
-        "{}: expected True or False, got {}",
-        flag(field),
-        type_name(v)
-    )))
-}
-
-/// A count (`segments`): a non-negative integer.
-fn count(v: &Bound<'_, PyAny>, field: &str) -> PyResult<u64> {
-    if !v.is_instance_of::<PyBool>() {
-        if let Ok(n) = v.extract::<u64>() {
-            return Ok(n);
-        }
-    }
-    Err(value_error(format!(
-        "{}: expected a whole number >= 0, got {}",
-        flag(field),
-        type_name(v)
     )))
 }
 
@@ -238,76 +169,12 @@ fn mission_input_with(
     let mut m = MissionInput::default();
     let mut file = None;
     each_given(fields, |key, v| {
-        let q = || quantity(v, key);
-        let n = || number(v, key);
-        let x = &mut m.flex;
-        match key {
-            "model" => {}
-            "mass_a" => m.mass_a = Some(q()?),
-            "mass_b" => m.mass_b = Some(q()?),
-            "linear_density" => x.linear_density = Some(q()?),
-            "stiffness" => x.stiffness = Some(q()?),
-            "material" => x.material = Some(text(v, key)?),
-            "diameter" => x.diameter = Some(q()?),
-            "damping_ratio" => x.damping_ratio = Some(n()?),
-            "segments" => x.segments = Some(count(v, key)?),
-            "perigee" => x.perigee = Some(q()?),
-            "apogee" => x.apogee = Some(q()?),
-            "eccentricity" => x.eccentricity = Some(n()?),
-            "inclination" => x.inclination = Some(n()?),
-            "j2" => x.j2 = Some(boolean(v, key)?),
-            "drag" => x.drag = Some(boolean(v, key)?),
-            "area_a" => x.area_a = Some(q()?),
-            "area_b" => x.area_b = Some(q()?),
-            "cd_a" => x.cd_a = Some(n()?),
-            "cd_b" => x.cd_b = Some(n()?),
-            "tether_cd" => x.tether_cd = Some(n()?),
-            "start" => x.start = Some(text(v, key)?),
-            "stretch" => x.stretch = Some(n()?),
-            "duration" => x.duration = Some(q()?),
-            "max_duration" => x.max_duration = Some(q()?),
-            "sample_interval" => x.sample_interval = Some(q()?),
-            "file" => file = Some(std::path::PathBuf::from(text(v, "mission")?)),
-            "name" => m.name = Some(text(v, key)?),
-            "tension" => m.tension = Some(q()?),
-            "mass" => m.mass = Some(q()?),
-            "speed" => m.speed = Some(q()?),
-            "altitude" => m.altitude = Some(q()?),
-            "length" => m.length = Some(q()?),
-            "nd_tension" => m.nd_tension = Some(n()?),
-            "nd_speed" => m.nd_speed = Some(n()?),
-            "constants" => m.constants = Some(text(v, key)?),
-            "law" => m.law = Some(text(v, key)?),
-            "friction_k" => m.friction_k = Some(q()?),
-            "feedback_a" => m.feedback_a = Some(n()?),
-            "feedback_b" => m.feedback_b = Some(n()?),
-            "feedback_c" => m.feedback_c = Some(n()?),
-            "feedback_lc" => m.feedback_lc = Some(q()?),
-            "t_min" => m.t_min = Some(q()?),
-            "t_max" => m.t_max = Some(q()?),
-            "reach_tol" => m.reach_tol = Some(n()?),
-            "reach_speed" => m.reach_speed = Some(q()?),
-            "settle_orbits" => m.settle_orbits = Some(n()?),
-            "rate" => m.rate = Some(q()?),
-            "exp_c" => m.exp_c = Some(n()?),
-            "length_table" => m.length_table = Some(text(v, key)?.into()),
-            "start_length" => m.start_length = Some(q()?),
-            "reference_duration" => m.reference_duration = Some(q()?),
-            "reference_shape" => m.reference_shape = Some(n()?),
-            "reference_speed" => m.reference_speed = Some(q()?),
-            "turns" => m.turns = Some(n()?),
-            "wrap_friction" => m.wrap_friction = Some(n()?),
-            "brake" => m.brake = Some(text(v, key)?),
-            "static_friction" => m.static_friction = Some(q()?),
-            "nd_static_friction" => m.nd_static_friction = Some(n()?),
-            other => {
-                return Err(value_error(format!(
-                    "mission: unknown field '{other}' (allowed: {})",
-                    MISSION_FIELDS.join(", ")
-                )))
-            }
+        if key == "file" {
+            file = Some(std::path::PathBuf::from(text(v, "mission")?));
+            return Ok(());
         }
-        Ok(())
+        m.set_fields([(key, py_value(v))], Dialect::Python)
+            .map_err(value_error)
     })?;
     extra(&mut m);
     match file {
@@ -1266,7 +1133,13 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(flexible_deploy, m)?)?;
     m.add_function(wrap_pyfunction!(flexible_map, m)?)?;
     m.add("IntegrationError", m.py().get_type::<IntegrationError>())?;
-    m.add("MISSION_FIELDS", MISSION_FIELDS.to_vec())?;
+    // The mission's keyword arguments: the library's field table in snake_case.
+    let fields: Vec<String> = tetherdyn_analysis::fields::FIELDS
+        .iter()
+        .filter(|f| f.python)
+        .map(|f| f.python_name())
+        .collect();
+    m.add("MISSION_FIELDS", fields)?;
     m.add("OUTCOMES", OUTCOMES.map(|o| o.as_str()).to_vec())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

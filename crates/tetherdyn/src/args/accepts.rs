@@ -11,28 +11,33 @@
 
 use clap::parser::ValueSource;
 use clap::{ArgMatches, Command};
+use tetherdyn_analysis::fields::{Field, Group, FIELDS};
 
-/// Flags of the feedback law.
-const FEEDBACK: &[&str] = &[
-    "feedback_a",
-    "feedback_b",
-    "feedback_c",
-    "feedback_lc",
-    "t_min",
-    "t_max",
-    "reach_tol",
-    "reach_speed",
-    "settle_orbits",
-];
-/// Flags of the reference law (it also takes the feedback law's but feedback-c).
-const REFERENCE: &[&str] = &["reference_duration", "reference_shape", "reference_speed"];
-/// Flags of the barberpole law.
-const BARBERPOLE: &[&str] = &["turns", "wrap_friction"];
+/// The clap ids of the mission fields `pick` selects, in the library's table order.
+fn ids(pick: impl Fn(&Field) -> bool) -> Vec<String> {
+    FIELDS
+        .iter()
+        .filter(|f| f.cli && pick(f))
+        .map(|f| f.name.replace('-', "_"))
+        .collect()
+}
+/// Flags of the feedback law (the reference law takes them too but feedback-c).
+fn feedback() -> Vec<String> {
+    ids(|f| f.laws.contains(&"feedback"))
+}
+/// Flags of the reference law alone.
+fn reference() -> Vec<String> {
+    ids(|f| f.laws == ["reference"])
+}
 /// Flags of the prescribed law.
-const PRESCRIBED: &[&str] = &["rate", "exp_c", "length_table", "start_length"];
+fn prescribed() -> Vec<String> {
+    ids(|f| f.laws == ["prescribed"])
+}
 /// Flags of one flexible run (`deploy --model flexible`) that a map over the IPs does not use:
 /// every IP is a deploying start and keeps only its end.
-const FLEX_RUN: &[&str] = &["start", "stretch", "duration", "sample_interval"];
+fn flex_run() -> Vec<String> {
+    ids(|f| f.group == Group::FlexibleRun)
+}
 /// Flags of IP sweeps that one deployment does not use.
 const SWEEP_ONLY: &[&str] = &["threads", "keep_going"];
 
@@ -50,26 +55,17 @@ const LAW_PASSIVE: &str = "Tension law: constant (T = T0, default), quadratic (T
     prescribed in `deploy`";
 
 /// Per subcommand: the help of `--law`, the laws it runs (the library's list, in order: the
-/// passive laws, feedback, prescribed) and the flags it does not accept.
+/// passive laws, feedback, prescribed) and the flags it does not accept (the barberpole law's
+/// flags are accepted by every command: it is a friction law).
 #[allow(clippy::type_complexity)]
-fn table() -> [(
-    &'static str,
-    &'static str,
-    &'static [&'static str],
-    Vec<&'static str>,
-); 5] {
-    let passive: Vec<&str> = FEEDBACK
-        .iter()
-        .chain(REFERENCE)
-        .chain(PRESCRIBED)
-        .copied()
-        .collect();
-    let map: Vec<&str> = PRESCRIBED.iter().chain(FLEX_RUN).copied().collect();
-    let study: Vec<&str> = passive.iter().chain(FLEX_RUN).copied().collect();
+fn table() -> [(&'static str, &'static str, &'static [&'static str], Vec<String>); 5] {
+    let passive: Vec<String> = [feedback(), reference(), prescribed()].concat();
+    let map: Vec<String> = [prescribed(), flex_run()].concat();
+    let study: Vec<String> = [passive.clone(), flex_run()].concat();
     let laws = crate::args::choices::LAW;
-    let _ = BARBERPOLE; // accepted by every command (it is a friction law)
+    let sweep_only = SWEEP_ONLY.iter().map(|s| s.to_string()).collect();
     [
-        ("deploy", LAW_ALL, laws, SWEEP_ONLY.to_vec()),
+        ("deploy", LAW_ALL, laws, sweep_only),
         ("map", LAW_MAP, &laws[..5], map),
         ("study", LAW_PASSIVE, &laws[..3], study),
         ("design", LAW_PASSIVE, &laws[..3], passive.clone()),
@@ -85,7 +81,7 @@ pub fn command(mut cli: Command) -> Command {
                 a.help(law).value_parser(crate::args::choices::OneOf(laws))
             });
             for id in hidden {
-                sub = sub.mut_arg(id, |a| a.hide(true));
+                sub = sub.mut_arg(&id, |a| a.hide(true));
             }
             sub
         });
@@ -102,11 +98,11 @@ pub fn refused(m: &ArgMatches) -> Option<String> {
         .find(|id| sub.value_source(id) == Some(ValueSource::CommandLine))
         .map(|id| {
             let flag = id.replace('_', "-");
-            let why = if FEEDBACK.contains(&id) {
+            let why = if feedback().contains(&id) {
                 "a feedback-law flag; that law runs in `map` and `deploy`"
-            } else if PRESCRIBED.contains(&id) {
+            } else if prescribed().contains(&id) {
                 "a prescribed-law flag; that law runs in `deploy` only"
-            } else if FLEX_RUN.contains(&id) {
+            } else if flex_run().contains(&id) {
                 "a flag of one flexible run, `deploy --model flexible`; every IP here starts deploying"
             } else {
                 "one deployment runs on one thread and has no IPs to keep going over"
@@ -127,7 +123,7 @@ mod tests {
             let sub = cli.find_subcommand(name).expect(name);
             assert!(sub.get_arguments().any(|a| a.get_id() == "law"), "{name}");
             for id in hidden {
-                let arg = sub.get_arguments().find(|a| a.get_id() == id);
+                let arg = sub.get_arguments().find(|a| a.get_id() == id.as_str());
                 assert!(arg.is_some_and(|a| a.is_hide_set()), "{name}: {id}");
             }
         }

@@ -9,10 +9,13 @@ use crate::errln;
 use crate::input_bail;
 use anyhow::Result;
 use tetherdyn_analysis::flexible::{self as flexible_lib, FlexMission};
-use tetherdyn_analysis::mission::{FlexFields, MissionInput};
+use tetherdyn_analysis::fields::{values_of, Dialect};
+use tetherdyn_analysis::mission::MissionInput;
 
-/// Model choice and the flexible model's flags.
-#[derive(clap::Args, Debug, Clone, Default)]
+/// Model choice and the flexible model's flags (serialised by their names onto the library's
+/// field table; `--integrator` is a numerics flag, not a mission field).
+#[derive(clap::Args, Debug, Clone, Default, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
 #[command(next_help_heading = "Flexible tether (--model flexible; docs/flexible.md)")]
 pub struct FlexArgs {
     /// Model: dumbbell (the short-tether model of docs/model.md §2, default) or flexible (lumped
@@ -96,6 +99,7 @@ pub struct FlexArgs {
     /// Integrator: auto (implicit Rosenbrock-W while the motion is smooth, explicit DOP853 while
     /// waves are resolved; default), implicit, or explicit (docs/flexible.md §6).
     #[arg(long, value_parser = crate::args::choices::OneOf(crate::args::choices::FLEX_INTEGRATOR), value_name = "NAME")]
+    #[serde(skip)]
     pub integrator: Option<String>,
 }
 
@@ -126,34 +130,13 @@ impl FlexArgs {
         Ok(())
     }
 
-    /// Puts the flags into `m` (a flag-only input, laid over the file afterwards).
+    /// Puts the flags into `m` (a flag-only input, laid over the file afterwards): each flag is
+    /// the table's field of its name ([`tetherdyn_analysis::fields::FIELDS`]). Clap has typed
+    /// the values, so only a flag missing from the table could fail: the test
+    /// `every_flag_is_a_field` rules that out.
     pub fn fill(&self, m: &mut MissionInput) {
-        m.mass_a = self.mass_a.clone();
-        m.mass_b = self.mass_b.clone();
-        m.flex = FlexFields {
-            linear_density: self.linear_density.clone(),
-            stiffness: self.stiffness.clone(),
-            material: self.material.clone(),
-            diameter: self.diameter.clone(),
-            damping_ratio: self.damping_ratio,
-            segments: self.segments,
-            perigee: self.perigee.clone(),
-            apogee: self.apogee.clone(),
-            eccentricity: self.eccentricity,
-            inclination: self.inclination,
-            j2: self.j2,
-            drag: self.drag,
-            area_a: self.area_a.clone(),
-            area_b: self.area_b.clone(),
-            cd_a: self.cd_a,
-            cd_b: self.cd_b,
-            tether_cd: self.tether_cd,
-            start: self.start.clone(),
-            stretch: self.stretch,
-            duration: self.duration.clone(),
-            max_duration: self.max_duration.clone(),
-            sample_interval: self.sample_interval.clone(),
-        };
+        let set = values_of(self).and_then(|v| m.set_fields(v, Dialect::Cli));
+        debug_assert!(set.is_ok(), "{set:?}");
     }
 }
 

@@ -5,13 +5,15 @@
 use crate::errln;
 use anyhow::Result;
 use std::path::PathBuf;
+use tetherdyn_analysis::fields::{values_of, Dialect};
 pub use tetherdyn_analysis::mission::{
     body_constants, constants_body, constants_line, deprecation_note, exponential_note, fmt_num, kebab_keys,
     MissionInput, Resolved,
 };
 
-/// Mission flags.
-#[derive(clap::Args, Debug, Clone, Default)]
+/// Mission flags (serialised by their names onto the library's field table).
+#[derive(clap::Args, Debug, Clone, Default, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
 #[command(
     next_help_heading = "Mission (dimensional; default: h=1200km Lf=2.85km T0=75mN mbar=17.5kg L'0=4m/s)"
 )]
@@ -49,17 +51,20 @@ pub struct MissionArgs {
     pub nd_speed: Option<f64>,
     /// Read the mission from a TOML file (flags override its fields).
     #[arg(long, value_name = "FILE.toml")]
+    #[serde(skip)]
     pub mission: Option<PathBuf>,
     /// Physical constants: earth (modern: GM=3.986004418e14, R=6378.137 km) or mantri2007
     /// (what the dissertation computed with: GM=3.98654e14 m^3/s^2, implied by its eq. 2.11, Re=6378 km).
     #[arg(long, value_parser = crate::args::choices::OneOf(crate::args::choices::CONSTANTS), value_name = "SET")]
     pub constants: Option<String>,
     #[command(flatten)]
+    #[serde(skip)]
     pub deployer: DeployerArgs,
 }
 
-/// Deployer tension-law flags.
-#[derive(clap::Args, Debug, Clone, Default)]
+/// Deployer tension-law flags (serialised by their names onto the library's field table).
+#[derive(clap::Args, Debug, Clone, Default, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
 #[command(next_help_heading = "Deployer tension law")]
 pub struct DeployerArgs {
     /// Tension law: constant (T = T0, default), quadratic (T = T0 + k L'^2), feedback
@@ -140,44 +145,13 @@ pub struct DeployerArgs {
 }
 
 impl MissionArgs {
-    /// The flags as a library mission input (without the file).
-    fn flags(&self) -> MissionInput {
-        let d = &self.deployer;
-        MissionInput {
-            name: None,
-            tension: self.tension.clone(),
-            mass: self.mass.clone(),
-            speed: self.speed.clone(),
-            altitude: self.altitude.clone(),
-            length: self.length.clone(),
-            nd_tension: self.nd_tension,
-            nd_speed: self.nd_speed,
-            constants: self.constants.clone(),
-            law: d.law.clone(),
-            friction_k: d.friction_k.clone(),
-            feedback_a: d.feedback_a,
-            feedback_b: d.feedback_b,
-            feedback_c: d.feedback_c,
-            feedback_lc: d.feedback_lc.clone(),
-            t_min: d.t_min.clone(),
-            t_max: d.t_max.clone(),
-            reach_tol: d.reach_tol,
-            reach_speed: d.reach_speed.clone(),
-            settle_orbits: d.settle_orbits,
-            rate: d.rate.clone(),
-            exp_c: d.exp_c,
-            length_table: d.length_table.clone(),
-            start_length: d.start_length.clone(),
-            reference_duration: d.reference_duration.clone(),
-            reference_shape: d.reference_shape,
-            reference_speed: d.reference_speed.clone(),
-            turns: d.turns,
-            wrap_friction: d.wrap_friction,
-            brake: d.brake.clone(),
-            static_friction: d.static_friction.clone(),
-            nd_static_friction: d.nd_static_friction,
-            ..MissionInput::default()
-        }
+    /// The flags as a library mission input (without the file): each flag is the table's field
+    /// of its name ([`tetherdyn_analysis::fields::FIELDS`]).
+    fn flags(&self) -> Result<MissionInput> {
+        let mut m = MissionInput::default();
+        m.set_fields(values_of(self)?, Dialect::Cli)?;
+        m.set_fields(values_of(&self.deployer)?, Dialect::Cli)?;
+        Ok(m)
     }
 
     /// The flags over the mission file, and the file's deprecation note.
@@ -191,7 +165,7 @@ impl MissionArgs {
         &self,
         extra: impl FnOnce(&mut MissionInput),
     ) -> Result<(MissionInput, Option<String>)> {
-        let mut flags = self.flags();
+        let mut flags = self.flags()?;
         extra(&mut flags);
         match &self.mission {
             Some(p) => {

@@ -1,49 +1,30 @@
-//! The JSON requests of the API, mapped onto the CLI's argument groups: a request is one flat
-//! object whose keys are the command's flag names (`tension`, `nd-speed`, `ip-step`,
-//! `nd-tension-range`, ...), so the library validates it exactly as it validates the flags, with
-//! the same one-line messages. A quantity is a string with a unit (`"75mN"`) or a bare SI number;
+//! The JSON requests of the API: a request is one flat object whose keys are the command's flag
+//! names (`tension`, `nd-speed`, `ip-step`, `nd-tension-range`, ...). The mission's fields are
+//! the library's field table ([`tetherdyn_analysis::fields::FIELDS`]), converted by the library
+//! as every front end's; the other groups map onto the CLI's argument groups, so the library
+//! validates a request exactly as it validates the flags, with the same one-line messages. A quantity is a string with a unit (`"75mN"`) or a bare SI number;
 //! a range is `"MIN,MAX"` or `[MIN, MAX]`; `null` is "not given".
 
 use crate::args::grid::GridArgs;
-use crate::args::mission::{DeployerArgs, MissionArgs};
 use crate::args::num::{IpArgs, NumArgs};
 use crate::error::input;
 use anyhow::Result;
 use serde_json::{Map, Value};
+use tetherdyn_analysis::fields::{self, Dialect};
+use tetherdyn_analysis::mission::MissionInput;
 
-/// The mission and deployer-law fields (`map`, `deploy`).
-pub const MISSION_FIELDS: &[&str] = &[
-    "tension",
-    "mass",
-    "speed",
-    "altitude",
-    "length",
-    "nd-tension",
-    "nd-speed",
-    "constants",
-    "law",
-    "friction-k",
-    "feedback-a",
-    "feedback-b",
-    "feedback-c",
-    "feedback-lc",
-    "t-min",
-    "t-max",
-    "reach-tol",
-    "reach-speed",
-    "settle-orbits",
-    "rate",
-    "exp-c",
-    "start-length",
-    "reference-duration",
-    "reference-shape",
-    "reference-speed",
-    "turns",
-    "wrap-friction",
-    "brake",
-    "static-friction",
-    "nd-static-friction",
-];
+/// A request's mission fields: the library's input (the server reads no mission file).
+pub struct Mission(MissionInput);
+
+impl Mission {
+    /// The input, and no deprecation note (there is no file), as `MissionArgs::input` gives them.
+    pub fn input(self) -> Result<(MissionInput, Option<String>)> {
+        Ok((self.0, None))
+    }
+}
+
+/// The mission and deployer-law fields (`map`, `deploy`): the library's table, in its order.
+pub const MISSION_FIELDS: &[&str] = &fields::server_names::<{ fields::server_count(false) }>(false);
 /// The integrator fields (every endpoint).
 pub const NUM_FIELDS: &[&str] = &[
     "formulation",
@@ -56,8 +37,8 @@ pub const NUM_FIELDS: &[&str] = &[
 ];
 /// The IP-grid fields (`map`, `grid`).
 pub const IP_FIELDS: &[&str] = &["ip-step", "theta-range", "phi-range"];
-/// `deploy`'s initial position.
-pub const DEPLOY_FIELDS: &[&str] = &["theta", "phi"];
+/// `deploy`'s initial position: the library's table, in its order.
+pub const DEPLOY_FIELDS: &[&str] = &fields::server_names::<{ fields::server_count(true) }>(true);
 /// The grid's axes, law and brake (`grid`).
 pub const GRID_FIELDS: &[&str] = &[
     "nd-tension-range",
@@ -72,10 +53,10 @@ pub const GRID_FIELDS: &[&str] = &[
     "brake",
     "nd-static-friction",
 ];
-/// Flags of the CLI that the server refuses, with the reason.
+/// Flags of the CLI that the server refuses, with the reason (and the mission fields the table
+/// marks refused, [`fields::Field::json_refused`]).
 const REFUSED: &[(&str, &str)] = &[
     ("mission", "the server reads no files; give the mission's fields"),
-    ("length-table", "the server reads no files; give rate or exp-c"),
     (
         "threads",
         "the server's thread count is set by `tetherdyn serve --threads`",
@@ -108,19 +89,6 @@ impl Fields {
 
     fn take(&mut self, key: &str) -> Option<Value> {
         self.map.remove(key).filter(|v| !v.is_null())
-    }
-
-    /// A quantity: a string as given, a number as its shortest round-trip decimal (SI).
-    fn quantity(&mut self, key: &str) -> Result<Option<String>> {
-        match self.take(key) {
-            None => Ok(None),
-            Some(Value::String(s)) => Ok(Some(s)),
-            Some(Value::Number(n)) => Ok(Some(format!("{}", n.as_f64().unwrap_or(f64::NAN)))),
-            Some(v) => Err(input(format!(
-                "{key}: expected a number (SI) or a string with a unit such as \"75mN\", got {}",
-                kind(&v)
-            ))),
-        }
     }
 
     fn number(&mut self, key: &str) -> Result<Option<f64>> {
@@ -194,7 +162,9 @@ impl Fields {
         let Some(key) = self.map.keys().next() else {
             return Ok(());
         };
-        if let Some((_, why)) = REFUSED.iter().find(|(k, _)| k == key) {
+        let refused = REFUSED.iter().find(|(k, _)| k == key).map(|(_, why)| *why);
+        let refused = refused.or_else(|| fields::field(key).and_then(|f| f.json_refused));
+        if let Some(why) = refused {
             return Err(input(format!("{key}: not accepted by the server ({why})")));
         }
         let all: Vec<&str> = allowed.iter().flat_map(|g| g.iter().copied()).collect();
@@ -204,50 +174,26 @@ impl Fields {
         )))
     }
 
-    /// The mission and deployer-law fields as the CLI's flags. `brake` and
-    /// `nd-static-friction` are the grid's own fields in `grid` requests: pass `with_brake` false.
-    pub fn mission(&mut self, with_brake: bool) -> Result<MissionArgs> {
-        let deployer = DeployerArgs {
-            law: self.text("law")?,
-            friction_k: self.quantity("friction-k")?,
-            feedback_a: self.number("feedback-a")?,
-            feedback_b: self.number("feedback-b")?,
-            feedback_c: self.number("feedback-c")?,
-            feedback_lc: self.quantity("feedback-lc")?,
-            t_min: self.quantity("t-min")?,
-            t_max: self.quantity("t-max")?,
-            reach_tol: self.number("reach-tol")?,
-            reach_speed: self.quantity("reach-speed")?,
-            settle_orbits: self.number("settle-orbits")?,
-            rate: self.quantity("rate")?,
-            exp_c: self.number("exp-c")?,
-            length_table: None,
-            start_length: self.quantity("start-length")?,
-            reference_duration: self.quantity("reference-duration")?,
-            reference_shape: self.number("reference-shape")?,
-            reference_speed: self.quantity("reference-speed")?,
-            turns: self.number("turns")?,
-            wrap_friction: self.number("wrap-friction")?,
-            brake: if with_brake { self.text("brake")? } else { None },
-            static_friction: self.quantity("static-friction")?,
-            nd_static_friction: if with_brake {
-                self.number("nd-static-friction")?
-            } else {
-                None
-            },
-        };
-        Ok(MissionArgs {
-            tension: self.quantity("tension")?,
-            mass: self.quantity("mass")?,
-            speed: self.quantity("speed")?,
-            altitude: self.quantity("altitude")?,
-            length: self.quantity("length")?,
-            nd_tension: self.number("nd-tension")?,
-            nd_speed: self.number("nd-speed")?,
-            mission: None,
-            constants: self.text("constants")?,
-            deployer,
-        })
+    /// The table's field `name`, converted by its kind (`None`: not given).
+    fn field(&mut self, m: &mut MissionInput, name: &str) -> Result<()> {
+        let f = fields::field(name).expect("a field of the table");
+        if let Some(v) = self.take(name) {
+            m.set(f, &fields::Value::from_json(&v), Dialect::Json)?;
+        }
+        Ok(())
+    }
+
+    /// The mission and deployer-law fields ([`MISSION_FIELDS`], the library's table), converted
+    /// as every front end's. `brake` and `nd-static-friction` are the grid's own fields in
+    /// `grid` requests: pass `with_brake` false.
+    pub fn mission(&mut self, with_brake: bool) -> Result<Mission> {
+        let mut m = MissionInput::default();
+        for name in MISSION_FIELDS {
+            if with_brake || !GRID_FIELDS.contains(name) {
+                self.field(&mut m, name)?;
+            }
+        }
+        Ok(Mission(m))
     }
 
     /// The integrator fields as the CLI's flags, with the server's bound on the time limit.
@@ -284,10 +230,11 @@ impl Fields {
 
     /// `deploy`'s initial position (theta, phi) in degrees [default: 0, 0].
     pub fn position(&mut self) -> Result<(f64, f64)> {
-        Ok((
-            self.angle("theta")?.unwrap_or(0.0),
-            self.angle("phi")?.unwrap_or(0.0),
-        ))
+        let mut m = MissionInput::default();
+        for name in DEPLOY_FIELDS {
+            self.field(&mut m, name)?;
+        }
+        Ok((m.theta.unwrap_or(0.0), m.phi.unwrap_or(0.0)))
     }
 
     /// The grid fields as the CLI's flags.

@@ -163,10 +163,23 @@ fn parse_mission_file(text: &str, p: &Path) -> Result<(MissionInput, Option<Stri
     for (key, v) in &table {
         if let Some(section) = Section::TABLES.into_iter().find(|s| s.key() == key) {
             if !v.is_table() {
-                let e = <serde::de::value::Error as serde::de::Error>::invalid_type(
-                    Value::from_toml(v).unexpected(),
-                    &section.serde_name(),
-                );
+                use serde::de::Error as _;
+                let e = match v {
+                    // serde reads a struct from a list by position.
+                    toml::Value::Array(a) => serde::de::value::Error::invalid_length(
+                        a.len(),
+                        &format!(
+                            "{} with {} elements",
+                            section.serde_name(),
+                            FIELDS.iter().filter(|f| f.section == section).count()
+                        )
+                        .as_str(),
+                    ),
+                    _ => serde::de::value::Error::invalid_type(
+                        Value::from_toml(v).unexpected(),
+                        &section.serde_name(),
+                    ),
+                };
                 return Err(fail(e.to_string()));
             }
             continue;

@@ -50,7 +50,8 @@ impl Value {
             toml::Value::Integer(i) => Value::Int(*i),
             toml::Value::Float(x) => Value::Float(*x),
             toml::Value::Boolean(b) => Value::Bool(*b),
-            toml::Value::Datetime(_) => Value::Other("datetime".into()),
+            // As serde reads it from a TOML file: the datetime's text.
+            toml::Value::Datetime(d) => Value::Text(d.to_string()),
             toml::Value::Array(_) => Value::List,
             toml::Value::Table(_) => Value::Table,
         }

@@ -250,6 +250,10 @@ macro_rules! mission_fields {
             $( $lf.help($lh), )*
         ];
 
+        /// The struct members of [`FIELDS`], in its order (checked against the names).
+        #[cfg(test)]
+        const MEMBERS: &[&str] = &[$(stringify!($tid),)* $(stringify!($fid),)* $(stringify!($lid),)*];
+
         /// The number of fields before the flexible ones in [`FIELDS`].
         const TOP_N: usize = [$(stringify!($tid)),*].len();
 
@@ -574,5 +578,146 @@ impl MissionInput {
         let mut m = MissionInput::default();
         m.set_fields(fields, d)?;
         Ok(m)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    #[test]
+    fn names_are_unique_and_members_their_snake_case() {
+        assert_eq!(MEMBERS.len(), FIELDS.len());
+        for (f, m) in FIELDS.iter().zip(MEMBERS) {
+            assert_eq!(f.python_name(), *m, "{}", f.name);
+            assert!(!f.help.is_empty() && !f.help.contains('\n'), "{}", f.name);
+            assert_eq!(FIELDS.iter().filter(|g| g.name == f.name).count(), 1, "{}", f.name);
+            if f.in_file() {
+                assert_eq!(toml_field(f.section, f.toml_key), Some(f), "{}", f.name);
+            }
+        }
+    }
+
+    /// A sample value of each kind, as every front end holds it: (TOML literal, value).
+    fn sample(f: &Field) -> (String, Value) {
+        match f.kind {
+            Kind::Quantity(_) => ("\"3.5\"".into(), Value::Text("3.5".into())),
+            Kind::Number => ("0.25".into(), Value::Float(0.25)),
+            Kind::Angle => ("5".into(), Value::Int(5)),
+            Kind::Count => ("7".into(), Value::Int(7)),
+            Kind::Bool => ("true".into(), Value::Bool(true)),
+            Kind::Choice(c) => (format!("\"{}\"", c[0]), Value::Text(c[0].into())),
+            Kind::Path => ("\"/tmp/table.csv\"".into(), Value::Text("/tmp/table.csv".into())),
+            Kind::Text => ("\"demo\"".into(), Value::Text("demo".into())),
+        }
+    }
+
+    /// Every field, set alone, reads the same from a mission file, a JSON request, Python
+    /// keywords and flags, and sets its own member only.
+    #[test]
+    fn every_field_round_trips_through_every_front_end() {
+        for (i, f) in FIELDS.iter().enumerate() {
+            let (literal, v) = sample(f);
+            let mut results = Vec::new();
+            if f.in_file() {
+                let text = match f.section {
+                    Section::Top => format!("{} = {literal}\n", f.toml_key),
+                    s => format!("[{}]\n{} = {literal}\n", s.key(), f.toml_key),
+                };
+                let m = MissionInput::from_toml(&text, Path::new("m.toml")).expect(f.name);
+                results.push(("toml", m.input));
+            }
+            if f.json {
+                let json: serde_json::Value = serde_json::from_str(&literal).unwrap();
+                let m = MissionInput::from_fields([(f.name, Value::from_json(&json))], Dialect::Json);
+                results.push(("json", m.expect(f.name)));
+            }
+            if f.python {
+                let m = MissionInput::from_fields([(f.python_name(), v.clone())], Dialect::Python);
+                results.push(("python", m.expect(f.name)));
+            }
+            if f.cli {
+                let m = MissionInput::from_fields([(f.name, v.clone())], Dialect::Cli);
+                results.push(("cli", m.expect(f.name)));
+            }
+            assert!(results.len() >= 2, "{}: in at least two front ends", f.name);
+            let (_, first) = &results[0];
+            for (front, m) in &results {
+                assert_eq!(m, first, "{}: {front}", f.name);
+            }
+            let given = first.given();
+            assert!(given[i], "{}", f.name);
+            assert_eq!(given.iter().filter(|&&g| g).count(), 1, "{}", f.name);
+        }
+    }
+
+    /// A whole mission reads the same from every front end and resolves alike.
+    #[test]
+    fn a_mission_resolves_alike_from_every_front_end() {
+        let toml = "tension = \"50mN\"\nmass = 20\n[deployer]\nlaw = \"quadratic\"\nk = 0.003\nbrake = \"stick-slip\"\nstatic-friction = \"60mN\"\n";
+        let file = MissionInput::from_toml(toml, Path::new("m.toml")).unwrap().input;
+        let fields = [
+            ("tension", Value::Text("50mN".into())),
+            ("mass", Value::Int(20)),
+            ("law", Value::Text("quadratic".into())),
+            ("friction-k", Value::Float(0.003)),
+            ("brake", Value::Text("stick-slip".into())),
+            ("static-friction", Value::Text("60mN".into())),
+        ];
+        let json = MissionInput::from_fields(fields.clone(), Dialect::Json).unwrap();
+        let python = MissionInput::from_fields(
+            fields.iter().map(|(k, v)| (k.replace('-', "_"), v.clone())),
+            Dialect::Python,
+        )
+        .unwrap();
+        assert_eq!(file, json);
+        assert_eq!(file, python);
+        let (a, b) = (file.resolve().unwrap(), python.resolve().unwrap());
+        assert_eq!(a.label, b.label);
+        assert_eq!(format!("{:?}", a.law), format!("{:?}", b.law));
+    }
+
+    /// Type errors keep each front end's wording and name the field.
+    #[test]
+    fn type_errors_keep_each_front_ends_wording() {
+        let err = |k: &str, v: Value, d| MissionInput::from_fields([(k, v)], d).unwrap_err().to_string();
+        assert_eq!(
+            err("nd-speed", Value::Text("x".into()), Dialect::Json),
+            "nd-speed: expected a number, got a string"
+        );
+        assert_eq!(
+            err("nd_speed", Value::Text("x".into()), Dialect::Python),
+            "nd-speed: expected a number, got str"
+        );
+        assert_eq!(
+            err("segments", Value::Float(2.5), Dialect::Python),
+            "segments: expected a whole number >= 0, got float"
+        );
+        assert_eq!(
+            err("j2", Value::Int(1), Dialect::Python),
+            "j2: expected True or False, got int"
+        );
+        assert_eq!(
+            err("theta", Value::Bool(true), Dialect::Json),
+            "theta: expected an angle in degrees (a number or a string such as \"5deg\"), got a boolean"
+        );
+        assert!(err("tension_n", Value::Int(1), Dialect::Python)
+            .starts_with("mission: unknown field 'tension_n' (allowed: name, tension, mass, speed,"));
+        let toml = |t: &str| MissionInput::from_toml(t, Path::new("m.toml")).unwrap_err().to_string();
+        assert_eq!(toml("nd-tension = \"abc\""), "mission: m.toml: invalid type: string \"abc\", expected f64");
+        assert_eq!(
+            toml("[tether]\nsegments = -3"),
+            "mission: m.toml: [tether] invalid value: integer `-3`, expected u64"
+        );
+        assert_eq!(
+            toml("[orbit]\nfoo = 1"),
+            "mission: m.toml: [orbit] unknown field `foo`, expected one of `perigee`, `apogee`, \
+             `eccentricity`, `inclination`, `j2`, `drag`, `area-a`, `area-b`, `cd-a`, `cd-b`, `tether-cd`"
+        );
+        assert_eq!(
+            toml("deployer = 3"),
+            "mission: m.toml: invalid type: integer `3`, expected struct DeployerFile"
+        );
     }
 }

@@ -211,3 +211,108 @@ impl MissionArgs {
         Ok(r)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::args::flexible::FlexArgs;
+    use clap::{Args, CommandFactory};
+    use tetherdyn_analysis::fields::{Group, FIELDS};
+
+    /// The clap ids of an argument group (the flags' names in snake_case).
+    fn ids<A: Args>() -> Vec<String> {
+        A::augment_args(clap::Command::new("x"))
+            .get_arguments()
+            .map(|a| a.get_id().to_string())
+            .collect()
+    }
+
+    /// The flags of the mission groups that are no mission field: the file (`--mission`) and the
+    /// flexible model's integrator (a numerics flag, like `--method`).
+    const NOT_FIELDS: [&str; 2] = ["mission", "integrator"];
+
+    /// Every field of the library's table has a flag of its name in each command that takes its
+    /// group, and every mission, deployer-law and flexible flag is a field of the table.
+    #[test]
+    fn every_field_is_a_flag_and_every_flag_a_field() {
+        let all = [
+            Group::Mission,
+            Group::DeployerLaw,
+            Group::Brake,
+            Group::Model,
+            Group::EndMasses,
+            Group::FlexibleTether,
+            Group::FlexibleOrbit,
+            Group::FlexibleRun,
+            Group::FlexibleLimit,
+            Group::InitialPosition,
+        ];
+        // (command, the groups it takes whole, the groups it takes some fields of).
+        let commands: [(&str, &[Group], &[Group]); 6] = [
+            ("deploy", &all, &[]),
+            ("map", &all[..9], &[]),
+            ("study", &all[..9], &[]),
+            ("design", &all[..3], &[]),
+            // identify designs T0, mbar and L'0: of the mission it takes h, Lf and the constants.
+            ("identify", &all[1..3], &all[..1]),
+            // The grid's law and brake are its own flags over (T~0, L~'0).
+            ("grid", &[], &all[2..3]),
+        ];
+        let mut group_ids = ids::<super::MissionArgs>();
+        group_ids.extend(ids::<FlexArgs>());
+        group_ids.retain(|id| !NOT_FIELDS.contains(&id.as_str()));
+        for id in &group_ids {
+            let f = FIELDS.iter().find(|f| f.python_name() == *id);
+            assert!(f.is_some_and(|f| f.cli), "flag --{id} is no field of the table");
+        }
+        let cli = crate::Cli::command();
+        for (name, groups, some) in commands {
+            let sub = cli.find_subcommand(name).expect(name);
+            for f in FIELDS.iter().filter(|f| f.cli && groups.contains(&f.group)) {
+                let arg = sub.get_arguments().find(|a| a.get_long() == Some(f.name));
+                assert!(arg.is_some(), "{name}: no flag --{}", f.name);
+                assert_eq!(arg.unwrap().get_id().as_str(), f.python_name(), "{name}: --{}", f.name);
+            }
+            for a in sub.get_arguments() {
+                let id = a.get_id().as_str();
+                let Some(f) = FIELDS.iter().find(|f| f.python_name() == id) else {
+                    assert!(!group_ids.iter().any(|g| g == id), "{name}: --{id}");
+                    continue;
+                };
+                let own = groups.contains(&f.group) || some.contains(&f.group);
+                assert!(own, "{name}: --{id} is a field of group {:?}", f.group);
+            }
+        }
+    }
+
+    /// The flags map onto the library's input as the table converts them.
+    #[test]
+    fn flags_are_the_tables_fields() {
+        let args = super::MissionArgs {
+            tension: Some("50mN".into()),
+            nd_speed: Some(f64::NAN),
+            deployer: super::DeployerArgs {
+                friction_k: Some("0.003".into()),
+                exp_c: Some(0.3),
+                length_table: Some("t.csv".into()),
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        let m = args.flags().unwrap();
+        assert_eq!(m.tension.as_deref(), Some("50mN"));
+        assert!(m.nd_speed.is_some_and(f64::is_nan));
+        assert_eq!(m.friction_k.as_deref(), Some("0.003"));
+        assert_eq!(m.exp_c, Some(0.3));
+        assert_eq!(m.length_table, Some("t.csv".into()));
+        let flex = FlexArgs {
+            segments: Some(12),
+            j2: Some(true),
+            inclination: Some(34.9),
+            integrator: Some("implicit".into()),
+            ..Default::default()
+        };
+        let mut m = tetherdyn_analysis::mission::MissionInput::default();
+        flex.fill(&mut m);
+        assert_eq!((m.flex.segments, m.flex.j2, m.flex.inclination), (Some(12), Some(true), Some(34.9)));
+    }
+}

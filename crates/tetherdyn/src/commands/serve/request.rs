@@ -266,3 +266,54 @@ fn kind(v: &Value) -> &'static str {
         Value::Object(_) => "an object",
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+    use tetherdyn_analysis::fields::{Kind, Section, FIELDS};
+
+    /// Every mission field a request takes reads as from a mission file, and as from Python's
+    /// keywords: the one conversion of the library.
+    #[test]
+    fn request_fields_read_as_the_mission_file_and_python() {
+        for f in FIELDS.iter().filter(|f| f.json) {
+            let (json, py) = match f.kind {
+                Kind::Quantity(_) => ("\"3.5\"", fields::Value::Text("3.5".into())),
+                Kind::Number => ("0.25", fields::Value::Float(0.25)),
+                Kind::Angle => ("5", fields::Value::Int(5)),
+                Kind::Choice(c) => (c[0], fields::Value::Text(c[0].into())),
+                _ => unreachable!("{}: no request field of this kind", f.name),
+            };
+            let json = match f.kind {
+                Kind::Choice(c) => format!("\"{}\"", c[0]),
+                _ => json.to_string(),
+            };
+            let mut req = Fields::parse(format!("{{\"{}\": {json}}}", f.name).as_bytes()).unwrap();
+            let (from_json, position) = if f.group == fields::Group::InitialPosition {
+                let mut m = MissionInput::default();
+                let (theta, phi) = req.position().unwrap();
+                (m.theta, m.phi) = (Some(theta), Some(phi));
+                (m, true)
+            } else {
+                (req.mission(true).unwrap().input().unwrap().0, false)
+            };
+            req.finish(&[]).unwrap();
+            let text = match f.section {
+                Section::Top => format!("{} = {json}\n", f.toml_key),
+                s => format!("[{}]\n{} = {json}\n", s.key(), f.toml_key),
+            };
+            let mut from_file = MissionInput::from_toml(&text, Path::new("m.toml")).unwrap().input;
+            if position {
+                // The request's position defaults to (0, 0).
+                from_file.theta = from_file.theta.or(Some(0.0));
+                from_file.phi = from_file.phi.or(Some(0.0));
+            }
+            assert_eq!(from_json, from_file, "{}", f.name);
+            if f.python {
+                let from_py = MissionInput::from_fields([(f.python_name(), py)], Dialect::Python).unwrap();
+                assert_eq!(from_json, from_py, "{}", f.name);
+            }
+        }
+    }
+}

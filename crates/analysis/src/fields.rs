@@ -7,7 +7,10 @@
 mod table;
 mod value;
 
-pub use table::{field, server_count, server_names, toml_field, Field, FlexFields, Group, Kind, MissionInput, Section, FIELDS};
+pub use table::{
+    field, server_count, server_names, toml_field, Field, FlexFields, Group, Kind, MissionInput, Section,
+    FIELDS,
+};
 pub use value::{unknown_key, values_of, Dialect, FromValue, Value};
 
 use crate::error::input;

@@ -54,9 +54,9 @@
 //! ([`MissionInput::resolve`]): its length does not depend on the initial position, so the
 
 use crate::error::{bail_input, input, InputError};
+use crate::fields::{toml_field, Dialect, Section, Value, FIELDS};
 use crate::short::control::FeedbackSettings;
 use crate::units::{parse, Dim};
-use crate::fields::{toml_field, Dialect, Section, Value, FIELDS};
 use std::path::{Path, PathBuf};
 use tetherdyn_models::body::Body;
 use tetherdyn_models::short::prescribed::LengthProfile;
@@ -156,8 +156,7 @@ fn parse_mission_file(text: &str, p: &Path) -> Result<(MissionInput, Option<Stri
     let mut m = MissionInput::default();
     for section in Section::TABLES {
         if let Some(toml::Value::Table(t)) = table.get(section.key()) {
-            read_section(&mut m, section, t)
-                .map_err(|e| fail(format!("[{}] {e}", section.key())))?;
+            read_section(&mut m, section, t).map_err(|e| fail(format!("[{}] {e}", section.key())))?;
         }
     }
     for (key, v) in &table {
@@ -553,11 +552,7 @@ impl MissionInput {
             }
         }
         for owners in groups.into_iter().filter(|o| !o.contains(&law)) {
-            if let Some((f, _)) = FIELDS
-                .iter()
-                .zip(&given)
-                .find(|(f, g)| **g && f.laws == owners)
-            {
+            if let Some((f, _)) = FIELDS.iter().zip(&given).find(|(f, g)| **g && f.laws == owners) {
                 bail_input!(
                     "{}: only used by law {} (the law is {law})",
                     f.name,

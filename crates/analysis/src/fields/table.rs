@@ -172,7 +172,10 @@ impl Field {
         }
     }
     const fn num(self) -> Self {
-        Field { kind: Kind::Number, ..self }
+        Field {
+            kind: Kind::Number,
+            ..self
+        }
     }
     const fn kind(self, kind: Kind) -> Self {
         Field { kind, ..self }
@@ -181,7 +184,10 @@ impl Field {
         Field { unit, ..self }
     }
     const fn range(self, r: &'static str) -> Self {
-        Field { range: Some(r), ..self }
+        Field {
+            range: Some(r),
+            ..self
+        }
     }
     const fn default(self, d: &'static str) -> Self {
         Field {
@@ -479,9 +485,7 @@ pub fn field(name: &str) -> Option<&'static Field> {
 
 /// The mission file's field at `key` of `section`.
 pub fn toml_field(section: Section, key: &str) -> Option<&'static Field> {
-    FIELDS
-        .iter()
-        .find(|f| f.section == section && f.toml_key == key)
+    FIELDS.iter().find(|f| f.section == section && f.toml_key == key)
 }
 
 /// Whether a server request takes `f` among the mission's fields (`position` false) or
@@ -592,7 +596,12 @@ mod tests {
         for (f, m) in FIELDS.iter().zip(MEMBERS) {
             assert_eq!(f.python_name(), *m, "{}", f.name);
             assert!(!f.help.is_empty() && !f.help.contains('\n'), "{}", f.name);
-            assert_eq!(FIELDS.iter().filter(|g| g.name == f.name).count(), 1, "{}", f.name);
+            assert_eq!(
+                FIELDS.iter().filter(|g| g.name == f.name).count(),
+                1,
+                "{}",
+                f.name
+            );
             if f.in_file() {
                 assert_eq!(toml_field(f.section, f.toml_key), Some(f), "{}", f.name);
             }
@@ -704,8 +713,15 @@ mod tests {
         );
         assert!(err("tension_n", Value::Int(1), Dialect::Python)
             .starts_with("mission: unknown field 'tension_n' (allowed: name, tension, mass, speed,"));
-        let toml = |t: &str| MissionInput::from_toml(t, Path::new("m.toml")).unwrap_err().to_string();
-        assert_eq!(toml("nd-tension = \"abc\""), "mission: m.toml: invalid type: string \"abc\", expected f64");
+        let toml = |t: &str| {
+            MissionInput::from_toml(t, Path::new("m.toml"))
+                .unwrap_err()
+                .to_string()
+        };
+        assert_eq!(
+            toml("nd-tension = \"abc\""),
+            "mission: m.toml: invalid type: string \"abc\", expected f64"
+        );
         assert_eq!(
             toml("[tether]\nsegments = -3"),
             "mission: m.toml: [tether] invalid value: integer `-3`, expected u64"

@@ -118,7 +118,9 @@ impl Value {
 /// `field: expected {expected}, got {type}` (the other dialects).
 fn type_error(f: &Field, v: &Value, d: Dialect, serde_expected: &str, expected: &str) -> InputError {
     match d {
-        Dialect::Toml => input(serde::de::value::Error::invalid_type(v.unexpected(), &serde_expected).to_string()),
+        Dialect::Toml => {
+            input(serde::de::value::Error::invalid_type(v.unexpected(), &serde_expected).to_string())
+        }
         _ => input(format!("{}: expected {expected}, got {}", f.name, v.type_name(d))),
     }
 }
@@ -131,7 +133,10 @@ pub fn unknown_key(key: &str, expected: &[&str]) -> String {
         [a, b] => format!("`{a}` or `{b}`"),
         all => format!(
             "one of {}",
-            all.iter().map(|k| format!("`{k}`")).collect::<Vec<_>>().join(", ")
+            all.iter()
+                .map(|k| format!("`{k}`"))
+                .collect::<Vec<_>>()
+                .join(", ")
         ),
     };
     format!("unknown field `{key}`, expected {list}")
@@ -243,7 +248,9 @@ mod flat {
         }
     }
     fn unsupported<T>() -> Result<T, Error> {
-        Err(Error("only flat structs of optional scalars are supported".into()))
+        Err(Error(
+            "only flat structs of optional scalars are supported".into(),
+        ))
     }
 
     /// The struct's serializer.
@@ -252,7 +259,11 @@ mod flat {
     impl ser::SerializeStruct for Fields<'_> {
         type Ok = ();
         type Error = Error;
-        fn serialize_field<T: ?Sized + Serialize>(&mut self, key: &'static str, value: &T) -> Result<(), Error> {
+        fn serialize_field<T: ?Sized + Serialize>(
+            &mut self,
+            key: &'static str,
+            value: &T,
+        ) -> Result<(), Error> {
             if let Some(v) = value.serialize(Scalar)? {
                 self.0.push((key.to_string(), v));
             }
@@ -283,17 +294,33 @@ mod flat {
             Ok(self)
         }
         refuse!(
-            serialize_bool(bool), serialize_i8(i8), serialize_i16(i16), serialize_i32(i32),
-            serialize_i64(i64), serialize_u8(u8), serialize_u16(u16), serialize_u32(u32),
-            serialize_u64(u64), serialize_f32(f32), serialize_f64(f64), serialize_char(char),
-            serialize_str(&str), serialize_bytes(&[u8]), serialize_none(), serialize_unit(),
+            serialize_bool(bool),
+            serialize_i8(i8),
+            serialize_i16(i16),
+            serialize_i32(i32),
+            serialize_i64(i64),
+            serialize_u8(u8),
+            serialize_u16(u16),
+            serialize_u32(u32),
+            serialize_u64(u64),
+            serialize_f32(f32),
+            serialize_f64(f64),
+            serialize_char(char),
+            serialize_str(&str),
+            serialize_bytes(&[u8]),
+            serialize_none(),
+            serialize_unit(),
             serialize_unit_struct(&'static str),
             serialize_unit_variant(&'static str, u32, &'static str),
         );
         fn serialize_some<T: ?Sized + Serialize>(self, _: &T) -> Result<(), Error> {
             unsupported()
         }
-        fn serialize_newtype_struct<T: ?Sized + Serialize>(self, _: &'static str, _: &T) -> Result<(), Error> {
+        fn serialize_newtype_struct<T: ?Sized + Serialize>(
+            self,
+            _: &'static str,
+            _: &T,
+        ) -> Result<(), Error> {
             unsupported()
         }
         fn serialize_newtype_variant<T: ?Sized + Serialize>(
@@ -311,7 +338,11 @@ mod flat {
         fn serialize_tuple(self, _: usize) -> Result<Self::SerializeTuple, Error> {
             unsupported()
         }
-        fn serialize_tuple_struct(self, _: &'static str, _: usize) -> Result<Self::SerializeTupleStruct, Error> {
+        fn serialize_tuple_struct(
+            self,
+            _: &'static str,
+            _: usize,
+        ) -> Result<Self::SerializeTupleStruct, Error> {
             unsupported()
         }
         fn serialize_tuple_variant(
@@ -389,10 +420,19 @@ mod flat {
         fn serialize_unit_struct(self, _: &'static str) -> Result<Option<Value>, Error> {
             Ok(None)
         }
-        fn serialize_unit_variant(self, _: &'static str, _: u32, v: &'static str) -> Result<Option<Value>, Error> {
+        fn serialize_unit_variant(
+            self,
+            _: &'static str,
+            _: u32,
+            v: &'static str,
+        ) -> Result<Option<Value>, Error> {
             Ok(Some(Value::Text(v.to_string())))
         }
-        fn serialize_newtype_struct<T: ?Sized + Serialize>(self, _: &'static str, v: &T) -> Result<Option<Value>, Error> {
+        fn serialize_newtype_struct<T: ?Sized + Serialize>(
+            self,
+            _: &'static str,
+            v: &T,
+        ) -> Result<Option<Value>, Error> {
             v.serialize(self)
         }
         fn serialize_newtype_variant<T: ?Sized + Serialize>(
@@ -410,7 +450,11 @@ mod flat {
         fn serialize_tuple(self, _: usize) -> Result<Self::SerializeTuple, Error> {
             unsupported()
         }
-        fn serialize_tuple_struct(self, _: &'static str, _: usize) -> Result<Self::SerializeTupleStruct, Error> {
+        fn serialize_tuple_struct(
+            self,
+            _: &'static str,
+            _: usize,
+        ) -> Result<Self::SerializeTupleStruct, Error> {
             unsupported()
         }
         fn serialize_tuple_variant(

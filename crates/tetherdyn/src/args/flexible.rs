@@ -8,8 +8,8 @@ use crate::args::num::NumArgs;
 use crate::errln;
 use crate::input_bail;
 use anyhow::Result;
-use tetherdyn_analysis::flexible::{self as flexible_lib, FlexMission};
 use tetherdyn_analysis::fields::{values_of, Dialect};
+use tetherdyn_analysis::flexible::{self as flexible_lib, FlexMission};
 use tetherdyn_analysis::mission::MissionInput;
 
 /// Model choice and the flexible model's flags (serialised by their names onto the library's

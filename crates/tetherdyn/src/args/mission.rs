@@ -270,7 +270,12 @@ mod tests {
             for f in FIELDS.iter().filter(|f| f.cli && groups.contains(&f.group)) {
                 let arg = sub.get_arguments().find(|a| a.get_long() == Some(f.name));
                 assert!(arg.is_some(), "{name}: no flag --{}", f.name);
-                assert_eq!(arg.unwrap().get_id().as_str(), f.python_name(), "{name}: --{}", f.name);
+                assert_eq!(
+                    arg.unwrap().get_id().as_str(),
+                    f.python_name(),
+                    "{name}: --{}",
+                    f.name
+                );
             }
             for a in sub.get_arguments() {
                 let id = a.get_id().as_str();
@@ -313,6 +318,9 @@ mod tests {
         };
         let mut m = tetherdyn_analysis::mission::MissionInput::default();
         flex.fill(&mut m);
-        assert_eq!((m.flex.segments, m.flex.j2, m.flex.inclination), (Some(12), Some(true), Some(34.9)));
+        assert_eq!(
+            (m.flex.segments, m.flex.j2, m.flex.inclination),
+            (Some(12), Some(true), Some(34.9))
+        );
     }
 }

@@ -1,8 +1,10 @@
 //! Short-tether missions from user input: quantities with units (or bare SI numbers), the
 //! deployer law and the brake, from keyword fields or a TOML mission file, resolved to the
 //! nondimensional mission that the models integrate (eq. 2.10 of docs/model.md). The CLI's flags,
-//! the Python package's keyword arguments and the mission files all map onto [`MissionInput`],
-//! so every front end validates the same way and reports the same one-line errors.
+//! the server's JSON fields, the Python package's keyword arguments and the mission files are the
+//! fields of one table ([`crate::fields::FIELDS`], which generates [`MissionInput`]) and are
+//! converted by one function ([`MissionInput::from_fields`]), so every front end validates the
+//! same way and reports the same one-line errors.
 //!
 //!
 //! Mission file format (every field optional; quantities are strings with units or bare SI numbers;
@@ -65,14 +67,24 @@ use tetherdyn_models::short::{Brake, DimMission, NdMission, TensionLaw};
 type Result<T> = std::result::Result<T, InputError>;
 
 /// The built-in default mission: a row of Table 2.1 (h = 1200 km, Lf = 2.85 km, T0 = 75 mN,
-/// mbar = 17.5 kg, L'0 = 4 m/s).
-pub const DEFAULT_MISSION: [(&str, &str); 5] = [
-    ("tension", "75mN"),
-    ("mass", "17.5kg"),
-    ("speed", "4m/s"),
-    ("altitude", "1200km"),
-    ("length", "2.85km"),
-];
+/// mbar = 17.5 kg, L'0 = 4 m/s): the defaults of the five dimensional fields of the table
+/// ([`FIELDS`] after `name`), as (name, value).
+pub const DEFAULT_MISSION: [(&str, &str); 5] = {
+    let mut out = [("", ""); 5];
+    let mut i = 0;
+    while i < 5 {
+        let f = &FIELDS[i + 1];
+        out[i] = (
+            f.name,
+            match f.default {
+                Some(d) => d,
+                None => panic!("the dimensional mission's fields have defaults"),
+            },
+        );
+        i += 1;
+    }
+    out
+};
 
 pub use crate::fields::{FlexFields, MissionInput};
 

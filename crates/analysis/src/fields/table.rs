@@ -591,6 +591,15 @@ mod tests {
     use std::path::Path;
 
     #[test]
+    fn the_default_mission_is_the_dimensional_fields() {
+        for (i, (name, value)) in crate::mission::DEFAULT_MISSION.iter().enumerate() {
+            let f = &FIELDS[i + 1];
+            assert_eq!((f.name, f.default), (*name, Some(*value)));
+            assert!(f.group == Group::Mission && matches!(f.kind, Kind::Quantity(_)), "{name}");
+        }
+    }
+
+    #[test]
     fn names_are_unique_and_members_their_snake_case() {
         assert_eq!(MEMBERS.len(), FIELDS.len());
         for (f, m) in FIELDS.iter().zip(MEMBERS) {

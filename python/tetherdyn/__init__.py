@@ -87,7 +87,13 @@ class Mission:
     ``eccentricity``, ``inclination``, ``j2``, ``drag``, ``area_a``, ``area_b``, ``cd_a``, ``cd_b``,
     ``tether_cd``, ``start``, ``stretch``, ``duration``, ``max_duration``, ``sample_interval``);
     the dumbbell refuses them by name (and takes ``mass_a``, ``mass_b`` as mbar).
+
+    The keywords are :attr:`Mission.FIELDS`, the library's field table (the CLI's flags and the
+    mission file's keys) in snake_case, and ``file``.
     """
+
+    #: Every keyword a mission takes (besides ``file``): the library's field table, in its order.
+    FIELDS = tuple(_core.MISSION_FIELDS)
 
     def __init__(self, **fields: Any) -> None:
         self._fields = {k: v for k, v in fields.items() if v is not None}

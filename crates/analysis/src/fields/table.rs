@@ -595,7 +595,10 @@ mod tests {
         for (i, (name, value)) in crate::mission::DEFAULT_MISSION.iter().enumerate() {
             let f = &FIELDS[i + 1];
             assert_eq!((f.name, f.default), (*name, Some(*value)));
-            assert!(f.group == Group::Mission && matches!(f.kind, Kind::Quantity(_)), "{name}");
+            assert!(
+                f.group == Group::Mission && matches!(f.kind, Kind::Quantity(_)),
+                "{name}"
+            );
         }
     }
 

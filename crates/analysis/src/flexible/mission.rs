@@ -75,16 +75,17 @@ pub fn resolve_mission(m: &MissionInput) -> Result<FlexMission> {
             "law: prescribed does not run with the flexible model (its deployer sets a tension: constant, quadratic or feedback)"
         );
     }
-    for (f, given) in [
-        ("brake", m.brake.is_some()),
-        ("static-friction", m.static_friction.is_some()),
-        ("nd-static-friction", m.nd_static_friction.is_some()),
-    ] {
-        if given {
-            bail_input!(
-                "{f}: not used by the flexible model (its deployer holds the line while the tension stays below the law's tension at zero speed, docs/flexible.md §4)"
-            );
-        }
+    // The brake's fields (the table's group).
+    let given = m.given();
+    if let Some((f, _)) = crate::fields::FIELDS
+        .iter()
+        .zip(&given)
+        .find(|(f, g)| **g && f.group == crate::fields::Group::Brake)
+    {
+        bail_input!(
+            "{}: not used by the flexible model (its deployer holds the line while the tension stays below the law's tension at zero speed, docs/flexible.md §4)",
+            f.name
+        );
     }
     for (f, given) in [
         ("reach-tol", m.reach_tol.is_some()),

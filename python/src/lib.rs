@@ -57,7 +57,7 @@ fn py_value(v: &Bound<'_, PyAny>) -> Value {
     if let Ok(s) = v.extract::<String>() {
         return Value::Text(s);
     }
-    if let Ok(i) = v.extract::<i64>() {
+    if let Ok(i) = v.extract::<i128>() {
         return Value::Int(i);
     }
     if let Ok(x) = v.extract::<f64>() {

@@ -17,8 +17,8 @@ pub enum Value {
     Text(String),
     /// A floating-point number.
     Float(f64),
-    /// An integer.
-    Int(i64),
+    /// An integer (wide enough for every `i64` and `u64`).
+    Int(i128),
     /// A boolean.
     Bool(bool),
     /// A list (refused by every field).
@@ -47,7 +47,7 @@ impl Value {
     pub fn from_toml(v: &toml::Value) -> Value {
         match v {
             toml::Value::String(s) => Value::Text(s.clone()),
-            toml::Value::Integer(i) => Value::Int(*i),
+            toml::Value::Integer(i) => Value::Int(i128::from(*i)),
             toml::Value::Float(x) => Value::Float(*x),
             toml::Value::Boolean(b) => Value::Bool(*b),
             // As serde reads it from a TOML file: the datetime's text.
@@ -61,9 +61,10 @@ impl Value {
     pub fn from_json(v: &serde_json::Value) -> Value {
         match v {
             serde_json::Value::String(s) => Value::Text(s.clone()),
-            serde_json::Value::Number(n) => match n.as_i64() {
-                Some(i) => Value::Int(i),
-                None => Value::Float(n.as_f64().unwrap_or(f64::NAN)),
+            serde_json::Value::Number(n) => match (n.as_i64(), n.as_u64()) {
+                (Some(i), _) => Value::Int(i128::from(i)),
+                (_, Some(u)) => Value::Int(i128::from(u)),
+                _ => Value::Float(n.as_f64().unwrap_or(f64::NAN)),
             },
             serde_json::Value::Bool(b) => Value::Bool(*b),
             serde_json::Value::Array(_) => Value::List,
@@ -77,7 +78,10 @@ impl Value {
         match self {
             Value::Text(s) => Unexpected::Str(s),
             Value::Float(x) => Unexpected::Float(*x),
-            Value::Int(i) => Unexpected::Signed(*i),
+            Value::Int(i) => match i64::try_from(*i) {
+                Ok(i) => Unexpected::Signed(i),
+                Err(_) => Unexpected::Unsigned(*i as u64),
+            },
             Value::Bool(b) => Unexpected::Bool(*b),
             Value::List => Unexpected::Seq,
             Value::Table => Unexpected::Map,
@@ -186,9 +190,9 @@ impl FromValue for f64 {
 impl FromValue for u64 {
     fn from_value(v: &Value, f: &Field, d: Dialect) -> Result<Self, InputError> {
         match (v, d) {
-            (Value::Int(i), _) if *i >= 0 => Ok(*i as u64),
-            (Value::Int(i), Dialect::Toml) => Err(input(
-                serde::de::value::Error::invalid_value(Unexpected::Signed(*i), &"u64").to_string(),
+            (Value::Int(i), _) if u64::try_from(*i).is_ok() => Ok(*i as u64),
+            (Value::Int(_), Dialect::Toml) => Err(input(
+                serde::de::value::Error::invalid_value(v.unexpected(), &"u64").to_string(),
             )),
             (Value::Int(_) | Value::Float(_), Dialect::Json) => Err(input(format!(
                 "{}: expected a whole number >= 0, got {}",
@@ -389,15 +393,14 @@ mod flat {
         type SerializeStructVariant = Impossible<Option<Value>, Error>;
         scalar!(
             serialize_bool(bool) => Value::Bool,
-            serialize_i8(i8) => |x| Value::Int(i64::from(x)),
-            serialize_i16(i16) => |x| Value::Int(i64::from(x)),
-            serialize_i32(i32) => |x| Value::Int(i64::from(x)),
-            serialize_i64(i64) => Value::Int,
-            serialize_u8(u8) => |x| Value::Int(i64::from(x)),
-            serialize_u16(u16) => |x| Value::Int(i64::from(x)),
-            serialize_u32(u32) => |x| Value::Int(i64::from(x)),
-            // Beyond i64 (a count no field allows): the largest, which every range refuses.
-            serialize_u64(u64) => |x| Value::Int(i64::try_from(x).unwrap_or(i64::MAX)),
+            serialize_i8(i8) => |x| Value::Int(i128::from(x)),
+            serialize_i16(i16) => |x| Value::Int(i128::from(x)),
+            serialize_i32(i32) => |x| Value::Int(i128::from(x)),
+            serialize_i64(i64) => |x| Value::Int(i128::from(x)),
+            serialize_u8(u8) => |x| Value::Int(i128::from(x)),
+            serialize_u16(u16) => |x| Value::Int(i128::from(x)),
+            serialize_u32(u32) => |x| Value::Int(i128::from(x)),
+            serialize_u64(u64) => |x| Value::Int(i128::from(x)),
             serialize_f32(f32) => |x| Value::Float(f64::from(x)),
             serialize_f64(f64) => Value::Float,
             serialize_str(&str) => |x: &str| Value::Text(x.to_string()),

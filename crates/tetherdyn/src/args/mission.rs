@@ -5,12 +5,14 @@
 use crate::errln;
 use anyhow::Result;
 use std::path::PathBuf;
+use tetherdyn_analysis::fields::{values_of, Dialect};
 pub use tetherdyn_analysis::mission::{
     body_constants, constants_body, constants_line, exponential_note, fmt_num, MissionInput, Resolved,
 };
 
-/// Mission flags.
-#[derive(clap::Args, Debug, Clone, Default)]
+/// Mission flags (serialised by their names onto the library's field table).
+#[derive(clap::Args, Debug, Clone, Default, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
 #[command(
     next_help_heading = "Mission (dimensional; default: h=1200km Lf=2.85km T0=75mN mbar=17.5kg L'0=4m/s)"
 )]
@@ -48,17 +50,20 @@ pub struct MissionArgs {
     pub nd_speed: Option<f64>,
     /// Read the mission from a TOML file (flags override its fields).
     #[arg(long, value_name = "FILE.toml")]
+    #[serde(skip)]
     pub mission: Option<PathBuf>,
     /// Physical constants: earth (modern: GM=3.986004418e14, R=6378.137 km) or mantri2007
     /// (what the dissertation computed with: GM=3.98654e14 m^3/s^2, implied by its eq. 2.11, Re=6378 km).
     #[arg(long, value_parser = crate::args::choices::OneOf(crate::args::choices::CONSTANTS), value_name = "SET")]
     pub constants: Option<String>,
     #[command(flatten)]
+    #[serde(skip)]
     pub deployer: DeployerArgs,
 }
 
-/// Deployer tension-law flags.
-#[derive(clap::Args, Debug, Clone, Default)]
+/// Deployer tension-law flags (serialised by their names onto the library's field table).
+#[derive(clap::Args, Debug, Clone, Default, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
 #[command(next_help_heading = "Deployer tension law")]
 pub struct DeployerArgs {
     /// Tension law: constant (T = T0, default), quadratic (T = T0 + k L'^2), feedback
@@ -139,44 +144,13 @@ pub struct DeployerArgs {
 }
 
 impl MissionArgs {
-    /// The flags as a library mission input (without the file).
-    fn flags(&self) -> MissionInput {
-        let d = &self.deployer;
-        MissionInput {
-            name: None,
-            tension: self.tension.clone(),
-            mass: self.mass.clone(),
-            speed: self.speed.clone(),
-            altitude: self.altitude.clone(),
-            length: self.length.clone(),
-            nd_tension: self.nd_tension,
-            nd_speed: self.nd_speed,
-            constants: self.constants.clone(),
-            law: d.law.clone(),
-            friction_k: d.friction_k.clone(),
-            feedback_a: d.feedback_a,
-            feedback_b: d.feedback_b,
-            feedback_c: d.feedback_c,
-            feedback_lc: d.feedback_lc.clone(),
-            t_min: d.t_min.clone(),
-            t_max: d.t_max.clone(),
-            reach_tol: d.reach_tol,
-            reach_speed: d.reach_speed.clone(),
-            settle_orbits: d.settle_orbits,
-            rate: d.rate.clone(),
-            exp_c: d.exp_c,
-            length_table: d.length_table.clone(),
-            start_length: d.start_length.clone(),
-            reference_duration: d.reference_duration.clone(),
-            reference_shape: d.reference_shape,
-            reference_speed: d.reference_speed.clone(),
-            turns: d.turns,
-            wrap_friction: d.wrap_friction,
-            brake: d.brake.clone(),
-            static_friction: d.static_friction.clone(),
-            nd_static_friction: d.nd_static_friction,
-            ..MissionInput::default()
-        }
+    /// The flags as a library mission input (without the file): each flag is the table's field
+    /// of its name ([`tetherdyn_analysis::fields::FIELDS`]).
+    fn flags(&self) -> Result<MissionInput> {
+        let mut m = MissionInput::default();
+        m.set_fields(values_of(self)?, Dialect::Cli)?;
+        m.set_fields(values_of(&self.deployer)?, Dialect::Cli)?;
+        Ok(m)
     }
 
     /// The flags over the mission file, and the file's deprecation note.
@@ -190,7 +164,7 @@ impl MissionArgs {
         &self,
         extra: impl FnOnce(&mut MissionInput),
     ) -> Result<(MissionInput, Option<String>)> {
-        let mut flags = self.flags();
+        let mut flags = self.flags()?;
         extra(&mut flags);
         match &self.mission {
             Some(p) => {
@@ -234,5 +208,118 @@ impl MissionArgs {
             errln!("{note}")?;
         }
         Ok(r)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::args::flexible::FlexArgs;
+    use clap::{Args, CommandFactory};
+    use tetherdyn_analysis::fields::{Group, FIELDS};
+
+    /// The clap ids of an argument group (the flags' names in snake_case).
+    fn ids<A: Args>() -> Vec<String> {
+        A::augment_args(clap::Command::new("x"))
+            .get_arguments()
+            .map(|a| a.get_id().to_string())
+            .collect()
+    }
+
+    /// The flags of the mission groups that are no mission field: the file (`--mission`) and the
+    /// flexible model's integrator (a numerics flag, like `--method`).
+    const NOT_FIELDS: [&str; 2] = ["mission", "integrator"];
+
+    /// Every field of the library's table has a flag of its name in each command that takes its
+    /// group, and every mission, deployer-law and flexible flag is a field of the table.
+    #[test]
+    fn every_field_is_a_flag_and_every_flag_a_field() {
+        let all = [
+            Group::Mission,
+            Group::DeployerLaw,
+            Group::Brake,
+            Group::Model,
+            Group::EndMasses,
+            Group::FlexibleTether,
+            Group::FlexibleOrbit,
+            Group::FlexibleRun,
+            Group::FlexibleLimit,
+            Group::InitialPosition,
+        ];
+        // (command, the groups it takes whole, the groups it takes some fields of).
+        let commands: [(&str, &[Group], &[Group]); 6] = [
+            ("deploy", &all, &[]),
+            ("map", &all[..9], &[]),
+            ("study", &all[..9], &[]),
+            ("design", &all[..3], &[]),
+            // identify designs T0, mbar and L'0: of the mission it takes h, Lf and the constants.
+            ("identify", &all[1..3], &all[..1]),
+            // The grid's law and brake are its own flags over (T~0, L~'0).
+            ("grid", &[], &all[2..3]),
+        ];
+        let mut group_ids = ids::<super::MissionArgs>();
+        group_ids.extend(ids::<FlexArgs>());
+        group_ids.retain(|id| !NOT_FIELDS.contains(&id.as_str()));
+        for id in &group_ids {
+            let f = FIELDS.iter().find(|f| f.python_name() == *id);
+            assert!(f.is_some_and(|f| f.cli), "flag --{id} is no field of the table");
+        }
+        let cli = crate::Cli::command();
+        for (name, groups, some) in commands {
+            let sub = cli.find_subcommand(name).expect(name);
+            for f in FIELDS.iter().filter(|f| f.cli && groups.contains(&f.group)) {
+                let arg = sub.get_arguments().find(|a| a.get_long() == Some(f.name));
+                assert!(arg.is_some(), "{name}: no flag --{}", f.name);
+                assert_eq!(
+                    arg.unwrap().get_id().as_str(),
+                    f.python_name(),
+                    "{name}: --{}",
+                    f.name
+                );
+            }
+            for a in sub.get_arguments() {
+                let id = a.get_id().as_str();
+                let Some(f) = FIELDS.iter().find(|f| f.python_name() == id) else {
+                    assert!(!group_ids.iter().any(|g| g == id), "{name}: --{id}");
+                    continue;
+                };
+                let own = groups.contains(&f.group) || some.contains(&f.group);
+                assert!(own, "{name}: --{id} is a field of group {:?}", f.group);
+            }
+        }
+    }
+
+    /// The flags map onto the library's input as the table converts them.
+    #[test]
+    fn flags_are_the_tables_fields() {
+        let args = super::MissionArgs {
+            tension: Some("50mN".into()),
+            nd_speed: Some(f64::NAN),
+            deployer: super::DeployerArgs {
+                friction_k: Some("0.003".into()),
+                exp_c: Some(0.3),
+                length_table: Some("t.csv".into()),
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        let m = args.flags().unwrap();
+        assert_eq!(m.tension.as_deref(), Some("50mN"));
+        assert!(m.nd_speed.is_some_and(f64::is_nan));
+        assert_eq!(m.friction_k.as_deref(), Some("0.003"));
+        assert_eq!(m.exp_c, Some(0.3));
+        assert_eq!(m.length_table, Some("t.csv".into()));
+        let flex = FlexArgs {
+            segments: Some(12),
+            j2: Some(true),
+            inclination: Some(34.9),
+            integrator: Some("implicit".into()),
+            ..Default::default()
+        };
+        let mut m = tetherdyn_analysis::mission::MissionInput::default();
+        flex.fill(&mut m);
+        assert_eq!(
+            (m.flex.segments, m.flex.j2, m.flex.inclination),
+            (Some(12), Some(true), Some(34.9))
+        );
     }
 }

@@ -469,6 +469,12 @@ fn deploy<'py>(
 ) -> PyResult<(String, Bound<'py, PyDict>)> {
     let m = resolved(fields, false)?;
     let o = options(opts)?;
+    // The CLI's and the server's rule (commands/deploy.rs).
+    if m.prescribed.is_some() && opts.get_item("formulation")?.is_some_and(|v| !v.is_none()) {
+        return Err(value_error(
+            "formulation: does not apply to law prescribed (its model has its own state theta, phi and their rates)",
+        ));
+    }
     let d = py
         .allow_threads(|| deploy_run(&m, theta, phi, &o))
         .map_err(|e| match e {
@@ -596,7 +602,7 @@ fn map<'py>(
 
 /// An AD/PFD grid over (T~0, L~'0): the spec as JSON and 2D arrays (T~0 rows, L~'0 columns).
 #[pyfunction]
-#[pyo3(signature = (opts, nd_tension_range=(0.1, 220.0), nd_speed_range=(0.2, 22.0), tension_points=30, speed_points=30, log_tension=false, log_speed=false, friction_k_nd=None, ip_step=None, theta_range=None, phi_range=None, keep_going=false))]
+#[pyo3(signature = (opts, nd_tension_range=(0.1, 220.0), nd_speed_range=(0.2, 22.0), tension_points=30, speed_points=30, log_tension=false, log_speed=false, friction_k_nd=None, ip_step=None, theta_range=None, phi_range=None, keep_going=false, law=None, brake=None, nd_static_friction=None))]
 #[allow(clippy::too_many_arguments)]
 fn grid<'py>(
     py: Python<'py>,
@@ -612,8 +618,11 @@ fn grid<'py>(
     theta_range: Option<&Bound<'py, PyAny>>,
     phi_range: Option<&Bound<'py, PyAny>>,
     keep_going: bool,
+    law: Option<String>,
+    brake: Option<String>,
+    nd_static_friction: Option<f64>,
 ) -> PyResult<(String, Bound<'py, PyDict>)> {
-    let spec = GridSpec {
+    let mut spec = GridSpec {
         nd_tension: Axis {
             min: nd_tension_range.0,
             max: nd_tension_range.1,
@@ -630,6 +639,7 @@ fn grid<'py>(
         options: options(opts)?,
         nd_k: friction_k_nd,
     };
+    grid_law_brake(&mut spec, law.as_deref(), brake.as_deref(), nd_static_friction)?;
     spec.validate().map_err(value_error)?;
     let indices: Vec<usize> = (0..spec.len()).collect();
     let sums = py.allow_threads(|| compute_points(&spec, &indices, &|_| {}));
@@ -1252,6 +1262,739 @@ fn flexible_map<'py>(
     Ok((json(&out)?, arrays))
 }
 
+// --- study, long_study (parity helper) ---
+//
+// `study` and `long_study` run the library calls of the CLI's `study` (crates/tetherdyn/src/
+// commands/study.rs, study/flexible.rs) and `long-study` (commands/long_study.rs). The rules
+// below that still live in those CLI files are repeated here until they move into the library:
+// the --vary-* list rule (`study_list`), the static-friction check, the law-to-friction mapping,
+// the long-study list rule (`long_list`) and the CSV/JSON row formats (`StudyOutRow`,
+// `FlexStudyOutRow`, `LongStudyOutRow`).
+
+use tetherdyn_analysis::long::{run_study as long_run_study, ModelKind, Study as LongStudy};
+use tetherdyn_analysis::short::study::{
+    one_at_a_time, run_study_braked, table_2_1_missions, DimFriction, Parameter, StudyRow,
+    TABLE_2_1,
+};
+use tetherdyn_analysis::units::{parse as parse_unit, Dim};
+use tetherdyn_models::short::Brake;
+
+/// A list keyword (`vary_tension`, `speeds`, ...) as the CLI's comma-separated text: a string as
+/// given, or a sequence of strings with units or SI numbers.
+fn list_text(v: &Bound<'_, PyAny>, field: &str) -> PyResult<String> {
+    if let Ok(s) = v.extract::<String>() {
+        return Ok(s);
+    }
+    if let Ok(items) = v.extract::<Vec<Bound<'_, PyAny>>>() {
+        let texts = items
+            .iter()
+            .map(|x| quantity(x, field))
+            .collect::<PyResult<Vec<_>>>()?;
+        return Ok(texts.join(","));
+    }
+    Err(value_error(format!(
+        "{}: expected a list of values or \"A,B,...\", got {}",
+        flag(field),
+        type_name(v)
+    )))
+}
+
+/// The CLI's `study` list rule: 1 to 1000 comma-separated quantities, each > 0 (T0 >= 0).
+fn study_list(field: &str, text: &str, dim: Dim) -> PyResult<Vec<f64>> {
+    let v: Vec<f64> = text
+        .split(',')
+        .map(|s| parse_unit(s, dim).map_err(|e| value_error(format!("{field}: {e}"))))
+        .collect::<PyResult<_>>()?;
+    if v.is_empty() || v.len() > 1000 {
+        return Err(value_error(format!(
+            "{field}: give 1 to 1000 comma-separated values"
+        )));
+    }
+    let tension = field == "vary-tension";
+    for &x in &v {
+        if !(x.is_finite() && (x > 0.0 || (tension && x >= 0.0))) {
+            let rule = if tension { ">= 0" } else { "> 0" };
+            return Err(value_error(format!(
+                "{field}: values must be {rule}, got {x}"
+            )));
+        }
+    }
+    Ok(v)
+}
+
+/// The `vary_*` keywords given, by flag name (`vary-tension`), as text.
+fn study_lists(vary: &Bound<'_, PyDict>) -> PyResult<std::collections::BTreeMap<String, String>> {
+    const KEYS: [&str; 7] = [
+        "vary_tension",
+        "vary_mass",
+        "vary_mass_a",
+        "vary_mass_b",
+        "vary_speed",
+        "vary_altitude",
+        "vary_length",
+    ];
+    let mut out = std::collections::BTreeMap::new();
+    each_given(vary, |key, v| {
+        if !KEYS.contains(&key) {
+            return Err(value_error(format!(
+                "study: unknown field '{key}' (allowed: {})",
+                KEYS.join(", ")
+            )));
+        }
+        out.insert(flag(key), list_text(v, key)?);
+        Ok(())
+    })?;
+    Ok(out)
+}
+
+/// A fixed static friction must be at least every mission's sliding friction T0.
+fn check_static_friction<'a>(
+    static_friction_n: Option<f64>,
+    missions: impl Iterator<Item = &'a DimMission>,
+) -> PyResult<()> {
+    if let Some(f) = static_friction_n {
+        for c in missions {
+            if c.tension_n > f {
+                return Err(value_error(format!(
+                    "static-friction: must be >= every mission's T0 ({} mN), got {} mN",
+                    c.tension_n * 1e3,
+                    f * 1e3
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// One row of `study`'s study.csv and `--json` (the dumbbell).
+#[derive(Serialize)]
+struct StudyOutRow {
+    varied: Option<Parameter>,
+    tension_mn: f64,
+    mass_kg: f64,
+    speed_ms: f64,
+    altitude_km: f64,
+    length_km: f64,
+    nd_tension: f64,
+    nd_speed: f64,
+    ad: f64,
+    pfd: f64,
+    ad_solid_angle: f64,
+    pfd_solid_angle: f64,
+    did_not_finish: usize,
+    held: usize,
+    #[serde(skip)]
+    failed: usize,
+    published_ad: Option<f64>,
+    published_pfd: Option<f64>,
+    ad_diff: Option<f64>,
+    pfd_diff: Option<f64>,
+}
+
+fn study_row(r: &StudyRow, varied: Option<Parameter>, published: Option<(f64, f64)>) -> StudyOutRow {
+    StudyOutRow {
+        varied,
+        tension_mn: r.tension_mn,
+        mass_kg: r.mass_kg,
+        speed_ms: r.speed_ms,
+        altitude_km: r.altitude_km,
+        length_km: r.length_km,
+        nd_tension: r.nd_tension,
+        nd_speed: r.nd_speed,
+        ad: r.ad,
+        pfd: r.pfd,
+        ad_solid_angle: r.ad_solid_angle,
+        pfd_solid_angle: r.pfd_solid_angle,
+        did_not_finish: r.did_not_finish,
+        held: r.summary.held,
+        failed: r.summary.failed,
+        published_ad: published.map(|p| p.0),
+        published_pfd: published.map(|p| p.1),
+        ad_diff: published.map(|p| r.ad - p.0),
+        pfd_diff: published.map(|p| r.pfd - p.1),
+    }
+}
+
+/// One row of `study --model flexible`'s study.csv and `--json`.
+#[derive(Serialize)]
+struct FlexStudyOutRow {
+    varied: &'static str,
+    tension_mn: f64,
+    mass_kg: f64,
+    speed_ms: f64,
+    altitude_km: f64,
+    length_km: f64,
+    nd_tension: f64,
+    nd_speed: f64,
+    ad: f64,
+    pfd: f64,
+    ad_solid_angle: f64,
+    pfd_solid_angle: f64,
+    did_not_finish: usize,
+    held: usize,
+    mass_a_kg: f64,
+    mass_b_kg: f64,
+    segments: usize,
+    max_tension_n: f64,
+    dumbbell_ad: f64,
+    dumbbell_pfd: f64,
+    dumbbell_ad_solid_angle: f64,
+    dumbbell_pfd_solid_angle: f64,
+    dumbbell_did_not_finish: usize,
+    #[serde(skip)]
+    failed: usize,
+}
+
+/// One-at-a-time parameter studies and Table 2.1 (`tetherdyn study`; a flexible mission runs
+/// `study --model flexible`): the rows of study.csv as JSON (the CLI's `--json`).
+#[pyfunction]
+#[pyo3(signature = (fields, opts, vary, table_2_1=false, ip_step=None, theta_range=None, phi_range=None, keep_going=false))]
+#[allow(clippy::too_many_arguments)]
+fn study<'py>(
+    py: Python<'py>,
+    fields: &Bound<'py, PyDict>,
+    opts: &Bound<'py, PyDict>,
+    vary: &Bound<'py, PyDict>,
+    table_2_1: bool,
+    ip_step: Option<f64>,
+    theta_range: Option<&Bound<'py, PyAny>>,
+    phi_range: Option<&Bound<'py, PyAny>>,
+    keep_going: bool,
+) -> PyResult<String> {
+    let lists = study_lists(vary)?;
+    if is_flexible(fields)? {
+        return flexible_study(
+            py,
+            fields,
+            opts,
+            &lists,
+            table_2_1,
+            (ip_step, theta_range, phi_range),
+            keep_going,
+        );
+    }
+    for f in ["vary-mass-a", "vary-mass-b"] {
+        if lists.contains_key(f) {
+            return Err(value_error(format!(
+                "{f}: only used by the flexible model (--model flexible); the dumbbell varies mbar with --vary-mass"
+            )));
+        }
+    }
+    let grid = ip_grid(ip_step, theta_range, phi_range)?;
+    let mut o = options(opts)?;
+    let (i, _note) = mission_input_with(fields, |m| {
+        if table_2_1 && m.constants.is_none() {
+            m.constants = Some("mantri2007".into());
+        }
+    })?;
+    let m = i.resolve_sweepable().map_err(value_error)?;
+    o.brake = m.brake;
+    let base = m
+        .dim
+        .clone()
+        .ok_or_else(|| value_error("study: needs a dimensional mission (not nd-tension/nd-speed)"))?;
+    let friction = match m.law {
+        TensionLaw::Constant { .. } => DimFriction::Constant,
+        TensionLaw::Quadratic { nd_k, .. } => DimFriction::Quadratic {
+            k_n_s2_m2: nd_k * base.mass_kg / base.length_m,
+        },
+        _ => {
+            return Err(value_error(
+                "law: study supports the constant, quadratic and barberpole laws",
+            ))
+        }
+    };
+    let mut vary = Vec::new();
+    for (p, dim, field) in [
+        (Parameter::Tension, Dim::Force, "vary-tension"),
+        (Parameter::Mass, Dim::Mass, "vary-mass"),
+        (Parameter::Speed, Dim::Speed, "vary-speed"),
+        (Parameter::Altitude, Dim::Length, "vary-altitude"),
+        (Parameter::Length, Dim::Length, "vary-length"),
+    ] {
+        if let Some(t) = lists.get(field) {
+            vary.push((p, study_list(field, t, dim)?));
+        }
+    }
+    if table_2_1 && !vary.is_empty() {
+        return Err(value_error(
+            "table-2-1: cannot be combined with --vary-* flags",
+        ));
+    }
+    let rows: Vec<StudyOutRow> = if table_2_1 {
+        let name = match fields.get_item("constants")? {
+            Some(v) if !v.is_none() => text(&v, "constants")?,
+            _ => "mantri2007".into(),
+        };
+        let body = tetherdyn_analysis::mission::constants_body(&name).map_err(value_error)?;
+        let missions = table_2_1_missions(&body);
+        check_static_friction(m.static_friction_n, missions.iter())?;
+        let res = py.allow_threads(|| {
+            run_study_braked(&missions, friction, m.static_friction_n, &grid, &o)
+        });
+        res.iter()
+            .zip(TABLE_2_1.iter())
+            .map(|(r, p)| study_row(r, None, Some((p.ad, p.pfd))))
+            .collect()
+    } else {
+        if vary.is_empty() {
+            return Err(value_error(
+                "study: give --table-2-1 or at least one --vary-tension/-mass/-speed/-altitude/-length list",
+            ));
+        }
+        let cases = one_at_a_time(&base, &vary);
+        for (p, c) in &cases {
+            c.validate().map_err(|e| {
+                let (flag, value) = match p {
+                    Parameter::Tension => ("vary-tension", format!("{} N", c.tension_n)),
+                    Parameter::Mass => ("vary-mass", format!("{} kg", c.mass_kg)),
+                    Parameter::Speed => ("vary-speed", format!("{} m/s", c.speed_m_s)),
+                    Parameter::Altitude => ("vary-altitude", format!("{} m", c.altitude_m)),
+                    Parameter::Length => ("vary-length", format!("{} m", c.length_m)),
+                };
+                value_error(format!(
+                    "{flag}: the value {value} gives an invalid mission: {e}"
+                ))
+            })?;
+        }
+        check_static_friction(m.static_friction_n, cases.iter().map(|(_, c)| c))?;
+        let missions: Vec<_> = cases.iter().map(|(_, c)| c.clone()).collect();
+        let res = py.allow_threads(|| {
+            run_study_braked(&missions, friction, m.static_friction_n, &grid, &o)
+        });
+        res.iter()
+            .zip(&cases)
+            .map(|(r, (p, _))| study_row(r, Some(*p), None))
+            .collect()
+    };
+    let failed: usize = rows.iter().map(|r| r.failed).sum();
+    let first = rows
+        .iter()
+        .find(|r| r.failed > 0)
+        .map(|r| {
+            format!(
+                "the mission T0 = {} mN, mbar = {} kg, L'0 = {} m/s",
+                r.tension_mn, r.mass_kg, r.speed_ms
+            )
+        })
+        .unwrap_or_default();
+    check_failures(failed, rows.len() * grid.points().len(), &first, keep_going)?;
+    json(&rows)
+}
+
+/// `study --model flexible`.
+#[allow(clippy::type_complexity)]
+fn flexible_study<'py>(
+    py: Python<'py>,
+    fields: &Bound<'py, PyDict>,
+    opts: &Bound<'py, PyDict>,
+    lists: &std::collections::BTreeMap<String, String>,
+    table_2_1: bool,
+    ips: (
+        Option<f64>,
+        Option<&Bound<'py, PyAny>>,
+        Option<&Bound<'py, PyAny>>,
+    ),
+    keep_going: bool,
+) -> PyResult<String> {
+    let given = |k: &str| -> PyResult<bool> { Ok(opts.get_item(k)?.is_some_and(|v| !v.is_none())) };
+    refuse_dumbbell_numerics(
+        given("formulation")?,
+        given("method")?,
+        given("eps")?,
+        given("time_limit")?,
+    )
+    .map_err(value_error)?;
+    if table_2_1 {
+        return Err(value_error(
+            "table-2-1: the dumbbell's published table (mbar only); with --model flexible give --vary-* lists around a mission with mass-a and mass-b",
+        ));
+    }
+    if lists.contains_key("vary-mass") {
+        return Err(value_error(
+            "vary-mass: the flexible model varies an end mass: give --vary-mass-a or --vary-mass-b (mbar = ma mb/(ma+mb) follows)",
+        ));
+    }
+    let grid = ip_grid(ips.0, ips.1, ips.2)?;
+    let (base, _note) = mission_input(fields)?;
+    if base.law.as_deref() == Some("feedback") {
+        return Err(value_error(
+            "law: study supports the constant and quadratic laws",
+        ));
+    }
+    flex::resolve_mission(&base).map_err(value_error)?;
+    let mut vary = Vec::new();
+    for (p, dim) in [
+        (flex::FlexParameter::Tension, Dim::Force),
+        (flex::FlexParameter::MassA, Dim::Mass),
+        (flex::FlexParameter::MassB, Dim::Mass),
+        (flex::FlexParameter::Speed, Dim::Speed),
+        (flex::FlexParameter::Altitude, Dim::Length),
+        (flex::FlexParameter::Length, Dim::Length),
+    ] {
+        if let Some(t) = lists.get(&p.flag()) {
+            vary.push((p, study_list(&p.flag(), t, dim)?));
+        }
+    }
+    if vary.is_empty() {
+        return Err(value_error(
+            "study: give at least one --vary-tension/-mass-a/-mass-b/-speed/-altitude/-length list (--model flexible)",
+        ));
+    }
+    let mut cases = flex::one_at_a_time(&base, &vary).map_err(value_error)?;
+    let (mut rtol, mut atol) = (None, None);
+    each_given(opts, |key, v| {
+        match key {
+            "rtol" => rtol = Some(number(v, key)?),
+            "atol" => atol = Some(number(v, key)?),
+            _ => {}
+        }
+        Ok(())
+    })?;
+    for (_, fm) in &mut cases {
+        if let Some(v) = rtol {
+            fm.input.rtol = v;
+        }
+        if let Some(v) = atol {
+            fm.input.atol = v;
+        }
+        fm.input.validate().map_err(value_error)?;
+    }
+    let res = py
+        .allow_threads(|| flex::study(&cases, &grid, &SweepOptions::default(), &|_| {}))
+        .map_err(value_error)?;
+    let rows: Vec<FlexStudyOutRow> = res
+        .iter()
+        .map(|r| {
+            let s = &r.row;
+            FlexStudyOutRow {
+                varied: r.varied.name(),
+                tension_mn: s.tension_mn,
+                mass_kg: s.mass_kg,
+                speed_ms: s.speed_ms,
+                altitude_km: s.altitude_km,
+                length_km: s.length_km,
+                nd_tension: s.nd_tension,
+                nd_speed: s.nd_speed,
+                ad: s.ad,
+                pfd: s.pfd,
+                ad_solid_angle: s.ad_solid_angle,
+                pfd_solid_angle: s.pfd_solid_angle,
+                did_not_finish: s.did_not_finish,
+                held: s.summary.held,
+                mass_a_kg: r.mass_a_kg,
+                mass_b_kg: r.mass_b_kg,
+                segments: r.segments,
+                max_tension_n: r.max_tension_n,
+                dumbbell_ad: r.dumbbell.ad,
+                dumbbell_pfd: r.dumbbell.pfd,
+                dumbbell_ad_solid_angle: r.dumbbell.ad_solid_angle,
+                dumbbell_pfd_solid_angle: r.dumbbell.pfd_solid_angle,
+                dumbbell_did_not_finish: r.dumbbell.did_not_finish,
+                failed: s.summary.failed,
+            }
+        })
+        .collect();
+    let failed: usize = rows.iter().map(|r| r.failed).sum();
+    let first = rows
+        .iter()
+        .find(|r| r.failed > 0)
+        .map(|r| {
+            format!(
+                "the mission T0 = {} mN, ma = {} kg, mb = {} kg, L'0 = {} m/s",
+                r.tension_mn, r.mass_a_kg, r.mass_b_kg, r.speed_ms
+            )
+        })
+        .unwrap_or_default();
+    check_failures(failed, rows.len() * grid.points().len(), &first, keep_going)?;
+    json(&rows)
+}
+
+/// The grid's deployer law and brake (`grid --friction-k-nd`, `--brake`,
+/// `--nd-static-friction`): the CLI's rule (crates/tetherdyn/src/args/grid.rs) on `spec`, whose
+/// axes are set. `law` is Python's own keyword: "constant" or "quadratic" (which needs
+/// `friction_k_nd`); not given, `friction_k_nd` chooses, as on the CLI.
+fn grid_law_brake(
+    spec: &mut GridSpec,
+    law: Option<&str>,
+    brake: Option<&str>,
+    nd_static_friction: Option<f64>,
+) -> PyResult<()> {
+    match law {
+        None => {}
+        Some("constant") => {
+            if spec.nd_k.is_some() {
+                return Err(value_error(
+                    "friction-k-nd: only used by the quadratic law (the law is constant)",
+                ));
+            }
+        }
+        Some("quadratic") => {
+            if spec.nd_k.is_none() {
+                return Err(value_error(
+                    "friction-k-nd: the quadratic law needs k~ = k Lf/mbar (friction_k_nd)",
+                ));
+            }
+        }
+        Some(other) => {
+            return Err(value_error(choices::unknown(
+                "law",
+                other,
+                &["constant", "quadratic"],
+            )))
+        }
+    }
+    spec.options.brake = match brake.unwrap_or("locking") {
+        "locking" => {
+            if nd_static_friction.is_some() {
+                return Err(value_error(
+                    "nd-static-friction: only used by brake stick-slip (the brake is locking)",
+                ));
+            }
+            Brake::Locking
+        }
+        "stick-slip" => {
+            if let Some(v) = nd_static_friction {
+                if !(v.is_finite() && v >= spec.nd_tension.max && v <= 1e6) {
+                    return Err(value_error(format!(
+                        "nd-static-friction: must be in [the largest T~0 = {}, 1e6] (static friction is at least the sliding friction), got {v}",
+                        spec.nd_tension.max
+                    )));
+                }
+            }
+            Brake::StickSlip { nd_static_friction }
+        }
+        other => {
+            return Err(value_error(format!(
+                "brake: unknown brake '{other}' (allowed: {})",
+                choices::BRAKE.join(", ")
+            )))
+        }
+    };
+    Ok(())
+}
+
+/// The CLI's `long-study` list rule: comma-separated text, no empty item, at most 1000 values;
+/// each parsed by `item` (a number, or a quantity of a dimension).
+fn long_list(
+    field: &str,
+    text: &str,
+    item: impl Fn(&str, &Option<String>) -> Result<Option<f64>, tetherdyn_analysis::InputError>,
+) -> PyResult<Vec<f64>> {
+    let texts: Vec<String> = text.split(',').map(|s| s.trim().to_string()).collect();
+    if texts.is_empty() || texts.iter().any(|t| t.is_empty()) {
+        return Err(value_error(format!(
+            "{field}: a comma-separated list of values"
+        )));
+    }
+    let vals = texts
+        .iter()
+        .map(|t| item(field, &Some(t.clone())).map(|v| v.unwrap_or(f64::NAN)))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(value_error)?;
+    if vals.len() > 1000 {
+        return Err(value_error(format!("{field}: at most 1000 values")));
+    }
+    Ok(vals)
+}
+
+/// One row of `long-study`'s summary.csv and `--json` `cases`.
+#[derive(Serialize)]
+struct LongStudyOutRow {
+    index: usize,
+    model: &'static str,
+    mass_ratio: f64,
+    speed_m_s: f64,
+    eccentricity: f64,
+    altitude_km: f64,
+    theta0_deg: f64,
+    outcome: &'static str,
+    event_time_s: f64,
+    event_time_days: f64,
+    full_length_time_s: Option<f64>,
+    final_length_km: f64,
+    r_min_km: f64,
+    r_max_km: f64,
+    r_final_km: f64,
+    theta_max_deg: f64,
+    min_end_altitude_km: f64,
+    contact_longitude_deg: Option<f64>,
+    contact_ground_speed_m_s: Option<f64>,
+    steps: usize,
+}
+
+/// The sampled trajectory of a long-tether run as numpy arrays (the columns of `long`).
+fn long_series<'py>(
+    py: Python<'py>,
+    samples: &[LongSample],
+) -> PyResult<Bound<'py, PyDict>> {
+    let cols = PyDict::new(py);
+    let col = |f: &dyn Fn(&LongSample) -> f64| -> Vec<f64> { samples.iter().map(f).collect() };
+    cols.set_item("t_s", col(&|x| x.t_s).into_pyarray(py))?;
+    cols.set_item("length_m", col(&|x| x.length_m).into_pyarray(py))?;
+    cols.set_item("r_m", col(&|x| x.r_m).into_pyarray(py))?;
+    cols.set_item("nu_rad", col(&|x| x.nu_rad).into_pyarray(py))?;
+    cols.set_item("theta_rad", col(&|x| x.theta_rad).into_pyarray(py))?;
+    cols.set_item("length_rate_m_s", col(&|x| x.length_rate_m_s).into_pyarray(py))?;
+    cols.set_item("altitude_a_m", col(&|x| x.altitude_a_m).into_pyarray(py))?;
+    cols.set_item("altitude_b_m", col(&|x| x.altitude_b_m).into_pyarray(py))?;
+    cols.set_item(
+        "angular_momentum_kg_m2_s",
+        col(&|x| x.angular_momentum_kg_m2_s).into_pyarray(py),
+    )?;
+    cols.set_item("energy_j", col(&|x| x.energy_j).into_pyarray(py))?;
+    Ok(cols)
+}
+
+/// Parametric sweeps of long-tether deployments (`tetherdyn long-study`): the rows of
+/// summary.csv as JSON (the CLI's `--json` `cases`) and, per case, its run as JSON with its
+/// sampled trajectory (at most the study's trace samples).
+#[pyfunction]
+#[allow(clippy::type_complexity)]
+fn long_study<'py>(
+    py: Python<'py>,
+    fields: &Bound<'py, PyDict>,
+    lists: &Bound<'py, PyDict>,
+) -> PyResult<(String, Vec<(String, Bound<'py, PyDict>)>)> {
+    let mut c = CaseInput::default();
+    each_given(fields, |key, v| {
+        let q = || quantity(v, key);
+        match key {
+            "mass" => c.mass = Some(q()?),
+            "mass_ratio" => c.mass_ratio = Some(q()?),
+            "speed" => c.speed = Some(q()?),
+            "initial_length" => c.initial_length = Some(q()?),
+            "final_length" => c.final_length = Some(q()?),
+            "altitude" => c.altitude = Some(q()?),
+            "eccentricity" => c.eccentricity = Some(q()?),
+            "start" => c.start = Some(text(v, key)?),
+            "theta" => c.theta = Some(q()?),
+            "duration" => c.duration = Some(q()?),
+            "linear_density" => c.linear_density = Some(q()?),
+            "bead_spacing" => c.bead_spacing = Some(q()?),
+            "thrust_a" => c.thrust_a = Some(q()?),
+            "thrust_b" => c.thrust_b = Some(q()?),
+            "escape_radius" => c.escape_radius = Some(q()?),
+            "body" => c.body = Some(text(v, key)?),
+            "rtol" => c.rtol = Some(q()?),
+            "samples" => c.samples = Some(q()?),
+            other => {
+                return Err(value_error(format!(
+                    "long_study: unknown field '{other}' (allowed: mass, mass_ratio, speed, \
+                     initial_length, final_length, altitude, eccentricity, start, theta, duration, \
+                     linear_density, bead_spacing, thrust_a, thrust_b, escape_radius, body, rtol, \
+                     samples, model, mass_ratios, speeds, eccentricities, altitudes, thetas)"
+                )))
+            }
+        }
+        Ok(())
+    })?;
+    let mut base = c.case().map_err(value_error)?;
+    let mut texts = std::collections::BTreeMap::new();
+    let mut model = None;
+    each_given(lists, |key, v| {
+        match key {
+            "model" => model = Some(text(v, key)?),
+            "mass_ratios" | "speeds" | "eccentricities" | "altitudes" | "thetas" => {
+                texts.insert(key.replace('_', "-"), list_text(v, key)?);
+            }
+            other => return Err(value_error(format!("long_study: unknown field '{other}'"))),
+        }
+        Ok(())
+    })?;
+    base.model = match model.as_deref().unwrap_or("massless") {
+        "massless" => ModelKind::Massless,
+        "bead" => ModelKind::Bead,
+        other => {
+            return Err(value_error(format!(
+                "model: unknown '{other}' (allowed: massless, bead)"
+            )))
+        }
+    };
+    let mut study = LongStudy {
+        base: base.clone(),
+        ..LongStudy::default()
+    };
+    study.eccentricities = vec![base.eccentricity];
+    study.altitudes_m = vec![base.altitude_m];
+    study.thetas_rad = vec![base.theta0_rad];
+    use tetherdyn_analysis::fields::{number as num_field, quantity as q_field};
+    if let Some(t) = texts.get("mass-ratios") {
+        study.mass_ratios = long_list("mass-ratios", t, num_field)?;
+    }
+    if let Some(t) = texts.get("speeds") {
+        study.speeds_m_s = long_list("speeds", t, |f, t| q_field(f, t, Dim::Speed))?;
+    }
+    if let Some(t) = texts.get("eccentricities") {
+        study.eccentricities = long_list("eccentricities", t, num_field)?;
+    }
+    if let Some(t) = texts.get("altitudes") {
+        study.altitudes_m = long_list("altitudes", t, |f, t| q_field(f, t, Dim::Length))?;
+    }
+    if let Some(t) = texts.get("thetas") {
+        study.thetas_rad = long_list("thetas", t, num_field)?
+            .into_iter()
+            .map(f64::to_radians)
+            .collect();
+    }
+    study.validate().map_err(|e| value_error(e.0))?;
+    let rows = py
+        .allow_threads(|| long_run_study(&study))
+        .map_err(|e| value_error(e.0))?;
+    if let Some(r) = rows
+        .iter()
+        .find(|r| r.result.outcome == LongOutcome::IntegrationFailed)
+    {
+        return Err(IntegrationError::new_err(compact_numbers(&format!(
+            "case {} (m~ = {}, L'0 = {} m/s, e = {}, h0 = {} km, theta0 = {} deg): {} model: the \
+             integration failed at t = {:.6e} s ({} steps; step-size underflow, non-finite state \
+             or step limit); nothing was written",
+            r.index,
+            r.case.mass_ratio,
+            r.case.speed_m_s,
+            r.case.eccentricity,
+            r.case.altitude_m / 1e3,
+            r.case.theta0_rad.to_degrees(),
+            r.result.model.name(),
+            r.result.event_time_s,
+            r.result.steps
+        ))));
+    }
+    let table: Vec<LongStudyOutRow> = rows
+        .iter()
+        .map(|r| {
+            let (c, x) = (&r.case, &r.result);
+            LongStudyOutRow {
+                index: r.index,
+                model: x.model.name(),
+                mass_ratio: c.mass_ratio,
+                speed_m_s: c.speed_m_s,
+                eccentricity: c.eccentricity,
+                altitude_km: c.altitude_m / 1e3,
+                theta0_deg: c.theta0_rad.to_degrees(),
+                outcome: x.outcome.name(),
+                event_time_s: x.event_time_s,
+                event_time_days: x.event_time_s / 86_400.0,
+                full_length_time_s: x.full_length_time_s,
+                final_length_km: x.final_length_m / 1e3,
+                r_min_km: x.r_min_m / 1e3,
+                r_max_km: x.r_max_m / 1e3,
+                r_final_km: x.r_final_m / 1e3,
+                theta_max_deg: x.theta_max_rad.to_degrees(),
+                min_end_altitude_km: x.min_end_altitude_m / 1e3,
+                contact_longitude_deg: x.contact.map(|k| k.longitude_deg),
+                contact_ground_speed_m_s: x.contact.map(|k| k.ground_speed_m_s),
+                steps: x.steps,
+            }
+        })
+        .collect();
+    let mut runs = Vec::with_capacity(rows.len());
+    for r in &rows {
+        runs.push((json(&r.result)?, long_series(py, &r.result.samples)?));
+    }
+    Ok((json(&table)?, runs))
+}
+
 /// The extension module.
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -1265,6 +2008,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(identify, m)?)?;
     m.add_function(wrap_pyfunction!(flexible_deploy, m)?)?;
     m.add_function(wrap_pyfunction!(flexible_map, m)?)?;
+    m.add_function(wrap_pyfunction!(study, m)?)?;
+    m.add_function(wrap_pyfunction!(long_study, m)?)?;
     m.add("IntegrationError", m.py().get_type::<IntegrationError>())?;
     m.add("MISSION_FIELDS", MISSION_FIELDS.to_vec())?;
     m.add("OUTCOMES", OUTCOMES.map(|o| o.as_str()).to_vec())?;

@@ -1995,6 +1995,35 @@ fn long_study<'py>(
     Ok((json(&table)?, runs))
 }
 
+/// The validation cases (`tetherdyn validate`): the report as JSON, as the CLI's `--json` and
+/// validation.json (checks, failed, unsupported, pass, cases). `cases` empty: every case
+/// (`quick`: the quick ones). The totals repeat the CLI's (commands/validate.rs).
+#[pyfunction]
+#[pyo3(signature = (cases=Vec::new(), quick=false))]
+fn validate(py: Python<'_>, cases: Vec<String>, quick: bool) -> PyResult<String> {
+    use tetherdyn_analysis::validation::{check_names, run as run_cases};
+    check_names(&cases).map_err(value_error)?;
+    let results = py
+        .allow_threads(|| run_cases(&cases, quick))
+        .map_err(value_error)?;
+    let total: usize = results.iter().map(|c| c.checks.len()).sum();
+    let failed: usize = results
+        .iter()
+        .map(|c| c.checks.iter().filter(|k| k.failed()).count())
+        .sum();
+    let unsupported: usize = results
+        .iter()
+        .map(|c| c.checks.iter().filter(|k| !k.unsupported.is_empty()).count())
+        .sum();
+    json(&serde_json::json!({
+        "checks": total,
+        "failed": failed,
+        "unsupported": unsupported,
+        "pass": failed == 0,
+        "cases": results,
+    }))
+}
+
 /// The extension module.
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -2010,6 +2039,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(flexible_map, m)?)?;
     m.add_function(wrap_pyfunction!(study, m)?)?;
     m.add_function(wrap_pyfunction!(long_study, m)?)?;
+    m.add_function(wrap_pyfunction!(validate, m)?)?;
     m.add("IntegrationError", m.py().get_type::<IntegrationError>())?;
     m.add("MISSION_FIELDS", MISSION_FIELDS.to_vec())?;
     m.add("OUTCOMES", OUTCOMES.map(|o| o.as_str()).to_vec())?;

@@ -45,6 +45,12 @@ __all__ = [
     "DesignResult",
     "identify",
     "IdentifyResult",
+    "study",
+    "StudyResult",
+    "long_study",
+    "LongStudyResult",
+    "validate",
+    "ValidationResult",
     "LongRun",
     "LongResult",
     "BAND_LABELS",
@@ -455,6 +461,9 @@ def grid(
     log_tension: bool = False,
     log_speed: bool = False,
     friction_k_nd: Optional[float] = None,
+    law: Optional[str] = None,
+    brake: Optional[str] = None,
+    nd_static_friction: Optional[float] = None,
     ip_step: Optional[float] = None,
     theta_range: Optional[Tuple[float, float]] = None,
     phi_range: Optional[Tuple[float, float]] = None,
@@ -467,7 +476,11 @@ def grid(
     keep_going: bool = False,
 ) -> GridResult:
     """AD and PFD over a grid of nondimensional (T~0, L~'0), like ``tetherdyn grid``
-    (default 30 x 30 linear; ``log=True, points=101`` gives the log plots)."""
+    (default 30 x 30 linear; ``log=True, points=101`` gives the log plots). The deployer law is
+    constant friction, or quadratic with ``friction_k_nd`` = k~ at every point (``law`` may name
+    it: "constant" or "quadratic"); ``brake`` is "locking" (default) or "stick-slip" with
+    ``nd_static_friction`` (default T~s = T~0 at each point), as ``--brake`` and
+    ``--nd-static-friction``."""
     n = 30 if points is None else points
     spec, arrays = _core.grid(
         _options(rtol, atol, eps, time_limit, formulation, method),
@@ -482,6 +495,9 @@ def grid(
         theta_range=theta_range,
         phi_range=phi_range,
         keep_going=keep_going,
+        law=law,
+        brake=brake,
+        nd_static_friction=nd_static_friction,
     )
     return GridResult(spec=json.loads(spec), **{k: arrays[k] for k in (
         "nd_tension", "nd_speed", "ad", "pfd", "ad_solid_angle", "pfd_solid_angle",
@@ -771,3 +787,176 @@ def identify(
     )
     d = json.loads(out)
     return IdentifyResult(d["constants"], d["report"], d["file_design"])
+
+
+# --- study, long_study (parity helper) ---
+
+
+def _columns(rows: List[Dict[str, Any]]) -> Dict[str, np.ndarray]:
+    """The rows' numeric fields as numpy arrays (None -> NaN), the text fields as string arrays."""
+    cols: Dict[str, np.ndarray] = {}
+    for k in (rows[0] if rows else {}):
+        vals = [r[k] for r in rows]
+        if all(isinstance(v, str) or v is None for v in vals) and any(isinstance(v, str) for v in vals):
+            cols[k] = np.array(["" if v is None else v for v in vals])
+        elif all(isinstance(v, int) and not isinstance(v, bool) for v in vals):
+            cols[k] = np.array(vals, dtype=np.int64)
+        else:
+            cols[k] = np.array([np.nan if v is None else v for v in vals], dtype=float)
+    return cols
+
+
+@dataclass
+class StudyResult:
+    """A parameter study (``tetherdyn study``): ``rows`` are the CLI's ``study --json`` rows
+    (study.csv: varied, tension_mn, mass_kg, speed_ms, altitude_km, length_km, nd_tension,
+    nd_speed, ad, pfd, ad_solid_angle, pfd_solid_angle, did_not_finish, held, and Table 2.1's
+    published values, or with the flexible model the end masses, segments, max_tension_n and the
+    dumbbell's AD/PFD of the same mission); ``columns`` the same as numpy arrays."""
+
+    mission: Mission
+    rows: List[Dict[str, Any]]
+    columns: Dict[str, np.ndarray]
+
+    def __getattr__(self, name: str) -> Any:
+        cols = self.__dict__.get("columns", {})
+        if name in cols:
+            return cols[name]
+        raise AttributeError(name)
+
+    def to_dict(self) -> Dict[str, Any]:
+        return {"rows": [dict(r) for r in self.rows]}
+
+    def __repr__(self) -> str:
+        return f"StudyResult({len(self.rows)} rows around {self.mission.label})"
+
+
+def study(
+    mission: Optional[Mission] = None,
+    *,
+    table_2_1: bool = False,
+    vary_tension: Any = None,
+    vary_mass: Any = None,
+    vary_mass_a: Any = None,
+    vary_mass_b: Any = None,
+    vary_speed: Any = None,
+    vary_altitude: Any = None,
+    vary_length: Any = None,
+    ip_step: Optional[float] = None,
+    theta_range: Optional[Tuple[float, float]] = None,
+    phi_range: Optional[Tuple[float, float]] = None,
+    rtol: Optional[float] = None,
+    atol: Optional[float] = None,
+    eps: Optional[float] = None,
+    time_limit: Optional[float] = None,
+    formulation: Optional[str] = None,
+    method: Optional[str] = None,
+    keep_going: bool = False,
+) -> StudyResult:
+    """One-at-a-time parameter studies around ``mission``, like ``tetherdyn study``: each
+    ``vary_*`` list ("50mN,75mN" or ["50mN", 0.075]) replaces one parameter of the mission in
+    turn; ``table_2_1=True`` runs the nine rows of the dissertation's Table 2.1 with the
+    published AD and PFD. A flexible mission (``Mission(model="flexible", ...)``) runs
+    ``study --model flexible`` (``vary_mass_a``, ``vary_mass_b`` instead of ``vary_mass``;
+    options ``rtol``, ``atol``). Raises ``IntegrationError`` when an IP's integration fails,
+    unless ``keep_going``."""
+    m = _mission(mission)
+    vary = dict(vary_tension=vary_tension, vary_mass=vary_mass, vary_mass_a=vary_mass_a,
+                vary_mass_b=vary_mass_b, vary_speed=vary_speed, vary_altitude=vary_altitude,
+                vary_length=vary_length)
+    out = _core.study(
+        m._fields,
+        _options(rtol, atol, eps, time_limit, formulation, method),
+        {k: v for k, v in vary.items() if v is not None},
+        table_2_1=bool(table_2_1),
+        ip_step=ip_step,
+        theta_range=theta_range,
+        phi_range=phi_range,
+        keep_going=keep_going,
+    )
+    rows = json.loads(out)
+    return StudyResult(m, rows, _columns(rows))
+
+
+@dataclass
+class LongStudyResult:
+    """A long-tether study (``tetherdyn long-study``): ``rows`` are the CLI's ``--json`` ``cases``
+    (summary.csv: index, model, mass_ratio, speed_m_s, eccentricity, altitude_km, theta0_deg,
+    outcome, event_time_s, ...), ``columns`` the same as numpy arrays and ``runs`` each case's
+    ``LongRun`` (its sampled trajectory, at most the study's trace samples), in index order."""
+
+    rows: List[Dict[str, Any]]
+    columns: Dict[str, np.ndarray]
+    runs: List[LongRun]
+
+    def __getattr__(self, name: str) -> Any:
+        cols = self.__dict__.get("columns", {})
+        if name in cols:
+            return cols[name]
+        raise AttributeError(name)
+
+    def to_dict(self) -> Dict[str, Any]:
+        return {"rows": [dict(r) for r in self.rows], "runs": [r.to_dict() for r in self.runs]}
+
+    def __repr__(self) -> str:
+        return f"LongStudyResult({len(self.rows)} cases)"
+
+
+def long_study(
+    *,
+    model: Optional[str] = None,
+    mass_ratios: Any = None,
+    speeds: Any = None,
+    eccentricities: Any = None,
+    altitudes: Any = None,
+    thetas: Any = None,
+    **fields: Any,
+) -> LongStudyResult:
+    """Every combination of the lists, like ``tetherdyn long-study``: ``mass_ratios`` (default
+    -0.8, -0.4, 0, 0.4, 0.8), ``speeds`` (default 1, 5, 10, 25 m/s), ``eccentricities``,
+    ``altitudes`` and ``thetas`` (degrees; default the case's), each "a,b,c" or a list; ``model``
+    massless (default) or bead; the other keywords are ``long``'s case fields (``mass``,
+    ``final_length``, ``duration``, ``samples``, ...)."""
+    lists = dict(model=model, mass_ratios=mass_ratios, speeds=speeds,
+                 eccentricities=eccentricities, altitudes=altitudes, thetas=thetas)
+    table, runs = _core.long_study(
+        {k: v for k, v in fields.items() if v is not None},
+        {k: v for k, v in lists.items() if v is not None},
+    )
+    rows = json.loads(table)
+    return LongStudyResult(rows, _columns(rows), [LongRun(json.loads(s), dict(c)) for s, c in runs])
+
+
+@dataclass
+class ValidationResult:
+    """The validation report (``tetherdyn validate --json``, validation.json): ``checks``,
+    ``failed``, ``unsupported``, ``passed`` and the ``cases`` with every check (quantity,
+    expected, computed, tolerance, ...)."""
+
+    report: Dict[str, Any]
+
+    @property
+    def passed(self) -> bool:
+        return self.report["pass"]
+
+    @property
+    def cases(self) -> List[Dict[str, Any]]:
+        return self.report["cases"]
+
+    def to_dict(self) -> Dict[str, Any]:
+        return dict(self.report)
+
+    def __repr__(self) -> str:
+        r = self.report
+        return (
+            f"ValidationResult({r['checks'] - r['failed'] - r['unsupported']} of {r['checks']} checks pass, "
+            f"{r['unsupported']} unsupported, {r['failed']} fail)"
+        )
+
+
+def validate(cases: Optional[List[str]] = None, *, quick: bool = False) -> ValidationResult:
+    """Runs the validation cases like ``tetherdyn validate`` (``cases``: names as ``--case``,
+    default all; ``quick``: the quick subset, ``--quick``)."""
+    if isinstance(cases, str):
+        cases = [cases]
+    return ValidationResult(json.loads(_core.validate(list(cases or []), quick=quick)))

@@ -1280,7 +1280,7 @@ use tetherdyn_analysis::units::{parse as parse_unit, Dim};
 use tetherdyn_models::short::Brake;
 
 /// A list keyword (`vary_tension`, `speeds`, ...) as the CLI's comma-separated text: a string as
-/// given, or a sequence of strings with units or SI numbers.
+/// given, a sequence of strings with units or SI numbers, or one number (a list of one).
 fn list_text(v: &Bound<'_, PyAny>, field: &str) -> PyResult<String> {
     if let Ok(s) = v.extract::<String>() {
         return Ok(s);
@@ -1291,6 +1291,11 @@ fn list_text(v: &Bound<'_, PyAny>, field: &str) -> PyResult<String> {
             .map(|x| quantity(x, field))
             .collect::<PyResult<Vec<_>>>()?;
         return Ok(texts.join(","));
+    }
+    if !v.is_instance_of::<PyBool>() {
+        if let Ok(x) = v.extract::<f64>() {
+            return Ok(format!("{x}"));
+        }
     }
     Err(value_error(format!(
         "{}: expected a list of values or \"A,B,...\", got {}",

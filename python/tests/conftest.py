@@ -20,6 +20,19 @@ def _cli_path():
     return None
 
 
+def cli_exe() -> pathlib.Path:
+    """The `tetherdyn` binary to compare against: $TETHERDYN_BIN, else target/release or
+    target/debug. Missing, the tests that need it fail (CI builds it before pytest: .ci/run)."""
+    exe = _cli_path()
+    if exe is None or not exe.is_file():
+        pytest.fail(
+            f"no tetherdyn binary ({'TETHERDYN_BIN=' + str(exe) if exe else 'TETHERDYN_BIN not set'}): "
+            "run `cargo build` (or `cargo build --release`) first, or set TETHERDYN_BIN",
+            pytrace=False,
+        )
+    return exe
+
+
 @pytest.fixture(scope="session")
 def root():
     return ROOT
@@ -28,9 +41,7 @@ def root():
 @pytest.fixture(scope="session")
 def cli(tmp_path_factory):
     """Runs the CLI with --json in a fresh folder and returns (parsed JSON, output folder)."""
-    exe = _cli_path()
-    if exe is None:
-        pytest.skip("no tetherdyn binary: run `cargo build --release` or set TETHERDYN_BIN")
+    exe = cli_exe()
 
     def run(*args):
         out = tmp_path_factory.mktemp("cli") / "out"

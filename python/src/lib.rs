@@ -1273,8 +1273,7 @@ fn flexible_map<'py>(
 
 use tetherdyn_analysis::long::{run_study as long_run_study, ModelKind, Study as LongStudy};
 use tetherdyn_analysis::short::study::{
-    one_at_a_time, run_study_braked, table_2_1_missions, DimFriction, Parameter, StudyRow,
-    TABLE_2_1,
+    one_at_a_time, run_study_braked, table_2_1_missions, DimFriction, Parameter, StudyRow, TABLE_2_1,
 };
 use tetherdyn_analysis::units::{parse as parse_unit, Dim};
 use tetherdyn_models::short::Brake;
@@ -1319,9 +1318,7 @@ fn study_list(field: &str, text: &str, dim: Dim) -> PyResult<Vec<f64>> {
     for &x in &v {
         if !(x.is_finite() && (x > 0.0 || (tension && x >= 0.0))) {
             let rule = if tension { ">= 0" } else { "> 0" };
-            return Err(value_error(format!(
-                "{field}: values must be {rule}, got {x}"
-            )));
+            return Err(value_error(format!("{field}: values must be {rule}, got {x}")));
         }
     }
     Ok(v)
@@ -1522,9 +1519,7 @@ fn study<'py>(
         }
     }
     if table_2_1 && !vary.is_empty() {
-        return Err(value_error(
-            "table-2-1: cannot be combined with --vary-* flags",
-        ));
+        return Err(value_error("table-2-1: cannot be combined with --vary-* flags"));
     }
     let rows: Vec<StudyOutRow> = if table_2_1 {
         let name = match fields.get_item("constants")? {
@@ -1534,9 +1529,7 @@ fn study<'py>(
         let body = tetherdyn_analysis::mission::constants_body(&name).map_err(value_error)?;
         let missions = table_2_1_missions(&body);
         check_static_friction(m.static_friction_n, missions.iter())?;
-        let res = py.allow_threads(|| {
-            run_study_braked(&missions, friction, m.static_friction_n, &grid, &o)
-        });
+        let res = py.allow_threads(|| run_study_braked(&missions, friction, m.static_friction_n, &grid, &o));
         res.iter()
             .zip(TABLE_2_1.iter())
             .map(|(r, p)| study_row(r, None, Some((p.ad, p.pfd))))
@@ -1557,16 +1550,12 @@ fn study<'py>(
                     Parameter::Altitude => ("vary-altitude", format!("{} m", c.altitude_m)),
                     Parameter::Length => ("vary-length", format!("{} m", c.length_m)),
                 };
-                value_error(format!(
-                    "{flag}: the value {value} gives an invalid mission: {e}"
-                ))
+                value_error(format!("{flag}: the value {value} gives an invalid mission: {e}"))
             })?;
         }
         check_static_friction(m.static_friction_n, cases.iter().map(|(_, c)| c))?;
         let missions: Vec<_> = cases.iter().map(|(_, c)| c.clone()).collect();
-        let res = py.allow_threads(|| {
-            run_study_braked(&missions, friction, m.static_friction_n, &grid, &o)
-        });
+        let res = py.allow_threads(|| run_study_braked(&missions, friction, m.static_friction_n, &grid, &o));
         res.iter()
             .zip(&cases)
             .map(|(r, (p, _))| study_row(r, Some(*p), None))
@@ -1623,9 +1612,7 @@ fn flexible_study<'py>(
     let grid = ip_grid(ips.0, ips.1, ips.2)?;
     let (base, _note) = mission_input(fields)?;
     if base.law.as_deref() == Some("feedback") {
-        return Err(value_error(
-            "law: study supports the constant and quadratic laws",
-        ));
+        return Err(value_error("law: study supports the constant and quadratic laws"));
     }
     flex::resolve_mission(&base).map_err(value_error)?;
     let mut vary = Vec::new();
@@ -1725,23 +1712,19 @@ fn grid_law_brake(
     brake: Option<&str>,
     nd_static_friction: Option<f64>,
 ) -> PyResult<()> {
-    match law {
-        None => {}
-        Some("constant") => {
-            if spec.nd_k.is_some() {
-                return Err(value_error(
-                    "friction-k-nd: only used by the quadratic law (the law is constant)",
-                ));
-            }
+    match (law, spec.nd_k) {
+        (None, _) | (Some("constant"), None) | (Some("quadratic"), Some(_)) => {}
+        (Some("constant"), Some(_)) => {
+            return Err(value_error(
+                "friction-k-nd: only used by the quadratic law (the law is constant)",
+            ))
         }
-        Some("quadratic") => {
-            if spec.nd_k.is_none() {
-                return Err(value_error(
-                    "friction-k-nd: the quadratic law needs k~ = k Lf/mbar (friction_k_nd)",
-                ));
-            }
+        (Some("quadratic"), None) => {
+            return Err(value_error(
+                "friction-k-nd: the quadratic law needs k~ = k Lf/mbar (friction_k_nd)",
+            ))
         }
-        Some(other) => {
+        (Some(other), _) => {
             return Err(value_error(choices::unknown(
                 "law",
                 other,
@@ -1788,9 +1771,7 @@ fn long_list(
 ) -> PyResult<Vec<f64>> {
     let texts: Vec<String> = text.split(',').map(|s| s.trim().to_string()).collect();
     if texts.is_empty() || texts.iter().any(|t| t.is_empty()) {
-        return Err(value_error(format!(
-            "{field}: a comma-separated list of values"
-        )));
+        return Err(value_error(format!("{field}: a comma-separated list of values")));
     }
     let vals = texts
         .iter()
@@ -1829,10 +1810,7 @@ struct LongStudyOutRow {
 }
 
 /// The sampled trajectory of a long-tether run as numpy arrays (the columns of `long`).
-fn long_series<'py>(
-    py: Python<'py>,
-    samples: &[LongSample],
-) -> PyResult<Bound<'py, PyDict>> {
+fn long_series<'py>(py: Python<'py>, samples: &[LongSample]) -> PyResult<Bound<'py, PyDict>> {
     let cols = PyDict::new(py);
     let col = |f: &dyn Fn(&LongSample) -> f64| -> Vec<f64> { samples.iter().map(f).collect() };
     cols.set_item("t_s", col(&|x| x.t_s).into_pyarray(py))?;

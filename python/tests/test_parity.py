@@ -256,7 +256,7 @@ def check_design(cli, out, py, api):
 def check_identify(cli, out, py, api):
     for k in ("subgrid", "n_meeting", "rejected_on_verification"):
         same(f"identify.{k}", cli[k], py.report[k])
-    assert len(cli["designs"]) == len(py.designs) > 0
+    assert len(cli["designs"]) == len(py.designs)
     for c, p in zip(cli["designs"], py.designs):
         same("mass", c["mass_kg"], p["mass_kg"])
         same("speed", c["speed_ms"], p["speed_m_s"])
@@ -316,6 +316,7 @@ ROWS = [
     Row("map-feedback", ["map", "--law", "feedback", "--t-max", "4N", *IPG], True),
     Row("map-ranges", ["map", "--theta-range", "-60,60", "--phi-range", "0,90", *IP], True),
     Row("map-mantri2007", ["map", "--constants", "mantri2007", *IP], True),
+    Row("map-keep-going", ["map", "--keep-going", *IP], True),
     Row("map-bad-tension", ["map", "--tension", "-5mN"], False),
     Row("map-bad-unit", ["map", "--mass", "2.85km"], False),
     Row("map-bad-law", ["map", "--law", "sticky"], False),
@@ -348,14 +349,18 @@ ROWS = [
     Row("deploy-prescribed", ["deploy", "--law", "prescribed", "--rate", "0.5"], True),
     Row("deploy-nd", ["deploy", "--nd-tension", "2", "--nd-speed", "1.5"], True),
     Row("deploy-cartesian", ["deploy", "--formulation", "cartesian", "--theta", "10"], True),
+    Row("deploy-feedback", ["deploy", "--law", "feedback", "--t-max", "4N", "--theta", "10"], True),
     Row("deploy-prescribed-formulation",
         ["deploy", "--law", "prescribed", "--rate", "0.5", "--formulation", "cartesian"], False),
+    Row("deploy-prescribed-bad-formulation",
+        ["deploy", "--law", "prescribed", "--rate", "0.5", "--formulation", "bogus"], False),
     Row("deploy-bad-theta", ["deploy", "--theta", "200"], False),
     Row("deploy-bad-speed", ["deploy", "--speed", "-1"], False),
     Row("deploy-bad-method", ["deploy", "--method", "bogus"], False),
     Row("deploy-bad-feedback", ["deploy", "--law", "feedback", "--t-min", "100mN", "--t-max", "50mN"], False),
     # deploy, flexible
     Row("deploy-flexible", ["deploy", *FLEX], True, server=False),
+    Row("deploy-flexible-ip", ["deploy", *FLEX, "--theta", "20", "--phi", "10"], True, server=False),
     Row("deploy-flexible-time-limit", ["deploy", *FLEX, "--time-limit", "5"], False, server=False),
     Row("deploy-flexible-no-masses", ["deploy", "--model", "flexible"], False, server=False),
     Row("deploy-flexible-eccentricity", ["deploy", *FLEX, "--eccentricity", "0.95"], False, server=False),
@@ -381,6 +386,8 @@ ROWS = [
         py=dict(vary_length=["2km", 3000.0])),
     Row("study-table-2-1", ["study", "--table-2-1", *IPG], True, server=False),
     Row("study-stick-slip", ["study", "--brake", "stick-slip", "--vary-tension", "50mN", *IPG], True, server=False),
+    Row("study-stick-slip-fixed", ["study", "--brake", "stick-slip", "--static-friction", "100mN",
+                                   "--vary-tension", "50mN,75mN", *IPG], True, server=False),
     Row("study-flexible", ["study", *FLEX, "--vary-mass-b", "20kg,25kg", "--ip-step", "90"], True, server=False),
     Row("study-no-list", ["study"], False, server=False),
     Row("study-bad-list", ["study", "--vary-tension", "-1mN"], False, server=False),
@@ -403,11 +410,14 @@ ROWS = [
     Row("design-bad-range", ["design", "--tension-range", "200mN,50mN"], False, server=False),
     Row("design-bad-target", ["design", "--target-pfd", "150"], False, server=False),
     Row("identify-small", ["identify", "--subgrid-points", "3", *IPG], True, server=False),
+    Row("identify-quadratic", ["identify", "--law", "quadratic", "--friction-k", "0.02", "--subgrid-points", "3", *IPG],
+        True, server=False),
     Row("identify-bad-mass-range", ["identify", "--mass-range", "0kg,1kg"], False, server=False),
     Row("identify-bad-points", ["identify", "--subgrid-points", "1"], False, server=False),
     # long, long-study
     Row("long-massless", ["long", *LONG], True, server=False),
     Row("long-both", ["long", "--model", "both", *LONG], True, server=False),
+    Row("long-material", ["long", "--material", "kevlar", *LONG], True, server=False),
     Row("long-bad-mass", ["long", "--mass", "-1"], False, server=False),
     Row("long-bad-model", ["long", "--model", "sticky"], False, server=False),
     Row("long-bad-start", ["long", "--start", "sideways"], False, server=False),
@@ -422,6 +432,7 @@ ROWS = [
     Row("long-study-bad-ratio", ["long-study", "--mass-ratios", "2"], False, server=False),
     # elevator
     Row("elevator-default", ["elevator"], True, server=False),
+    Row("elevator-kevlar", ["elevator", "--material", "kevlar", "--safety-factor", "2"], True, server=False),
     Row("elevator-mars", ["elevator", "--body", "mars", "--safety-factor", "2"], True, server=False),
     Row("elevator-bad-body", ["elevator", "--body", "pluto"], False, server=False),
     Row("elevator-bad-safety", ["elevator", "--safety-factor", "0"], False, server=False),

@@ -35,7 +35,7 @@ import pytest
 
 import tetherdyn as td
 
-from conftest import cli_exe
+from conftest import ROOT, cli_exe
 
 
 # --- the three front ends ---------------------------------------------------------------------
@@ -135,6 +135,8 @@ def py_call(command: str, args: List[str], py_extra: Dict[str, Any]):
     if command == "validate":
         return td.validate(kw.pop("case", None), **kw)
     fields = {k: kw.pop(k) for k in list(kw) if k in MISSION and not (command == "identify" and k in ("altitude", "length", "constants"))}
+    if "mission" in kw:
+        fields["file"] = kw.pop("mission")
     fn = {"map": td.map, "deploy": td.deploy, "study": td.study, "design": td.design, "identify": td.identify}[command]
     return fn(td.Mission(**fields), **kw)
 
@@ -232,6 +234,9 @@ def check_elevator(cli, out, py, api):
     same_keys("elevator", cli, py.sizing, ["taper_ratio", "tether_mass_kg", "counterweight_mass_kg", "mass_ratio"])
     same("material", cli["material"]["name"], py.material)
     same("strength", cli["material"]["strength_pa"], py.strength_pa)
+    profile = os.path.join(out, "taper_profile.csv")
+    same("area_ratio", csv_column(profile, "area_ratio"), py.area_ratio)
+    same("radius", csv_column(profile, "radius_km"), py.radius_m / 1e3)
 
 
 def check_design(cli, out, py, api):
@@ -261,6 +266,10 @@ def check_identify(cli, out, py, api):
         same("mass", c["mass_kg"], p["mass_kg"])
         same("speed", c["speed_ms"], p["speed_m_s"])
         same("tension", c["tension_mn"], p["tension_n"] * 1e3)
+    assert (cli["file_design"] is None) == (py.file_design is None)
+    if py.file_design is not None:
+        for k in ("nd_tension", "nd_speed", "ad", "pfd"):
+            same(f"file_design.{k}", cli["file_design"][k], py.file_design[k])
 
 
 def check_validate(cli, out, py, api):
@@ -306,6 +315,11 @@ IPG = ["--ip-step", "45"]
 GRID = ["--points", "2", "--ip-step", "45"]
 LONG = ["--duration", "1d"]
 
+
+def example(name: str) -> str:
+    return str(ROOT / "examples" / name)
+
+
 ROWS = [
     # map, dumbbell
     Row("map-default", ["map", *IP], True),
@@ -317,6 +331,9 @@ ROWS = [
     Row("map-ranges", ["map", "--theta-range", "-60,60", "--phi-range", "0,90", *IP], True),
     Row("map-mantri2007", ["map", "--constants", "mantri2007", *IP], True),
     Row("map-keep-going", ["map", "--keep-going", *IP], True),
+    Row("map-mission-file", ["map", "--mission", example("table-2-1-base.toml"), "--tension", "50mN", *IP], True,
+        server=False),
+    Row("map-mission-file-missing", ["map", "--mission", example("nope.toml")], False, server=False),
     Row("map-bad-tension", ["map", "--tension", "-5mN"], False),
     Row("map-bad-unit", ["map", "--mass", "2.85km"], False),
     Row("map-bad-law", ["map", "--law", "sticky"], False),
@@ -350,6 +367,8 @@ ROWS = [
     Row("deploy-nd", ["deploy", "--nd-tension", "2", "--nd-speed", "1.5"], True),
     Row("deploy-cartesian", ["deploy", "--formulation", "cartesian", "--theta", "10"], True),
     Row("deploy-feedback", ["deploy", "--law", "feedback", "--t-max", "4N", "--theta", "10"], True),
+    Row("deploy-mission-file", ["deploy", "--mission", example("tag-like-2-4-1.toml"), "--theta", "5"], True,
+        server=False),
     Row("deploy-prescribed-formulation",
         ["deploy", "--law", "prescribed", "--rate", "0.5", "--formulation", "cartesian"], False),
     Row("deploy-prescribed-bad-formulation",
@@ -384,6 +403,8 @@ ROWS = [
         True, server=False),
     Row("study-list-values", ["study", "--vary-length", "2km,3km", *IPG], True, server=False,
         py=dict(vary_length=["2km", 3000.0])),
+    Row("study-mission-file", ["study", "--mission", example("tag-like-2-4-1.toml"), "--vary-speed", "3m/s,6m/s", *IPG],
+        True, server=False),
     Row("study-table-2-1", ["study", "--table-2-1", *IPG], True, server=False),
     Row("study-stick-slip", ["study", "--brake", "stick-slip", "--vary-tension", "50mN", *IPG], True, server=False),
     Row("study-stick-slip-fixed", ["study", "--brake", "stick-slip", "--static-friction", "100mN",
@@ -412,6 +433,9 @@ ROWS = [
     Row("identify-small", ["identify", "--subgrid-points", "3", *IPG], True, server=False),
     Row("identify-quadratic", ["identify", "--law", "quadratic", "--friction-k", "0.02", "--subgrid-points", "3", *IPG],
         True, server=False),
+    Row("identify-file-design", ["identify", "--mission", example("tag-like-2-4-1.toml"), "--subgrid-points", "3", *IPG],
+        True, server=False),
+    Row("design-mission-file", ["design", "--mission", example("tag-like-2-4-1.toml"), *IPG], True, server=False),
     Row("identify-bad-mass-range", ["identify", "--mass-range", "0kg,1kg"], False, server=False),
     Row("identify-bad-points", ["identify", "--subgrid-points", "1"], False, server=False),
     # long, long-study
@@ -433,6 +457,9 @@ ROWS = [
     # elevator
     Row("elevator-default", ["elevator"], True, server=False),
     Row("elevator-kevlar", ["elevator", "--material", "kevlar", "--safety-factor", "2"], True, server=False),
+    Row("elevator-points", ["elevator", "--points", "11", "--top-radius", "100000km"], True, server=False),
+    Row("elevator-bad-points", ["elevator", "--points", "1"], False, server=False),
+    Row("elevator-too-many-points", ["elevator", "--points", "200000"], False, server=False),
     Row("elevator-mars", ["elevator", "--body", "mars", "--safety-factor", "2"], True, server=False),
     Row("elevator-bad-body", ["elevator", "--body", "pluto"], False, server=False),
     Row("elevator-bad-safety", ["elevator", "--safety-factor", "0"], False, server=False),

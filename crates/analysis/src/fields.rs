@@ -4,6 +4,7 @@
 //! shared by every input type (missions, long-tether cases, elevator requests): each names its
 //! field in the one-line [`InputError`].
 
+mod schema;
 mod table;
 mod value;
 

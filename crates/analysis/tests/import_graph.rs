@@ -1,6 +1,6 @@
 //! The crate's modules import one another in one direction only: the graph of `crate::` and
 //! `super::` paths between the files of `src/` has no circle (issue 23, item 6). A module's own
-//! `mod` declarations are not edges; a path that names the crate root (`crate::InputError`) is
+//! `mod` declarations are not edges, nor are the paths of its `#[cfg(test)]` unit tests; a path that names the crate root (`crate::InputError`) is
 //! not either, since `lib.rs` only declares modules and re-exports.
 
 use std::collections::{BTreeMap, BTreeSet};
@@ -30,8 +30,23 @@ fn modules(dir: &Path, prefix: &[String], out: &mut BTreeMap<String, String>) {
 /// The modules `text` (of module `me`) names through `crate::` or `super::` paths.
 fn edges(me: &str, text: &str, known: &BTreeSet<String>) -> BTreeSet<String> {
     let mut out = BTreeSet::new();
+    // Depth of braces inside a `#[cfg(test)]` module (`None`: not in one); its unit tests may
+    // use any module.
+    let mut in_test: Option<i64> = None;
+    let mut test_next = false;
     for line in text.lines() {
         let code = line.trim_start();
+        if code.starts_with("#[cfg(test)]") {
+            test_next = true;
+            continue;
+        }
+        if test_next || in_test.is_some() {
+            let opens = code.matches('{').count() as i64 - code.matches('}').count() as i64;
+            let depth = in_test.unwrap_or(0) + opens;
+            test_next = test_next && depth == 0 && !code.ends_with(';');
+            in_test = (depth > 0).then_some(depth);
+            continue;
+        }
         if code.starts_with("//") {
             continue;
         }

@@ -21,6 +21,7 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod api;
 pub mod elevator;
 pub mod error;
 pub mod fields;

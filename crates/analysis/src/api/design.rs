@@ -1,0 +1,1 @@
+//! `design`: the command's Request -> Report (see [`crate::api`]). To be filled.

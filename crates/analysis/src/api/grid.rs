@@ -1,0 +1,1 @@
+//! `grid`: the command's Request -> Report (see [`crate::api`]). To be filled.

@@ -1,0 +1,1 @@
+//! `long_study`: the command's Request -> Report (see [`crate::api`]). To be filled.

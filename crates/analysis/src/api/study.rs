@@ -1,0 +1,1 @@
+//! `study`: the command's Request -> Report (see [`crate::api`]). To be filled.

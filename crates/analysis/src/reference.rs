@@ -8,7 +8,7 @@
 
 use tetherdyn_models::short::cartesian::Cartesian;
 use tetherdyn_models::short::{InitialPosition, TensionLaw};
-use tetherdyn_numerics::{solve, Direction, Event, Method, OdeSystem, Options, Termination};
+use tetherdyn_numerics::{solve, Direction, Event, Method, OdeSystem, Options, Span, Termination};
 
 use crate::short::sweep::{DeployEnd, Outcome};
 
@@ -100,9 +100,7 @@ pub fn deploy_reference(
     let sol = solve(
         Method::Dop853,
         &sys,
-        0.0,
-        y0,
-        o.t_max,
+        &Span::new(0.0, y0, o.t_max),
         &opts,
         &events,
         &mut |_, _| {},
@@ -131,9 +129,7 @@ pub fn deploy_reference(
         let s2 = solve(
             Method::Dop853,
             &sys,
-            sol.t,
-            sol.y,
-            horizon,
+            &Span::new(sol.t, sol.y, horizon),
             &opts,
             &after,
             &mut |_, _| {},

@@ -61,10 +61,7 @@ fn code_only(text: &str) -> Vec<char> {
             }
             blank(&mut out, i, j);
             i = j;
-        } else if c == 'r'
-            && (next == Some('"') || next == Some('#'))
-            && (i == 0 || !is_ident(s[i - 1]))
-        {
+        } else if c == 'r' && (next == Some('"') || next == Some('#')) && (i == 0 || !is_ident(s[i - 1])) {
             // Raw string r"..." or r#"..."#.
             let mut j = i + 1;
             let mut hashes = 0;
@@ -174,7 +171,8 @@ fn count_params(list: &[char]) -> usize {
             let p = p.trim_start_matches('&').trim_start();
             let p = p.strip_prefix("mut ").unwrap_or(p).trim_start();
             let p = p.strip_prefix('\'').map_or(p, |r| {
-                r.trim_start_matches(|c: char| c.is_alphanumeric() || c == '_').trim_start()
+                r.trim_start_matches(|c: char| c.is_alphanumeric() || c == '_')
+                    .trim_start()
             });
             let p = p.strip_prefix("mut ").unwrap_or(p).trim_start();
             !(p == "self" || p.starts_with("self:") || p.starts_with("self "))
@@ -297,7 +295,9 @@ fn functions(text: &str) -> Vec<Function> {
 
 /// Every `.rs` file under `dir`, recursively, skipping `tests` folders.
 fn sources(dir: &Path, out: &mut Vec<PathBuf>) {
-    let Ok(entries) = std::fs::read_dir(dir) else { return };
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
     let mut entries: Vec<_> = entries.flatten().map(|e| e.path()).collect();
     entries.sort();
     for p in entries {
@@ -313,7 +313,10 @@ fn sources(dir: &Path, out: &mut Vec<PathBuf>) {
 
 /// The repository root (two levels above this crate).
 fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").canonicalize().unwrap()
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .canonicalize()
+        .unwrap()
 }
 
 /// Every function of the scanned sources that breaks a limit, as report lines.
@@ -333,7 +336,11 @@ fn offenders() -> Vec<String> {
     }
     let mut bad = Vec::new();
     for f in files {
-        let rel = f.strip_prefix(&root).unwrap().to_string_lossy().replace('\\', "/");
+        let rel = f
+            .strip_prefix(&root)
+            .unwrap()
+            .to_string_lossy()
+            .replace('\\', "/");
         let text = std::fs::read_to_string(&f).unwrap();
         for func in functions(&text) {
             if EXEMPT.iter().any(|&(p, n)| p == rel && n == func.name) {
@@ -385,8 +392,7 @@ mod tests {
 }
 "##;
     let f = functions(src);
-    let got: Vec<(&str, usize, usize)> =
-        f.iter().map(|f| (f.name.as_str(), f.lines, f.params)).collect();
+    let got: Vec<(&str, usize, usize)> = f.iter().map(|f| (f.name.as_str(), f.lines, f.params)).collect();
     assert_eq!(got, vec![("a", 7, 3), ("b", 1, 1), ("c", 1, 1)]);
 }
 

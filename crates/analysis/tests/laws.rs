@@ -10,7 +10,7 @@ use tetherdyn_analysis::short::control::{
 use tetherdyn_analysis::short::sweep::{deploy_scalar, sweep, IpGrid, Outcome, SweepOptions};
 use tetherdyn_models::short::prescribed::{LengthProfile, Prescribed};
 use tetherdyn_models::short::{Formulation, InitialPosition, TensionLaw};
-use tetherdyn_numerics::{solve, Direction, Event, Method, OdeSystem, Options};
+use tetherdyn_numerics::{solve, Direction, Event, Method, OdeSystem, Options, Span};
 
 fn tight() -> SweepOptions {
     SweepOptions {
@@ -102,9 +102,7 @@ fn libration_period(theta0: f64, phi0: f64, k: usize) -> f64 {
     let sol = solve(
         Method::Dop853,
         &sys,
-        0.0,
-        y0,
-        60.0,
+        &Span::new(0.0, y0, 60.0),
         &opts,
         &events,
         &mut |_, _| {},
@@ -217,11 +215,18 @@ fn constant_rate_tension_matches_the_radial_equation() {
     };
     let mut worst: f64 = 0.0;
     let mut worst_theta: f64 = 0.0;
-    solve(Method::Dop853, &sys, 0.0, y0, 1.8, &opts, &[], &mut |t, y| {
-        let rho = (y[4] * y[4] + y[5] * y[5] + y[6] * y[6]).sqrt();
-        worst = worst.max((rho - (l0 + rate * t)).abs());
-        worst_theta = worst_theta.max((y[5].atan2(y[4]) - y[0]).abs());
-    });
+    solve(
+        Method::Dop853,
+        &sys,
+        &Span::new(0.0, y0, 1.8),
+        &opts,
+        &[],
+        &mut |t, y| {
+            let rho = (y[4] * y[4] + y[5] * y[5] + y[6] * y[6]).sqrt();
+            worst = worst.max((rho - (l0 + rate * t)).abs());
+            worst_theta = worst_theta.max((y[5].atan2(y[4]) - y[0]).abs());
+        },
+    );
     assert!(worst < 1e-7, "Cartesian length departs from the law by {worst}");
     assert!(worst_theta < 1e-7, "Cartesian theta departs by {worst_theta}");
 }

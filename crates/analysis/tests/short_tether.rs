@@ -249,7 +249,7 @@ fn dimensional_and_nondimensional_missions_agree() {
 #[test]
 fn dimensional_integration_in_si_units_confirms_the_invariance() {
     use tetherdyn_models::short::dimensional::DimensionalCartesian;
-    use tetherdyn_numerics::{solve, Direction, Event, Method, Options};
+    use tetherdyn_numerics::{solve, Direction, Event, Method, Options, Span};
     let a = DimMission {
         body: Body::earth(),
         ..table_2_1_base()
@@ -293,9 +293,7 @@ fn dimensional_integration_in_si_units_confirms_the_invariance() {
         let sol = solve(
             Method::Dop853,
             &sys,
-            0.0,
-            y0,
-            t_end,
+            &Span::new(0.0, y0, t_end),
             &opts,
             &events,
             &mut |_, _| {},

@@ -5,7 +5,7 @@
 
 mod long {
     use tetherdyn_models::long::{idx, Bead, ConstantRate, LongTether, Massless, Segment, N};
-    use tetherdyn_numerics::{solve, Method, OdeSystem, Options, Termination};
+    use tetherdyn_numerics::{solve, Method, OdeSystem, Options, Span, Termination};
 
     /// GEO radius in m, and a length/speed in SI converted to units of R0 = GEO, 1/n0.
     const R_GEO_M: f64 = 42_164_000.0;
@@ -45,7 +45,14 @@ mod long {
             let s0 = model.snapshot(&seg, seg.t0, &y);
             snaps.push((seg.t0, s0.angular_momentum, s0.energy));
             let sys = model.system(&seg);
-            let sol = solve(Method::Dop853, &sys, seg.t0, y, seg.t1, opts, &[], &mut |_, _| {});
+            let sol = solve(
+                Method::Dop853,
+                &sys,
+                &Span::new(seg.t0, y, seg.t1),
+                opts,
+                &[],
+                &mut |_, _| {},
+            );
             assert_eq!(sol.termination, Termination::EndTime, "segment {seg:?}");
             y = sol.y;
             let s1 = model.snapshot(&seg, seg.t1, &y);
@@ -351,9 +358,11 @@ mod long {
             let sol = solve(
                 Method::Dop853,
                 &lin,
-                0.0,
-                [0.0, 0.0],
-                t,
+                &Span {
+                    t0: 0.0,
+                    y0: [0.0, 0.0],
+                    t_end: t,
+                },
                 &opts,
                 &[],
                 &mut |_, _| {},

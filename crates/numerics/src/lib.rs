@@ -17,7 +17,7 @@ mod stepper;
 mod tableau;
 
 pub use error::RangeError;
-pub use solve::{solve, Event, Solution};
+pub use solve::{solve, Event, Solution, Span};
 pub use stepper::{Method, Options, Stats, Stepper, Termination};
 
 pub mod batch;

@@ -224,24 +224,36 @@ fn all_finite<const N: usize>(v: &[f64; N]) -> bool {
     v.iter().all(|x| x.is_finite())
 }
 
-/// Evaluates stages `from..to` of the tableau `(a, c)` for a step of length `h` from `(t, y)`.
-#[allow(clippy::too_many_arguments)]
+/// The stage coefficients of a Runge–Kutta tableau: the matrix `a` and the nodes `c`.
+struct Tableau<'t, const M: usize> {
+    a: &'t [[f64; M]; M],
+    c: &'t [f64; M],
+}
+
+const DP5: Tableau<'static, DP5_S> = Tableau { a: &DP5_A, c: &DP5_C };
+const D8: Tableau<'static, D8_S> = Tableau { a: &D8_A, c: &D8_C };
+
+/// A step of length `h` from `(t, y)`.
+struct StepFrom<'y, const N: usize> {
+    t: f64,
+    y: &'y [f64; N],
+    h: f64,
+}
+
+/// Evaluates the stages `range` of the tableau `tab` for the step `step` into `k`.
 fn stages<S: OdeSystem<N> + ?Sized, const N: usize, const M: usize>(
     sys: &S,
-    t: f64,
-    y: &[f64; N],
-    h: f64,
-    a: &[[f64; M]; M],
-    c: &[f64; M],
+    step: &StepFrom<'_, N>,
+    tab: &Tableau<'_, M>,
     k: &mut [[f64; N]],
-    from: usize,
-    to: usize,
+    range: std::ops::Range<usize>,
 ) {
+    let StepFrom { t, y, h } = *step;
     let mut ytmp = [0.0; N];
-    for i in from..to {
+    for i in range {
         let (done, rest) = k.split_at_mut(i);
-        combine(y, h, &a[i], done, &mut ytmp);
-        sys.rhs(t + c[i] * h, &ytmp, &mut rest[0]);
+        combine(y, h, &tab.a[i], done, &mut ytmp);
+        sys.rhs(t + tab.c[i] * h, &ytmp, &mut rest[0]);
     }
 }
 
@@ -354,7 +366,7 @@ impl<'s, S: OdeSystem<N> + ?Sized, const N: usize> Stepper<'s, S, N> {
             let mut y_new = [0.0; N];
             let err = match method {
                 Method::Dopri5 => {
-                    stages(self.sys, t, &y, h, &DP5_A, &DP5_C, &mut w.k, 1, DP5_S - 1);
+                    stages(self.sys, &StepFrom { t, y: &y, h }, &DP5, &mut w.k, 1..DP5_S - 1);
                     combine(&y, h, &DP5_B, &w.k[..DP5_S - 1], &mut y_new);
                     self.sys.rhs(t_new, &y_new, &mut w.k[DP5_S - 1]);
                     self.stats.rhs_evals += DP5_S - 1;
@@ -370,7 +382,7 @@ impl<'s, S: OdeSystem<N> + ?Sized, const N: usize> Stepper<'s, S, N> {
                     (sum / n_f).sqrt()
                 }
                 Method::Dop853 => {
-                    stages(self.sys, t, &y, h, &D8_A, &D8_C, &mut w.k, 1, D8_STEP);
+                    stages(self.sys, &StepFrom { t, y: &y, h }, &D8, &mut w.k, 1..D8_STEP);
                     combine(&y, h, &D8_B, &w.k[..D8_STEP], &mut y_new);
                     self.stats.rhs_evals += D8_STEP - 1;
                     // Hairer's combined 5th/3rd-order estimate (dop853.f), an RMS norm of
@@ -490,17 +502,12 @@ impl<'s, S: OdeSystem<N> + ?Sized, const N: usize> Stepper<'s, S, N> {
             match self.method {
                 Method::Dopri5 => dp5_dense_coeffs(&self.y_prev, &self.y, &w.k, self.h_last, &mut w.r),
                 Method::Dop853 => {
-                    stages(
-                        self.sys,
-                        self.t_prev,
-                        &self.y_prev,
-                        self.h_last,
-                        &D8_A,
-                        &D8_C,
-                        &mut w.k,
-                        13,
-                        D8_S,
-                    );
+                    let step = StepFrom {
+                        t: self.t_prev,
+                        y: &self.y_prev,
+                        h: self.h_last,
+                    };
+                    stages(self.sys, &step, &D8, &mut w.k, 13..D8_S);
                     self.dense_evals.set(self.dense_evals.get() + (D8_S - 13));
                     d8_dense_coeffs(&self.y_prev, &self.y, &w.k, self.h_last, &mut w.r);
                 }

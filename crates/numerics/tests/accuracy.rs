@@ -14,7 +14,7 @@ fn tol(t: f64) -> Options {
 }
 
 fn run<S: OdeSystem<N>, const N: usize>(m: Method, s: &S, y0: [f64; N], t1: f64, o: &Options) -> Solution<N> {
-    let sol = solve(m, s, 0.0, y0, t1, o, &[], &mut |_, _| {});
+    let sol = solve(m, s, &Span::new(0.0, y0, t1), o, &[], &mut |_, _| {});
     assert_eq!(sol.termination, Termination::EndTime);
     assert_eq!(sol.t, t1);
     sol

@@ -86,7 +86,18 @@ fn matches_fixed_size_stepper() {
     let sys = oscillator();
     for m in METHODS {
         let o = tol(1e-9);
-        let fixed = solve(m, &ho, 0.0, [1.0, 0.0], 20.0, &o, &[], &mut |_, _| {});
+        let fixed = solve(
+            m,
+            &ho,
+            &Span {
+                t0: 0.0,
+                y0: [1.0, 0.0],
+                t_end: 20.0,
+            },
+            &o,
+            &[],
+            &mut |_, _| {},
+        );
         let mut st = DynStepper::with_capacity(m, &o, 2);
         st.reset(&sys, 0.0, &[1.0, 0.0], None);
         st.advance_to(&sys, 20.0).unwrap();

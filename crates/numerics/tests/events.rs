@@ -29,9 +29,7 @@ fn falling_ball_hits_ground_at_known_time() {
         let s = solve(
             m,
             &ball,
-            0.0,
-            ball.initial_state(),
-            10.0,
+            &Span::new(0.0, ball.initial_state(), 10.0),
             &opts(),
             &events,
             &mut |t, y| {
@@ -73,9 +71,7 @@ fn direction_filtering() {
         let s = solve(
             m,
             &ball,
-            0.0,
-            ball.initial_state(),
-            3.0,
+            &Span::new(0.0, ball.initial_state(), 3.0),
             &opts(),
             &rising,
             &mut |_, _| {},
@@ -93,9 +89,7 @@ fn direction_filtering() {
         let s = solve(
             m,
             &ball,
-            0.0,
-            ball.initial_state(),
-            3.0,
+            &Span::new(0.0, ball.initial_state(), 3.0),
             &opts(),
             &rising,
             &mut |_, _| {},
@@ -110,9 +104,7 @@ fn direction_filtering() {
         let s = solve(
             m,
             &ball,
-            0.0,
-            ball.initial_state(),
-            3.0,
+            &Span::new(0.0, ball.initial_state(), 3.0),
             &opts(),
             &either,
             &mut |_, _| {},
@@ -162,9 +154,7 @@ fn earliest_of_several_events_in_one_step_wins() {
         let s = solve(
             m,
             &ball,
-            0.0,
-            ball.initial_state(),
-            5.0,
+            &Span::new(0.0, ball.initial_state(), 5.0),
             &o,
             &events,
             &mut |_, _| {},
@@ -194,9 +184,7 @@ fn non_terminal_events_are_all_recorded() {
         let s = solve(
             m,
             &ho,
-            0.0,
-            ho.initial_state(),
-            10.0,
+            &Span::new(0.0, ho.initial_state(), 10.0),
             &opts(),
             &events,
             &mut |_, _| {},
@@ -226,9 +214,7 @@ fn exact_zero_at_step_end_is_caught() {
         let s = solve(
             m,
             &ho,
-            0.0,
-            ho.initial_state(),
-            2.0,
+            &Span::new(0.0, ho.initial_state(), 2.0),
             &opts(),
             &events,
             &mut |_, _| {},
@@ -253,9 +239,7 @@ fn time_event_is_located_mid_step() {
         let s = solve(
             m,
             &ho,
-            0.0,
-            ho.initial_state(),
-            5.0,
+            &Span::new(0.0, ho.initial_state(), 5.0),
             &opts(),
             &events,
             &mut |_, _| {},
@@ -284,9 +268,7 @@ fn pair_of_crossings_inside_one_step_is_found() {
             let s = solve(
                 m,
                 &ho,
-                0.0,
-                ho.initial_state(),
-                5.0,
+                &Span::new(0.0, ho.initial_state(), 5.0),
                 &Options {
                     rtol: 1e-9,
                     atol: 1e-12,
@@ -342,7 +324,18 @@ fn hidden_earlier_crossing_beats_a_sign_change_at_the_step_end() {
                 terminal: true,
             },
         ];
-        let s = solve(m, &ball, 0.0, [0.0, v0], 10.0, &opts(), &events, &mut |_, _| {});
+        let s = solve(
+            m,
+            &ball,
+            &Span {
+                t0: 0.0,
+                y0: [0.0, v0],
+                t_end: 10.0,
+            },
+            &opts(),
+            &events,
+            &mut |_, _| {},
+        );
         let h = 10.0 - 1e-7;
         let exact = (v0 - (v0 * v0 - 2.0 * 9.81 * h).sqrt()) / 9.81;
         assert_eq!(s.termination, Termination::Event { index: 1 }, "{m:?}");

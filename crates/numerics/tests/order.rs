@@ -19,7 +19,14 @@ fn global_error<S: OdeSystem<N>, const N: usize>(
     n: usize,
     exact: &[f64; N],
 ) -> f64 {
-    let sol = solve(m, s, 0.0, y0, t1, &fixed(t1 / n as f64), &[], &mut |_, _| {});
+    let sol = solve(
+        m,
+        s,
+        &Span::new(0.0, y0, t1),
+        &fixed(t1 / n as f64),
+        &[],
+        &mut |_, _| {},
+    );
     assert_eq!(sol.stats.accepted, n, "fixed step count");
     assert_eq!(sol.stats.rejected, 0);
     max_abs_diff(&sol.y, exact)

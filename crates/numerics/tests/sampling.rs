@@ -1,7 +1,7 @@
 //! Uniform output sampling from the dense output (`Options::sample_interval`).
 
 use tetherdyn_numerics::problems::{FallingBall, HarmonicOscillator};
-use tetherdyn_numerics::{solve, Direction, Event, Method, Options, Termination};
+use tetherdyn_numerics::{solve, Direction, Event, Method, Options, Span, Termination};
 
 #[test]
 fn samples_are_uniform_accurate_and_end_at_t_end() {
@@ -17,9 +17,7 @@ fn samples_are_uniform_accurate_and_end_at_t_end() {
         let sol = solve(
             method,
             &p,
-            0.0,
-            p.initial_state(),
-            3.02,
+            &Span::new(0.0, p.initial_state(), 3.02),
             &opts,
             &[],
             &mut |t, y| seen.push((t, *y)),
@@ -46,9 +44,7 @@ fn samples_are_uniform_accurate_and_end_at_t_end() {
         let base = solve(
             method,
             &p,
-            0.0,
-            p.initial_state(),
-            3.02,
+            &Span::new(0.0, p.initial_state(), 3.02),
             &plain,
             &[],
             &mut |_, _| {},
@@ -78,9 +74,7 @@ fn sampling_stops_at_the_terminal_event() {
     let sol = solve(
         Method::Dopri5,
         &p,
-        0.0,
-        p.initial_state(),
-        10.0,
+        &Span::new(0.0, p.initial_state(), 10.0),
         &opts,
         &events,
         &mut |t, y| seen.push((t, *y)),

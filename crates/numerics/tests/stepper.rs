@@ -19,9 +19,7 @@ fn stats_count_fsal_evaluations() {
         let s = solve(
             m,
             &a,
-            0.0,
-            a.initial_state(),
-            Arenstorf::PERIOD,
+            &Span::new(0.0, a.initial_state(), Arenstorf::PERIOD),
             &o,
             &[],
             &mut |_, _| {},
@@ -42,9 +40,7 @@ fn stats_count_fsal_evaluations() {
         let s = solve(
             m,
             &a,
-            0.0,
-            a.initial_state(),
-            Arenstorf::PERIOD,
+            &Span::new(0.0, a.initial_state(), Arenstorf::PERIOD),
             &o2,
             &[],
             &mut |_, _| {},
@@ -68,9 +64,7 @@ fn stats_count_fsal_evaluations() {
     let s = solve(
         Method::Dop853,
         &ball,
-        0.0,
-        ball.initial_state(),
-        10.0,
+        &Span::new(0.0, ball.initial_state(), 10.0),
         &o,
         &events,
         &mut |_, _| {},
@@ -124,7 +118,14 @@ fn max_steps_is_reported() {
             max_steps: 10,
             ..Default::default()
         };
-        let s = solve(m, &k, 0.0, k.initial_state(), 100.0, &o, &[], &mut |_, _| {});
+        let s = solve(
+            m,
+            &k,
+            &Span::new(0.0, k.initial_state(), 100.0),
+            &o,
+            &[],
+            &mut |_, _| {},
+        );
         assert_eq!(s.termination, Termination::MaxSteps);
         assert_eq!(s.stats.accepted + s.stats.rejected, 10);
         assert!(s.t > 0.0 && s.t < 100.0);
@@ -136,7 +137,14 @@ fn max_steps_is_reported() {
 fn blow_up_ends_in_step_size_underflow() {
     let sys = FnSystem(|_t: f64, y: &[f64; 1], d: &mut [f64; 1]| d[0] = y[0] * y[0]);
     for m in METHODS {
-        let s = solve(m, &sys, 0.0, [1.0], 2.0, &Options::default(), &[], &mut |_, _| {});
+        let s = solve(
+            m,
+            &sys,
+            &Span::new(0.0, [1.0], 2.0),
+            &Options::default(),
+            &[],
+            &mut |_, _| {},
+        );
         assert!(
             matches!(
                 s.termination,
@@ -155,7 +163,14 @@ fn non_finite_rhs_is_reported() {
     let sys =
         FnSystem(|t: f64, y: &[f64; 1], d: &mut [f64; 1]| d[0] = if t > 0.5 { f64::NAN } else { -y[0] });
     for m in METHODS {
-        let s = solve(m, &sys, 0.0, [1.0], 1.0, &Options::default(), &[], &mut |_, _| {});
+        let s = solve(
+            m,
+            &sys,
+            &Span::new(0.0, [1.0], 1.0),
+            &Options::default(),
+            &[],
+            &mut |_, _| {},
+        );
         assert_eq!(s.termination, Termination::NonFinite, "{m:?}");
         assert!(s.t <= 0.5 && s.t > 0.49, "{m:?}: {}", s.t);
         assert!(s.y[0].is_finite());
@@ -163,9 +178,7 @@ fn non_finite_rhs_is_reported() {
         let s = solve(
             m,
             &sys,
-            0.0,
-            [f64::NAN],
-            1.0,
+            &Span::new(0.0, [f64::NAN], 1.0),
             &Options::default(),
             &[],
             &mut |_, _| {},
@@ -196,9 +209,11 @@ fn empty_interval() {
     let s = solve(
         Method::Dopri5,
         &ho,
-        1.0,
-        [1.0, 0.0],
-        1.0,
+        &Span {
+            t0: 1.0,
+            y0: [1.0, 0.0],
+            t_end: 1.0,
+        },
         &Options::default(),
         &[],
         &mut |_, _| {},

@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 use tetherdyn_models::long::{idx, LongTether, Segment, Tensions, N};
-use tetherdyn_numerics::{solve, Direction, Event, Method, OdeSystem, Options, Termination};
+use tetherdyn_numerics::{solve, Direction, Event, Method, OdeSystem, Options, Span, Termination};
 
 use super::*;
 
@@ -392,9 +392,7 @@ fn run_model<M: LongTether>(case: &Case, sc: &Scales, model: &M) -> RunResult {
         let sol = solve(
             Method::Dop853,
             &sys,
-            seg.t0,
-            y,
-            seg.t1,
+            &Span::new(seg.t0, y, seg.t1),
             &opts,
             &events,
             &mut observe,

@@ -23,7 +23,7 @@ use crate::short::ip::{DeployEnd, Outcome, SweepOptions};
 use tetherdyn_models::short::brake::{demanded_tension, remove_radial_velocity, Held};
 use tetherdyn_models::short::cartesian::Cartesian;
 use tetherdyn_models::short::{Formulation, InitialPosition, TensionLaw};
-use tetherdyn_numerics::{solve, Direction, Event, Method, Options, Stats, Termination};
+use tetherdyn_numerics::{solve, Direction, Event, Method, Options, Span, Stats, Termination};
 
 /// Largest number of phase changes in one run.
 pub const MAX_SWITCHES: usize = 100_000;
@@ -155,7 +155,14 @@ pub fn stick_slip_from(
         let sol = match phase {
             Phase::Sliding => {
                 let events = crate::short::ip::cartesian_end_events();
-                solve(method, &sliding, t, y, opts.t_max, &so, &events, &mut seg_obs)
+                solve(
+                    method,
+                    &sliding,
+                    &Span::new(t, y, opts.t_max),
+                    &so,
+                    &events,
+                    &mut seg_obs,
+                )
             }
             Phase::Held => {
                 let events = [
@@ -170,7 +177,14 @@ pub fn stick_slip_from(
                         terminal: true,
                     },
                 ];
-                solve(method, &Held, t, y, opts.t_max, &so, &events, &mut seg_obs)
+                solve(
+                    method,
+                    &Held,
+                    &Span::new(t, y, opts.t_max),
+                    &so,
+                    &events,
+                    &mut seg_obs,
+                )
             }
             Phase::Slack => {
                 let h2 = hold * hold;
@@ -180,7 +194,14 @@ pub fn stick_slip_from(
                     direction: Direction::Rising,
                     terminal: true,
                 }];
-                solve(method, &free, t, y, opts.t_max, &so, &events, &mut seg_obs)
+                solve(
+                    method,
+                    &free,
+                    &Span::new(t, y, opts.t_max),
+                    &so,
+                    &events,
+                    &mut seg_obs,
+                )
             }
         };
         stats.accepted += sol.stats.accepted;

@@ -29,7 +29,7 @@ use tetherdyn_models::short::cartesian::Cartesian;
 use tetherdyn_models::short::prescribed::{LengthProfile, Prescribed};
 use tetherdyn_models::short::spherical::Spherical;
 use tetherdyn_models::short::{Formulation, InitialPosition, TensionLaw};
-use tetherdyn_numerics::{solve, Direction, Event, Method, Options, Stats, Termination};
+use tetherdyn_numerics::{solve, Direction, Event, Method, Options, Span, Stats, Termination};
 
 /// One output point of a run, in spherical variables (nondimensional; angles in radians).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -298,7 +298,7 @@ fn integrate<S: tetherdyn_numerics::OdeSystem<6>>(
         },
     ];
     let n = if with_reach { 6 } else { 2 };
-    solve(method, sys, t0, y0, t_end, so, &events[..n], observer)
+    solve(method, sys, &Span::new(t0, y0, t_end), so, &events[..n], observer)
 }
 
 const EV_FULL: usize = 0;
@@ -637,7 +637,7 @@ pub fn run_prescribed(
             }
             last = Some(smp);
         };
-        let sol = solve(method, &sys, t, y, seg_end, &so, &evs, &mut obs);
+        let sol = solve(method, &sys, &Span::new(t, y, seg_end), &so, &evs, &mut obs);
         stats = add_stats(stats, sol.stats);
         for (i, te, ye) in &sol.events {
             let name = match *i {

@@ -10,7 +10,7 @@ use rayon::prelude::*;
 use tetherdyn_models::short::cartesian::Cartesian;
 use tetherdyn_models::short::spherical::Spherical;
 use tetherdyn_models::short::{Formulation, InitialPosition, TensionLaw};
-use tetherdyn_numerics::{solve, Direction, Event, Method, Options, Termination};
+use tetherdyn_numerics::{solve, Direction, Event, Method, Options, Span, Termination};
 
 // The vocabulary lives in `short::ip` (below the lanes and this driver); every path through
 // `short::sweep` keeps naming it.
@@ -69,7 +69,14 @@ pub fn deploy_scalar_sampled(
             let sys = Cartesian { law: *law };
             let events = cartesian_end_events();
             let y0 = Cartesian::initial_state(ip, opts.eps, nd_speed);
-            let sol = solve(method, &sys, 0.0, y0, opts.t_max, &so, &events, observer);
+            let sol = solve(
+                method,
+                &sys,
+                &Span::new(0.0, y0, opts.t_max),
+                &so,
+                &events,
+                observer,
+            );
             let l = Cartesian::length(&sol.y);
             let c = sol.closest[0] / l.max(f64::MIN_POSITIVE);
             (sol, l, c)
@@ -91,7 +98,14 @@ pub fn deploy_scalar_sampled(
                 },
             ];
             let y0 = Spherical::initial_state(ip, opts.eps, nd_speed);
-            let sol = solve(method, &sys, 0.0, y0, opts.t_max, &so, &events, observer);
+            let sol = solve(
+                method,
+                &sys,
+                &Span::new(0.0, y0, opts.t_max),
+                &so,
+                &events,
+                observer,
+            );
             let l = sol.y[0];
             let c = sol.closest[0];
             (sol, l, c)

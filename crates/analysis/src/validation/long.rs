@@ -6,7 +6,7 @@
 
 use super::case::{check, curves_figure, figure, CaseInfo, Check, Def, Tolerance};
 use tetherdyn_models::long::{idx, Bead, ConstantRate, LongTether, Massless, N};
-use tetherdyn_numerics::{solve, Method, OdeSystem, Options, Termination};
+use tetherdyn_numerics::{solve, Method, OdeSystem, Options, Span, Termination};
 
 pub(super) fn angular_momentum_def() -> Def {
     Def {
@@ -95,7 +95,14 @@ fn run_model<M: LongTether>(model: &M, y0: [f64; N], t_end: f64, every: f64) -> 
         let mut t = seg.t0;
         while t < seg.t1 {
             let t1 = (t + every).min(seg.t1);
-            let sol = solve(Method::Dop853, &sys, t, y, t1, &opts, &[], &mut |_, _| {});
+            let sol = solve(
+                Method::Dop853,
+                &sys,
+                &Span::new(t, y, t1),
+                &opts,
+                &[],
+                &mut |_, _| {},
+            );
             if sol.termination != Termination::EndTime {
                 return (None, h);
             }
@@ -296,9 +303,7 @@ pub fn long_two_body_checks() -> Vec<Check> {
                 let sol = solve(
                     Method::Dop853,
                     &m.system(&seg),
-                    t,
-                    y,
-                    t1,
+                    &Span::new(t, y, t1),
                     &tight(),
                     &[],
                     &mut |_, _| {},
@@ -320,7 +325,15 @@ pub fn long_two_body_checks() -> Vec<Check> {
     let mut cpolar = vec![(0.0, 1.0)];
     while t < t_end {
         let t1 = (t + 0.25).min(t_end);
-        z = solve(Method::Dop853, &cart, t, z, t1, &tight(), &[], &mut |_, _| {}).y;
+        z = solve(
+            Method::Dop853,
+            &cart,
+            &Span::new(t, z, t1),
+            &tight(),
+            &[],
+            &mut |_, _| {},
+        )
+        .y;
         t = t1;
         let (cx, cy) = (a * z[0] + b * z[2], a * z[1] + b * z[3]);
         cpolar.push((t / n0() / 86_400.0, (cx * cx + cy * cy).sqrt()));

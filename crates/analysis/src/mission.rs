@@ -607,17 +607,44 @@ impl MissionInput {
         if let Some(f) = self.flex.first_given() {
             bail_input!("{f}: only used by the flexible model (--model flexible), not the dumbbell");
         }
-        let (tension, mass, speed, altitude, length) = (
-            self.tension.clone(),
-            self.effective_mass()?,
-            self.speed.clone(),
-            self.altitude.clone(),
-            self.length.clone(),
-        );
-        let (nd_tension, nd_speed) = (self.nd_tension, self.nd_speed);
+        let mass = self.effective_mass()?;
         let constants = self.constants.clone().unwrap_or_else(|| "earth".into());
         let body = constants_body(&constants)?;
-        let li = LawInput {
+        let li = self.law_input();
+        let bi = self.brake_input();
+        if prescribed_name(&li.name) && bi.name != "locking" {
+            bail_input!(
+                "brake: stick-slip applies to the friction laws (constant, quadratic), not law prescribed"
+            );
+        }
+        let law_name = li.name.clone();
+        if !crate::fields::choices::LAW.contains(&law_name.as_str()) {
+            bail_input!(
+                "law: unknown tension law '{law_name}' (allowed: {})",
+                crate::fields::choices::LAW.join(", ")
+            );
+        }
+        self.check_applicable(&law_name)?;
+        self.check_unused_by_law(&law_name)?;
+        let any_dim = [&self.tension, &mass, &self.speed, &self.altitude, &self.length]
+            .iter()
+            .any(|x| x.is_some());
+        let any_nd = self.nd_tension.is_some() || self.nd_speed.is_some();
+        if any_dim && any_nd {
+            bail_input!(
+                "mission: give either the dimensional mission (tension, mass, speed, altitude, length) \
+                 or nd-tension and nd-speed, not both"
+            );
+        }
+        if any_nd {
+            return self.resolve_nd(&li, &bi);
+        }
+        self.resolve_dim(&li, &bi, mass, body)
+    }
+
+    /// The law's fields as given.
+    fn law_input(&self) -> LawInput {
+        LawInput {
             name: self.law.clone().unwrap_or_else(|| "constant".into()),
             k: self.friction_k.clone(),
             a: self.feedback_a,
@@ -638,29 +665,23 @@ impl MissionInput {
             reference_speed: self.reference_speed.clone(),
             turns: self.turns,
             wrap_friction: self.wrap_friction,
-        };
-        let bi = BrakeInput {
+        }
+    }
+
+    /// The brake's fields as given.
+    fn brake_input(&self) -> BrakeInput {
+        BrakeInput {
             name: self.brake.clone().unwrap_or_else(|| "locking".into()),
             force: self.static_friction.clone(),
             nd: self.nd_static_friction,
-        };
-        if prescribed_name(&li.name) && bi.name != "locking" {
-            bail_input!(
-                "brake: stick-slip applies to the friction laws (constant, quadratic), not law prescribed"
-            );
         }
-        let law_name = li.name.clone();
-        if !crate::fields::choices::LAW.contains(&law_name.as_str()) {
-            bail_input!(
-                "law: unknown tension law '{law_name}' (allowed: {})",
-                crate::fields::choices::LAW.join(", ")
-            );
-        }
-        self.check_applicable(&law_name)?;
+    }
+
+    /// Mission fields the law does not use are refused rather than ignored.
+    fn check_unused_by_law(&self, law_name: &str) -> Result<()> {
         let feedback = law_name == "feedback" || law_name == "reference";
         let prescribed = law_name == "prescribed";
-        // Mission fields the law does not use are refused rather than ignored.
-        if (feedback || prescribed) && (tension.is_some() || nd_tension.is_some()) {
+        if (feedback || prescribed) && (self.tension.is_some() || self.nd_tension.is_some()) {
             bail_input!(
                 "tension: not used by law {law_name} (the {} sets the tension; see --t-min/--t-max)",
                 if feedback {
@@ -671,100 +692,68 @@ impl MissionInput {
             );
         }
         if prescribed {
-            if speed.is_some() {
+            if self.speed.is_some() {
                 bail_input!("speed: not used by law prescribed (the length law sets it: --rate, --exp-c or --length-table)");
             }
-            if nd_speed.is_some() {
+            if self.nd_speed.is_some() {
                 bail_input!("nd-speed: law prescribed takes a dimensional mission (mass, altitude, length)");
             }
         }
+        Ok(())
+    }
 
-        let any_dim = [&tension, &mass, &speed, &altitude, &length]
-            .iter()
-            .any(|x| x.is_some());
-        let any_nd = nd_tension.is_some() || nd_speed.is_some();
-        if any_dim && any_nd {
-            bail_input!(
-                "mission: give either the dimensional mission (tension, mass, speed, altitude, length) \
-                 or nd-tension and nd-speed, not both"
-            );
-        }
-        let settings = FeedbackSettings::default();
-        if any_nd {
-            let nd = NdMission {
-                nd_tension: if feedback {
-                    0.0
-                } else {
-                    nd_tension.ok_or_else(|| input("nd-tension: missing (a number >= 0)"))?
-                },
-                nd_speed: nd_speed.ok_or_else(|| input("nd-speed: missing (a number > 0)"))?,
-            };
-            nd.validate().map_err(|e| input(e.to_string()))?;
-            let (law, settings) = match law_name.as_str() {
-                "constant" => (
-                    TensionLaw::Constant {
-                        nd_tension: nd.nd_tension,
-                    },
-                    settings,
-                ),
-                "quadratic" => {
-                    let k: f64 =
-                        li.k.clone()
-                            .ok_or_else(|| {
-                                input("friction-k: missing for law quadratic (nondimensional k~ >= 0)")
-                            })?
-                            .parse()
-                            .map_err(|_| {
-                                input("friction-k: a nondimensional mission takes a bare number k~ >= 0")
-                            })?;
-                    if !(k.is_finite() && (0.0..=1e6).contains(&k)) {
-                        bail_input!("friction-k: must be in [0, 1e6] (nondimensional k~), got {k}");
-                    }
-                    (
-                        TensionLaw::Quadratic {
-                            nd_tension: nd.nd_tension,
-                            nd_k: k,
-                        },
-                        settings,
-                    )
-                }
-                "barberpole" => {
-                    let k = match &li.k {
-                        Some(t) => {
-                            Scale::Nd
-                                .get("friction-k", t, Dim::QuadraticDrag, |_, _, _| 1.0)?
-                                .1
-                        }
-                        None => 0.0,
-                    };
-                    (barberpole_law(&li, nd.nd_tension, k)?, settings)
-                }
-                "reference" => reference_law(&li, &Scale::Nd, nd.nd_speed)?,
-                _ => feedback_law(&li, &Scale::Nd)?,
-            };
-            let nd = NdMission {
-                nd_tension: base_of(&law, nd.nd_tension),
-                ..nd
-            };
-            let (brake, static_friction_n) = bi.resolve(&law, nd.nd_tension, None)?;
-            let label = format!(
-                "T~0={}, L~'0={}{}{}",
-                crate::numfmt::num_sig(nd.nd_tension, 4, 3),
-                crate::numfmt::num_sig(nd.nd_speed, 4, 3),
-                law_label(&law, None),
-                brake_label(&brake, None)
-            );
-            return Ok(Resolved {
-                dim: None,
-                nd,
-                law,
-                label,
-                prescribed: None,
-                feedback: settings,
-                brake,
-                static_friction_n,
-            });
-        }
+    /// [`MissionInput::resolve`] for a mission given nondimensionally (nd-tension, nd-speed).
+    fn resolve_nd(&self, li: &LawInput, bi: &BrakeInput) -> Result<Resolved> {
+        let law_name = li.name.as_str();
+        let feedback = law_name == "feedback" || law_name == "reference";
+        let nd = NdMission {
+            nd_tension: if feedback {
+                0.0
+            } else {
+                self.nd_tension
+                    .ok_or_else(|| input("nd-tension: missing (a number >= 0)"))?
+            },
+            nd_speed: self
+                .nd_speed
+                .ok_or_else(|| input("nd-speed: missing (a number > 0)"))?,
+        };
+        nd.validate().map_err(|e| input(e.to_string()))?;
+        let (law, settings) = nd_law(li, &nd)?;
+        let nd = NdMission {
+            nd_tension: base_of(&law, nd.nd_tension),
+            ..nd
+        };
+        let (brake, static_friction_n) = bi.resolve(&law, nd.nd_tension, None)?;
+        let label = format!(
+            "T~0={}, L~'0={}{}{}",
+            crate::numfmt::num_sig(nd.nd_tension, 4, 3),
+            crate::numfmt::num_sig(nd.nd_speed, 4, 3),
+            law_label(&law, None),
+            brake_label(&brake, None)
+        );
+        Ok(Resolved {
+            dim: None,
+            nd,
+            law,
+            label,
+            prescribed: None,
+            feedback: settings,
+            brake,
+            static_friction_n,
+        })
+    }
+
+    /// [`MissionInput::resolve`] for a dimensional mission (`mass` the effective mass as given).
+    fn resolve_dim(
+        &self,
+        li: &LawInput,
+        bi: &BrakeInput,
+        mass: Option<String>,
+        body: Body,
+    ) -> Result<Resolved> {
+        let law_name = li.name.as_str();
+        let feedback = law_name == "feedback" || law_name == "reference";
+        let prescribed = law_name == "prescribed";
         let get = |v: Option<String>, i: usize| v.unwrap_or_else(|| DEFAULT_MISSION[i].1.to_string());
         // A field not given (by flag or file) is the default mission's: `deploy --tension 50mN`
         // changes one field of the default mission, and the text output names all five.
@@ -772,80 +761,20 @@ impl MissionInput {
             tension_n: if feedback || prescribed {
                 0.0
             } else {
-                q("tension", &get(tension, 0), Dim::Force)?
+                q("tension", &get(self.tension.clone(), 0), Dim::Force)?
             },
             mass_kg: q("mass", &get(mass, 1), Dim::Mass)?,
             speed_m_s: if prescribed {
                 1.0
             } else {
-                q("speed", &get(speed, 2), Dim::Speed)?
+                q("speed", &get(self.speed.clone(), 2), Dim::Speed)?
             },
-            altitude_m: q("altitude", &get(altitude, 3), Dim::Length)?,
-            length_m: q("length", &get(length, 4), Dim::Length)?,
+            altitude_m: q("altitude", &get(self.altitude.clone(), 3), Dim::Length)?,
+            length_m: q("length", &get(self.length.clone(), 4), Dim::Length)?,
             body,
         };
         dim.validate().map_err(|e| input(e.to_string()))?;
-        let scale = Scale::Dim {
-            mass: dim.mass_kg,
-            length: dim.length_m,
-            omega: dim.orbital_rate(),
-        };
-        let mut profile = None;
-        let (law, settings) = match law_name.as_str() {
-            "constant" => (
-                TensionLaw::Constant {
-                    nd_tension: dim.nondimensional().nd_tension,
-                },
-                settings,
-            ),
-            "quadratic" => {
-                let k = q(
-                    "friction-k",
-                    &li.k
-                        .clone()
-                        .ok_or_else(|| input("friction-k: missing for law quadratic (N s^2/m^2 >= 0)"))?,
-                    Dim::QuadraticDrag,
-                )?;
-                if k < 0.0 {
-                    bail_input!("friction-k: must be >= 0 N s^2/m^2, got {k}");
-                }
-                (
-                    TensionLaw::Quadratic {
-                        nd_tension: dim.nondimensional().nd_tension,
-                        nd_k: k * dim.length_m / dim.mass_kg,
-                    },
-                    settings,
-                )
-            }
-            "feedback" => feedback_law(&li, &scale)?,
-            "reference" => reference_law(&li, &scale, dim.nondimensional().nd_speed)?,
-            "barberpole" => {
-                let k = match &li.k {
-                    Some(t) => q("friction-k", t, Dim::QuadraticDrag)?,
-                    None => 0.0,
-                };
-                if k < 0.0 {
-                    bail_input!("friction-k: must be >= 0 N s^2/m^2, got {k}");
-                }
-                let law = barberpole_law(
-                    &li,
-                    dim.nondimensional().nd_tension,
-                    k * dim.length_m / dim.mass_kg,
-                )?;
-                // The mission's T0 is the exit tension at rest: the pull-off tension times the wrap.
-                if let TensionLaw::Quadratic { nd_tension, .. } = law {
-                    dim.tension_n = nd_tension * dim.mass_kg * dim.length_m * dim.orbital_rate().powi(2);
-                }
-                (law, settings)
-            }
-            _ => {
-                let p = prescribed_profile(&li, &scale)?;
-                // The dimensional record carries the profile's initial rate and no fixed tension.
-                dim.speed_m_s = p.eval(p.start_time(), Some(0)).1 * dim.orbital_rate() * dim.length_m;
-                profile = Some(p);
-                (TensionLaw::Constant { nd_tension: 0.0 }, settings)
-            }
-        };
+        let (law, settings, profile) = dim_law(li, &mut dim)?;
         // Derived: k~ = k Lf / mbar (and the law's other nondimensional values) in range.
         if matches!(law, TensionLaw::Quadratic { .. }) {
             law.validate().map_err(|e| input(e.to_string()))?;
@@ -861,31 +790,7 @@ impl MissionInput {
             let scale = dim.mass_kg * dim.length_m * dim.orbital_rate().powi(2);
             bi.resolve(&law, nd.nd_tension, Some((dim.tension_n, scale)))?
         };
-        let mut label = if profile.is_some() {
-            format!(
-                "mbar={} kg, h={} km, Lf={} km",
-                fmt_num(dim.mass_kg),
-                fmt_num(dim.altitude_m / 1e3),
-                fmt_num(dim.length_m / 1e3)
-            )
-        } else if feedback {
-            format!(
-                "mbar={} kg, L'0={} m/s, h={} km, Lf={} km",
-                fmt_num(dim.mass_kg),
-                fmt_num(dim.speed_m_s),
-                fmt_num(dim.altitude_m / 1e3),
-                fmt_num(dim.length_m / 1e3)
-            )
-        } else {
-            format!(
-                "T0={} mN, mbar={} kg, L'0={} m/s, h={} km, Lf={} km",
-                fmt_num(dim.tension_n * 1e3),
-                fmt_num(dim.mass_kg),
-                fmt_num(dim.speed_m_s),
-                fmt_num(dim.altitude_m / 1e3),
-                fmt_num(dim.length_m / 1e3)
-            )
-        };
+        let mut label = dim_label(&dim, profile.as_ref(), feedback);
         match &profile {
             Some(p) => label.push_str(&profile_label(p, &dim)),
             None => label.push_str(&law_label(&law, Some(&dim))),
@@ -941,6 +846,151 @@ fn base_of(law: &TensionLaw, nd_tension: f64) -> f64 {
     match *law {
         TensionLaw::Feedback { nd_min, .. } | TensionLaw::Reference { nd_min, .. } => nd_min,
         _ => nd_tension,
+    }
+}
+
+/// The law of a nondimensional mission `nd`, with its feedback settings.
+fn nd_law(li: &LawInput, nd: &NdMission) -> Result<(TensionLaw, FeedbackSettings)> {
+    let settings = FeedbackSettings::default();
+    Ok(match li.name.as_str() {
+        "constant" => (
+            TensionLaw::Constant {
+                nd_tension: nd.nd_tension,
+            },
+            settings,
+        ),
+        "quadratic" => {
+            let k: f64 =
+                li.k.clone()
+                    .ok_or_else(|| input("friction-k: missing for law quadratic (nondimensional k~ >= 0)"))?
+                    .parse()
+                    .map_err(|_| input("friction-k: a nondimensional mission takes a bare number k~ >= 0"))?;
+            if !(k.is_finite() && (0.0..=1e6).contains(&k)) {
+                bail_input!("friction-k: must be in [0, 1e6] (nondimensional k~), got {k}");
+            }
+            (
+                TensionLaw::Quadratic {
+                    nd_tension: nd.nd_tension,
+                    nd_k: k,
+                },
+                settings,
+            )
+        }
+        "barberpole" => {
+            let k = match &li.k {
+                Some(t) => {
+                    Scale::Nd
+                        .get("friction-k", t, Dim::QuadraticDrag, |_, _, _| 1.0)?
+                        .1
+                }
+                None => 0.0,
+            };
+            (barberpole_law(li, nd.nd_tension, k)?, settings)
+        }
+        "reference" => reference_law(li, &Scale::Nd, nd.nd_speed)?,
+        _ => feedback_law(li, &Scale::Nd)?,
+    })
+}
+
+/// The law of a dimensional mission `dim`, with its feedback settings and, for law prescribed,
+/// its length profile; sets `dim`'s tension (barberpole) or speed (prescribed) where the law
+/// fixes them.
+fn dim_law(
+    li: &LawInput,
+    dim: &mut DimMission,
+) -> Result<(TensionLaw, FeedbackSettings, Option<LengthProfile>)> {
+    let law_name = li.name.as_str();
+    let settings = FeedbackSettings::default();
+    let scale = Scale::Dim {
+        mass: dim.mass_kg,
+        length: dim.length_m,
+        omega: dim.orbital_rate(),
+    };
+    let mut profile = None;
+    let (law, settings) = match law_name {
+        "constant" => (
+            TensionLaw::Constant {
+                nd_tension: dim.nondimensional().nd_tension,
+            },
+            settings,
+        ),
+        "quadratic" => {
+            let k = q(
+                "friction-k",
+                &li.k
+                    .clone()
+                    .ok_or_else(|| input("friction-k: missing for law quadratic (N s^2/m^2 >= 0)"))?,
+                Dim::QuadraticDrag,
+            )?;
+            if k < 0.0 {
+                bail_input!("friction-k: must be >= 0 N s^2/m^2, got {k}");
+            }
+            (
+                TensionLaw::Quadratic {
+                    nd_tension: dim.nondimensional().nd_tension,
+                    nd_k: k * dim.length_m / dim.mass_kg,
+                },
+                settings,
+            )
+        }
+        "feedback" => feedback_law(li, &scale)?,
+        "reference" => reference_law(li, &scale, dim.nondimensional().nd_speed)?,
+        "barberpole" => {
+            let k = match &li.k {
+                Some(t) => q("friction-k", t, Dim::QuadraticDrag)?,
+                None => 0.0,
+            };
+            if k < 0.0 {
+                bail_input!("friction-k: must be >= 0 N s^2/m^2, got {k}");
+            }
+            let law = barberpole_law(
+                li,
+                dim.nondimensional().nd_tension,
+                k * dim.length_m / dim.mass_kg,
+            )?;
+            // The mission's T0 is the exit tension at rest: the pull-off tension times the wrap.
+            if let TensionLaw::Quadratic { nd_tension, .. } = law {
+                dim.tension_n = nd_tension * dim.mass_kg * dim.length_m * dim.orbital_rate().powi(2);
+            }
+            (law, settings)
+        }
+        _ => {
+            let p = prescribed_profile(li, &scale)?;
+            // The dimensional record carries the profile's initial rate and no fixed tension.
+            dim.speed_m_s = p.eval(p.start_time(), Some(0)).1 * dim.orbital_rate() * dim.length_m;
+            profile = Some(p);
+            (TensionLaw::Constant { nd_tension: 0.0 }, settings)
+        }
+    };
+    Ok((law, settings, profile))
+}
+
+/// The label of a dimensional mission: its fields, less those the law sets.
+fn dim_label(dim: &DimMission, profile: Option<&LengthProfile>, feedback: bool) -> String {
+    if profile.is_some() {
+        format!(
+            "mbar={} kg, h={} km, Lf={} km",
+            fmt_num(dim.mass_kg),
+            fmt_num(dim.altitude_m / 1e3),
+            fmt_num(dim.length_m / 1e3)
+        )
+    } else if feedback {
+        format!(
+            "mbar={} kg, L'0={} m/s, h={} km, Lf={} km",
+            fmt_num(dim.mass_kg),
+            fmt_num(dim.speed_m_s),
+            fmt_num(dim.altitude_m / 1e3),
+            fmt_num(dim.length_m / 1e3)
+        )
+    } else {
+        format!(
+            "T0={} mN, mbar={} kg, L'0={} m/s, h={} km, Lf={} km",
+            fmt_num(dim.tension_n * 1e3),
+            fmt_num(dim.mass_kg),
+            fmt_num(dim.speed_m_s),
+            fmt_num(dim.altitude_m / 1e3),
+            fmt_num(dim.length_m / 1e3)
+        )
     }
 }
 

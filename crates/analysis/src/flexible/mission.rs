@@ -39,6 +39,61 @@ fn opt_q(field: &str, v: &Option<String>, dim: Dim) -> Result<Option<f64>> {
 /// nondimensional mission, `mass`, the prescribed law, the brake flags and the feedback law's end
 /// conditions (the flexible run has its own ends: docs/flexible.md §4, §7).
 pub fn resolve_mission(m: &MissionInput) -> Result<FlexMission> {
+    let (ma, mb) = end_masses(m)?;
+    check_unused(m)?;
+    let x = &m.flex;
+    let body = crate::mission::constants_body(m.constants.as_deref().unwrap_or("earth"))?;
+    let orbit = orbit_of(m, &body)?;
+    // The dumbbell of the same mission (altitude of the semi-major axis: its Omega is the mean
+    // motion) resolves the law, speed, length and their ranges.
+    let mbar = ma * mb / (ma + mb);
+    let sma = (body.radius_m + orbit.perigee_altitude_m) / (1.0 - orbit.eccentricity);
+    let dumbbell = MissionInput {
+        mass: Some(format!("{mbar}kg")),
+        mass_a: None,
+        mass_b: None,
+        altitude: Some(format!("{}m", sma - body.radius_m)),
+        flex: FlexFields::default(),
+        ..m.clone()
+    };
+    let short = dumbbell.resolve()?;
+    let dim = short
+        .dim
+        .clone()
+        .ok_or_else(|| input("mission: the flexible model takes a dimensional mission"))?;
+    let omega = dim.orbital_rate();
+    let law = match short.law {
+        TensionLaw::Constant { .. } => ExitLaw::Constant {
+            tension_n: dim.tension_n,
+        },
+        TensionLaw::Quadratic { nd_k, .. } => ExitLaw::Quadratic {
+            tension_n: dim.tension_n,
+            k_n_s2_m2: nd_k * mbar / dim.length_m,
+        },
+        l => law_from_short(l, mbar, dim.length_m, omega),
+    };
+    // Tether.
+    let mut input = FlexInput::seds_class();
+    input.body = body;
+    input.mass_a_kg = ma;
+    input.mass_b_kg = mb;
+    input.length_m = dim.length_m;
+    input.orbit = orbit;
+    input.law = law;
+    tether_fields(x, &mut input)?;
+    start_of(m, dim.speed_m_s, omega, &mut input)?;
+    validate_renamed(&input, x.perigee.is_some())?;
+    let label = flex_label(m, &input, ma, mb);
+    Ok(FlexMission {
+        input,
+        short,
+        mbar_kg: mbar,
+        label,
+    })
+}
+
+/// The end masses (mass-a, mass-b) in kg; refuses the nondimensional mission and `mass`.
+fn end_masses(m: &MissionInput) -> Result<(f64, f64)> {
     if m.nd_tension.is_some() || m.nd_speed.is_some() {
         let f = if m.nd_tension.is_some() {
             "nd-tension"
@@ -69,6 +124,11 @@ pub fn resolve_mission(m: &MissionInput) -> Result<FlexMission> {
             bail_input!("{f}: must be in (0, 1e12] kg, got {v} kg");
         }
     }
+    Ok((ma, mb))
+}
+
+/// Refuses the prescribed law, the brake's fields and the feedback law's end conditions.
+fn check_unused(m: &MissionInput) -> Result<()> {
     let law_name = m.law.as_deref().unwrap_or("constant");
     if law_name == "prescribed" {
         bail_input!(
@@ -98,9 +158,12 @@ pub fn resolve_mission(m: &MissionInput) -> Result<FlexMission> {
             );
         }
     }
+    Ok(())
+}
+
+/// The orbit: altitude (circular), or perigee with apogee or eccentricity, in range.
+fn orbit_of(m: &MissionInput, body: &tetherdyn_models::body::Body) -> Result<Orbit> {
     let x = &m.flex;
-    let body = crate::mission::constants_body(m.constants.as_deref().unwrap_or("earth"))?;
-    // Orbit: altitude (circular), or perigee with apogee or eccentricity.
     let inclination = x.inclination.unwrap_or(0.0);
     let orbit = match (&m.altitude, &x.perigee) {
         (Some(_), Some(_)) => bail_input!(
@@ -159,42 +222,12 @@ pub fn resolve_mission(m: &MissionInput) -> Result<FlexMission> {
             orbit.eccentricity
         );
     }
-    // The dumbbell of the same mission (altitude of the semi-major axis: its Omega is the mean
-    // motion) resolves the law, speed, length and their ranges.
-    let mbar = ma * mb / (ma + mb);
-    let sma = (body.radius_m + orbit.perigee_altitude_m) / (1.0 - orbit.eccentricity);
-    let dumbbell = MissionInput {
-        mass: Some(format!("{mbar}kg")),
-        mass_a: None,
-        mass_b: None,
-        altitude: Some(format!("{}m", sma - body.radius_m)),
-        flex: FlexFields::default(),
-        ..m.clone()
-    };
-    let short = dumbbell.resolve()?;
-    let dim = short
-        .dim
-        .clone()
-        .ok_or_else(|| input("mission: the flexible model takes a dimensional mission"))?;
-    let omega = dim.orbital_rate();
-    let law = match short.law {
-        TensionLaw::Constant { .. } => ExitLaw::Constant {
-            tension_n: dim.tension_n,
-        },
-        TensionLaw::Quadratic { nd_k, .. } => ExitLaw::Quadratic {
-            tension_n: dim.tension_n,
-            k_n_s2_m2: nd_k * mbar / dim.length_m,
-        },
-        l => law_from_short(l, mbar, dim.length_m, omega),
-    };
-    // Tether.
-    let mut input = FlexInput::seds_class();
-    input.body = body;
-    input.mass_a_kg = ma;
-    input.mass_b_kg = mb;
-    input.length_m = dim.length_m;
-    input.orbit = orbit;
-    input.law = law;
+    Ok(orbit)
+}
+
+/// The tether's fields (density, diameter, stiffness, damping, segments), J2, drag and the sample
+/// interval, into `input`.
+fn tether_fields(x: &FlexFields, input: &mut FlexInput) -> Result<()> {
     if let Some(v) = opt_q("linear-density", &x.linear_density, Dim::LinearDensity)? {
         input.density_kg_m = v;
     }
@@ -223,6 +256,17 @@ pub fn resolve_mission(m: &MissionInput) -> Result<FlexMission> {
         input.segments = n as usize;
     }
     input.j2 = x.j2.unwrap_or(false);
+    if let Some(d) = drag_input(x)? {
+        input.drag = Some(d);
+    }
+    if let Some(v) = opt_q("sample-interval", &x.sample_interval, Dim::Duration)? {
+        input.sample_interval_s = v;
+    }
+    Ok(())
+}
+
+/// The drag fields: the drag input with drag on; refused with drag off.
+fn drag_input(x: &FlexFields) -> Result<Option<DragInput>> {
     let drag_given = [
         ("area-a", x.area_a.is_some()),
         ("area-b", x.area_b.is_some()),
@@ -241,14 +285,16 @@ pub fn resolve_mission(m: &MissionInput) -> Result<FlexMission> {
         d.cd_a = x.cd_a.unwrap_or(d.cd_a);
         d.cd_b = x.cd_b.unwrap_or(d.cd_b);
         d.tether_cd = x.tether_cd.unwrap_or(d.tether_cd);
-        input.drag = Some(d);
+        return Ok(Some(d));
     } else if let Some((f, _)) = drag_given.iter().find(|(_, g)| *g) {
         bail_input!("{f}: only used with drag on (--drag, or [orbit] drag = true)");
     }
-    if let Some(v) = opt_q("sample-interval", &x.sample_interval, Dim::Duration)? {
-        input.sample_interval_s = v;
-    }
-    // Start.
+    Ok(None)
+}
+
+/// The start (deploying at `speed_m_s`, or deployed), into `input`; `omega` the orbital rate.
+fn start_of(m: &MissionInput, speed_m_s: f64, omega: f64, input: &mut FlexInput) -> Result<()> {
+    let x = &m.flex;
     let theta = m.theta.unwrap_or(0.0);
     let phi = m.phi.unwrap_or(0.0);
     let seg = input.length_m / input.segments as f64;
@@ -263,7 +309,7 @@ pub fn resolve_mission(m: &MissionInput) -> Result<FlexMission> {
                 );
             }
             input.start = Start::Deploying {
-                speed_m_s: dim.speed_m_s,
+                speed_m_s,
                 theta_deg: theta,
                 phi_deg: phi,
                 initial_length_m: (0.25 * seg).min(1.0),
@@ -292,12 +338,14 @@ pub fn resolve_mission(m: &MissionInput) -> Result<FlexMission> {
             ))
         }
     }
+    Ok(())
+}
+
+/// [`FlexInput::validate`], its messages naming the user's fields (flags and keys) rather than the
+/// library's; `perigee_given`: the orbit was given by perigee rather than altitude.
+fn validate_renamed(input: &FlexInput, perigee_given: bool) -> Result<()> {
     // The run's checks name the library's fields; the user gave the flags and keys.
-    let perigee_name = if x.perigee.is_some() {
-        "perigee"
-    } else {
-        "altitude"
-    };
+    let perigee_name = if perigee_given { "perigee" } else { "altitude" };
     input.validate().map_err(|e| {
         let msg = e.to_string();
         let renamed = [
@@ -317,9 +365,13 @@ pub fn resolve_mission(m: &MissionInput) -> Result<FlexMission> {
         .iter()
         .find_map(|(from, to)| msg.strip_prefix(from).map(|rest| format!("{to}{rest}")));
         input_err(renamed.unwrap_or(msg))
-    })?;
+    })
+}
+
+/// The mission's label for titles and reports.
+fn flex_label(m: &MissionInput, input: &FlexInput, ma: f64, mb: f64) -> String {
     let ea = format!("{:.3e}", input.ea_n());
-    let label = format!(
+    format!(
         "{}flexible N={}, ma={} kg, mb={} kg, Lf={} km, {} kg/km, EA={} N, h={} km{}{}",
         m.name.as_ref().map(|n| format!("{n}: ")).unwrap_or_default(),
         input.segments,
@@ -339,13 +391,7 @@ pub fn resolve_mission(m: &MissionInput) -> Result<FlexMission> {
         } else {
             String::new()
         },
-    );
-    Ok(FlexMission {
-        input,
-        short,
-        mbar_kg: mbar,
-        label,
-    })
+    )
 }
 
 #[cfg(test)]

@@ -205,6 +205,16 @@ pub struct FlexInput {
     pub integrator: FlexIntegrator,
 }
 
+/// Checks `lo < v <= hi` (`lo_open`) or `lo <= v <= hi`; the error names `field` and `unit`.
+fn range(field: &str, v: f64, lo: f64, hi: f64, lo_open: bool, unit: &str) -> Result<(), InputError> {
+    let ok = v.is_finite() && (if lo_open { v > lo } else { v >= lo }) && v <= hi;
+    if !ok {
+        let b = if lo_open { "(" } else { "[" };
+        bail_input!("{field}: must be in {b}{lo}, {hi}]{unit}, got {v}{unit}");
+    }
+    Ok(())
+}
+
 impl FlexInput {
     /// A SEDS-class case: 20 km of 0.33 kg/km Spectra-class 0.75 mm line, 25 kg end body,
     /// 1000 kg deployer, 350 km circular orbit at 28.5 deg, downward at 2 m/s, T = 0.01 N +
@@ -256,14 +266,15 @@ impl FlexInput {
 
     /// Checks every field; the error names the field, the allowed range and the value.
     pub fn validate(&self) -> Result<(), InputError> {
-        fn range(field: &str, v: f64, lo: f64, hi: f64, lo_open: bool, unit: &str) -> Result<(), InputError> {
-            let ok = v.is_finite() && (if lo_open { v > lo } else { v >= lo }) && v <= hi;
-            if !ok {
-                let b = if lo_open { "(" } else { "[" };
-                bail_input!("{field}: must be in {b}{lo}, {hi}]{unit}, got {v}{unit}");
-            }
-            Ok(())
-        }
+        self.validate_body()?;
+        self.validate_tether()?;
+        self.validate_orbit()?;
+        self.validate_law_and_start()?;
+        self.validate_sampling()
+    }
+
+    /// The central body: GM, radius and rotation period.
+    fn validate_body(&self) -> Result<(), InputError> {
         let b = &self.body;
         if !(b.gm_m3_s2.is_finite() && b.gm_m3_s2 > 0.0 && b.radius_m.is_finite() && b.radius_m > 0.0) {
             bail_input!(
@@ -278,6 +289,11 @@ impl FlexInput {
                 b.rotation_period_s
             );
         }
+        Ok(())
+    }
+
+    /// The end masses, the tether (density, length, diameter, stiffness, damping) and its segments.
+    fn validate_tether(&self) -> Result<(), InputError> {
         range("mass-a", self.mass_a_kg, 0.0, 1e12, true, " kg")?;
         range("mass-b", self.mass_b_kg, 0.0, 1e12, true, " kg")?;
         range("density", self.density_kg_m, 0.0, 1e3, false, " kg/m")?;
@@ -316,6 +332,12 @@ impl FlexInput {
         if self.segments == 0 || self.segments > 2000 {
             bail_input!("segments: must be in [1, 2000], got {}", self.segments);
         }
+        Ok(())
+    }
+
+    /// The orbit, the drag and J2.
+    fn validate_orbit(&self) -> Result<(), InputError> {
+        let b = &self.body;
         let o = &self.orbit;
         range("perigee-altitude", o.perigee_altitude_m, 0.0, 1e10, false, " m")?;
         range("eccentricity", o.eccentricity, 0.0, 0.9, false, "")?;
@@ -345,6 +367,11 @@ impl FlexInput {
                 b.name
             );
         }
+        Ok(())
+    }
+
+    /// The exit law, the spool and the start.
+    fn validate_law_and_start(&self) -> Result<(), InputError> {
         match &self.law {
             ExitLaw::Constant { tension_n } => range("tension", *tension_n, 0.0, 1e9, false, " N")?,
             ExitLaw::Quadratic { tension_n, k_n_s2_m2 } => {
@@ -389,6 +416,11 @@ impl FlexInput {
                 range("duration", duration_s, 0.0, 1e9, true, " s")?;
             }
         }
+        Ok(())
+    }
+
+    /// The sampling (bounded number of node positions kept) and the integrator's settings.
+    fn validate_sampling(&self) -> Result<(), InputError> {
         range("sample-interval", self.sample_interval_s, 0.0, 1e9, true, " s")?;
         // The node positions are kept at every sample: bound their number before any work.
         let span_s = match self.start {

@@ -2,7 +2,7 @@
 //! local vertical, the locking limit of a huge static friction, conservation of the integral C
 //! while sliding, and the fixed length while held.
 
-use tetherdyn_analysis::short::brake::{stick_slip_from, BrakePhase};
+use tetherdyn_analysis::short::brake::{stick_slip_from, BrakePhase, StickSlip};
 use tetherdyn_analysis::short::sweep::{deploy_scalar, sweep, IpGrid, Outcome, SweepOptions};
 use tetherdyn_models::short::brake::{at_rest, demanded_tension};
 use tetherdyn_models::short::cartesian::Cartesian;
@@ -27,13 +27,33 @@ fn on_the_local_vertical_the_brake_slips_once_l_exceeds_ts_over_3() {
         let edge = ts / 3.0;
         let opts = stick_slip(Some(ts));
         let below = at_rest(vertical, edge * (1.0 - 1e-6));
-        let r = stick_slip_from(&law, ts, below, BrakePhase::Held, &opts, None, &mut |_, _| {});
+        let r = stick_slip_from(
+            &StickSlip {
+                law: &law,
+                nd_static_friction: ts,
+            },
+            below,
+            BrakePhase::Held,
+            &opts,
+            None,
+            &mut |_, _| {},
+        );
         assert_eq!(r.end.outcome, Outcome::Held, "T~s {ts}");
         assert_eq!(r.end.final_fraction, edge * (1.0 - 1e-6));
         assert_eq!(r.end.stop_time, opts.t_max);
         assert_eq!(r.switches.len(), 1, "{:?}", r.switches);
         let above = at_rest(vertical, edge * (1.0 + 1e-6));
-        let r = stick_slip_from(&law, ts, above, BrakePhase::Held, &opts, None, &mut |_, _| {});
+        let r = stick_slip_from(
+            &StickSlip {
+                law: &law,
+                nd_static_friction: ts,
+            },
+            above,
+            BrakePhase::Held,
+            &opts,
+            None,
+            &mut |_, _| {},
+        );
         // It slides at t~ = 0 and, pulled out by 3 L~ > T~s >= T~0, deploys fully.
         assert_eq!(r.switches[1], (0.0, BrakePhase::Sliding), "{:?}", r.switches);
         assert_eq!(r.end.outcome, Outcome::Full);
@@ -48,7 +68,17 @@ fn a_deployment_stopping_below_ts_over_3_on_the_vertical_holds() {
     let l0 = 0.4; // 3 L~ = 1.2 < T~s
     let y0 = [l0, 0.0, 0.0, 1e-6, 0.0, 0.0];
     let opts = stick_slip(Some(ts));
-    let r = stick_slip_from(&law, ts, y0, BrakePhase::Sliding, &opts, None, &mut |_, _| {});
+    let r = stick_slip_from(
+        &StickSlip {
+            law: &law,
+            nd_static_friction: ts,
+        },
+        y0,
+        BrakePhase::Sliding,
+        &opts,
+        None,
+        &mut |_, _| {},
+    );
     assert_eq!(r.end.outcome, Outcome::Held);
     assert!((r.end.final_fraction - l0).abs() < 1e-9, "{:?}", r.end);
     assert_eq!(r.switches.len(), 2, "{:?}", r.switches);
@@ -106,9 +136,17 @@ fn c_is_conserved_while_sliding_and_the_length_is_fixed_while_held() {
             let ip = InitialPosition::from_deg(th, ph);
             let y0 = Cartesian::initial_state(ip, opts.eps, 1.47);
             let mut trace: Vec<(f64, [f64; 6])> = Vec::new();
-            let r = stick_slip_from(&law, t0, y0, BrakePhase::Sliding, &opts, None, &mut |t, y| {
-                trace.push((t, *y))
-            });
+            let r = stick_slip_from(
+                &StickSlip {
+                    law: &law,
+                    nd_static_friction: t0,
+                },
+                y0,
+                BrakePhase::Sliding,
+                &opts,
+                None,
+                &mut |t, y| trace.push((t, *y)),
+            );
             let sw = &r.switches;
             let mut held_length = 0.0;
             for k in 0..sw.len() {

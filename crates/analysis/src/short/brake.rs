@@ -53,12 +53,21 @@ pub struct StickSlipRun {
     pub switches: Vec<(f64, BrakePhase)>,
 }
 
-/// Integrates one deployment with the stick-slip brake of static friction `nd_static_friction`
-/// (T~s). `observer` gets every accepted step (or every `sample_interval` of each segment) in
-/// the variables of `opts.formulation` (the integration itself is always Cartesian).
+/// The deployer of a stick-slip run: the sliding friction law and the brake's static friction
+/// T~s.
+#[derive(Debug, Clone, Copy)]
+pub struct StickSlip<'a> {
+    /// The friction law the tether slides under.
+    pub law: &'a TensionLaw,
+    /// The brake's static friction T~s.
+    pub nd_static_friction: f64,
+}
+
+/// Integrates one deployment with the stick-slip brake `brake`. `observer` gets every accepted
+/// step (or every `sample_interval` of each segment) in the variables of `opts.formulation` (the
+/// integration itself is always Cartesian).
 pub fn deploy_stick_slip(
-    law: &TensionLaw,
-    nd_static_friction: f64,
+    brake: &StickSlip<'_>,
     nd_speed: f64,
     ip: InitialPosition,
     opts: &SweepOptions,
@@ -66,36 +75,97 @@ pub fn deploy_stick_slip(
     observer: &mut dyn FnMut(f64, &[f64; 6]),
 ) -> (DeployEnd, Stats) {
     let y0 = Cartesian::initial_state(ip, opts.eps, nd_speed);
-    let r = stick_slip_from(
-        law,
-        nd_static_friction,
-        y0,
-        Phase::Sliding,
-        opts,
-        sample_interval,
-        observer,
-    );
+    let r = stick_slip_from(brake, y0, Phase::Sliding, opts, sample_interval, observer);
     (r.end, r.stats)
+}
+
+/// Decides, at L~' = 0 (a stop or a taut snap), whether the tether is held or slides under the
+/// static friction `ts` (the radial velocity left is removed first).
+fn decide(y: &mut [f64; 6], ts: f64) -> Phase {
+    remove_radial_velocity(y);
+    if demanded_tension(y) > ts {
+        Phase::Sliding
+    } else {
+        Phase::Held
+    }
+}
+
+/// The systems of the three phases, integrated with one method and one set of options.
+struct Phases {
+    method: Method,
+    so: Options,
+    sliding: Cartesian,
+    free: Cartesian,
+    /// The static friction T~s in force.
+    ts: f64,
+}
+
+impl Phases {
+    /// One segment in `phase` from `(t, y)` (held length `hold`) up to its terminal event or the
+    /// time limit `t_max`.
+    fn segment(
+        &self,
+        phase: Phase,
+        (t, y): (f64, [f64; 6]),
+        hold: f64,
+        t_max: f64,
+        observer: &mut dyn FnMut(f64, &[f64; 6]),
+    ) -> tetherdyn_numerics::Solution<6> {
+        let (method, so, span) = (self.method, &self.so, Span::new(t, y, t_max));
+        let ts = self.ts;
+        match phase {
+            Phase::Sliding => {
+                let events = crate::short::ip::cartesian_end_events();
+                solve(method, &self.sliding, &span, so, &events, observer)
+            }
+            Phase::Held => {
+                let slide = move |_t: f64, y: &[f64; 6]| demanded_tension(y) - ts;
+                let slack = |_t: f64, y: &[f64; 6]| demanded_tension(y);
+                let events = [
+                    Event {
+                        g: &slide,
+                        direction: Direction::Rising,
+                        terminal: true,
+                    },
+                    Event {
+                        g: &slack,
+                        direction: Direction::Falling,
+                        terminal: true,
+                    },
+                ];
+                solve(method, &Held, &span, so, &events, observer)
+            }
+            Phase::Slack => {
+                let h2 = hold * hold;
+                let taut = move |_t: f64, y: &[f64; 6]| y[0] * y[0] + y[1] * y[1] + y[2] * y[2] - h2;
+                let events = [Event {
+                    g: &taut,
+                    direction: Direction::Rising,
+                    terminal: true,
+                }];
+                solve(method, &self.free, &span, so, &events, observer)
+            }
+        }
+    }
 }
 
 /// The stick-slip run from the Cartesian state `y0` at t~ = 0 in phase `start` (for `Held` and
 /// `Slack` the held length is |r~(0)|; a `Held` start removes the radial velocity first).
 pub fn stick_slip_from(
-    law: &TensionLaw,
-    nd_static_friction: f64,
+    brake: &StickSlip<'_>,
     y0: [f64; 6],
     start: BrakePhase,
     opts: &SweepOptions,
     sample_interval: Option<f64>,
     observer: &mut dyn FnMut(f64, &[f64; 6]),
 ) -> StickSlipRun {
+    let law = brake.law;
     let so = Options {
         rtol: opts.rtol,
         atol: opts.atol,
         sample_interval,
         ..Options::default()
     };
-    let method: Method = opts.method.into();
     let spherical = opts.formulation == Formulation::Spherical;
     let mut obs = |t: f64, y: &[f64; 6]| {
         if spherical {
@@ -106,31 +176,25 @@ pub fn stick_slip_from(
     };
     // A static friction below the sliding friction at rest would let the sliding law reel the
     // tether in; it is taken as that friction (the CLI refuses such input).
-    let ts = nd_static_friction.max(law.tension(opts.eps, 0.0));
-    let sliding = Cartesian { law: *law };
-    let free = Cartesian {
-        law: TensionLaw::Constant { nd_tension: 0.0 },
+    let ts = brake.nd_static_friction.max(law.tension(opts.eps, 0.0));
+    let phases = Phases {
+        method: opts.method.into(),
+        so,
+        sliding: Cartesian { law: *law },
+        free: Cartesian {
+            law: TensionLaw::Constant { nd_tension: 0.0 },
+        },
+        ts,
     };
-    let slide = move |_t: f64, y: &[f64; 6]| demanded_tension(y) - ts;
-    let slack = |_t: f64, y: &[f64; 6]| demanded_tension(y);
     let mut stats = Stats::default();
     let mut t = 0.0;
-    // Decide, at L~' = 0 (a stop or a taut snap), whether the tether is held or slides.
-    let decide = |y: &mut [f64; 6]| -> Phase {
-        remove_radial_velocity(y);
-        if demanded_tension(y) > ts {
-            Phase::Sliding
-        } else {
-            Phase::Held
-        }
-    };
     let mut y = y0;
     let mut phase = start;
     let mut hold = Cartesian::length(&y);
     let mut switches = 0usize;
     let mut log = vec![(0.0, start)];
     if start == Phase::Held {
-        phase = decide(&mut y);
+        phase = decide(&mut y, ts);
         if phase != start {
             log.push((0.0, phase));
         }
@@ -152,58 +216,7 @@ pub fn stick_slip_from(
                 obs(tt, yy)
             }
         };
-        let sol = match phase {
-            Phase::Sliding => {
-                let events = crate::short::ip::cartesian_end_events();
-                solve(
-                    method,
-                    &sliding,
-                    &Span::new(t, y, opts.t_max),
-                    &so,
-                    &events,
-                    &mut seg_obs,
-                )
-            }
-            Phase::Held => {
-                let events = [
-                    Event {
-                        g: &slide,
-                        direction: Direction::Rising,
-                        terminal: true,
-                    },
-                    Event {
-                        g: &slack,
-                        direction: Direction::Falling,
-                        terminal: true,
-                    },
-                ];
-                solve(
-                    method,
-                    &Held,
-                    &Span::new(t, y, opts.t_max),
-                    &so,
-                    &events,
-                    &mut seg_obs,
-                )
-            }
-            Phase::Slack => {
-                let h2 = hold * hold;
-                let taut = move |_t: f64, y: &[f64; 6]| y[0] * y[0] + y[1] * y[1] + y[2] * y[2] - h2;
-                let events = [Event {
-                    g: &taut,
-                    direction: Direction::Rising,
-                    terminal: true,
-                }];
-                solve(
-                    method,
-                    &free,
-                    &Span::new(t, y, opts.t_max),
-                    &so,
-                    &events,
-                    &mut seg_obs,
-                )
-            }
-        };
+        let sol = phases.segment(phase, (t, y), hold, opts.t_max, &mut seg_obs);
         stats.accepted += sol.stats.accepted;
         stats.rejected += sol.stats.rejected;
         stats.rhs_evals += sol.stats.rhs_evals;
@@ -223,7 +236,7 @@ pub fn stick_slip_from(
         phase = match (phase, event) {
             (Phase::Sliding, 1) => break Outcome::Full,
             (Phase::Sliding, _) => {
-                let p = decide(&mut y);
+                let p = decide(&mut y, ts);
                 if p == Phase::Held {
                     hold = Cartesian::length(&y);
                 }
@@ -237,7 +250,7 @@ pub fn stick_slip_from(
                 for v in y.iter_mut().take(3) {
                     *v *= hold / r;
                 }
-                decide(&mut y)
+                decide(&mut y, ts)
             }
         };
         log.push((t, phase));

@@ -8,7 +8,7 @@
 
 use crate::error::InputError;
 use crate::mission::Resolved;
-use crate::short::brake::{stick_slip_from, BrakePhase};
+use crate::short::brake::{stick_slip_from, BrakePhase, StickSlip};
 use crate::short::control::{run_feedback, run_prescribed, sample_of, ControlEvent, Libration, Sample};
 use crate::short::sweep::{deploy_scalar, deploy_scalar_sampled, SweepOptions};
 use serde::Serialize;
@@ -243,15 +243,19 @@ pub fn deploy(
         // the demanded tension the brake supplies; slack: 0) and the report its events.
         let law = m.law;
         let ts = ts.max(law.tension(opts.eps, 0.0));
+        let brake = StickSlip {
+            law: &law,
+            nd_static_friction: ts,
+        };
         let y0 = Cartesian::initial_state(ip, opts.eps, m.nd.nd_speed);
-        let first = stick_slip_from(&law, ts, y0, BrakePhase::Sliding, &opts, None, &mut |_, _| {});
+        let first = stick_slip_from(&brake, y0, BrakePhase::Sliding, &opts, None, &mut |_, _| {});
         let dt = (first.end.stop_time / 500.0).max(1e-12);
         let cart = SweepOptions {
             formulation: Formulation::Cartesian,
             ..opts
         };
         let mut raw: Vec<(f64, [f64; 6])> = Vec::new();
-        let r = stick_slip_from(&law, ts, y0, BrakePhase::Sliding, &cart, Some(dt), &mut |t, y| {
+        let r = stick_slip_from(&brake, y0, BrakePhase::Sliding, &cart, Some(dt), &mut |t, y| {
             raw.push((t, *y))
         });
         let phase_at = |t: f64| {

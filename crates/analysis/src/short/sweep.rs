@@ -47,15 +47,11 @@ pub fn deploy_scalar_sampled(
         return crate::short::control::deploy_feedback_scalar(law, nd_speed, ip, opts, observer);
     }
     if let Some(ts) = opts.brake.static_friction(law.tension(opts.eps, 0.0)) {
-        return crate::short::brake::deploy_stick_slip(
+        let brake = crate::short::brake::StickSlip {
             law,
-            ts,
-            nd_speed,
-            ip,
-            opts,
-            sample_interval,
-            observer,
-        );
+            nd_static_friction: ts,
+        };
+        return crate::short::brake::deploy_stick_slip(&brake, nd_speed, ip, opts, sample_interval, observer);
     }
     let so = Options {
         rtol: opts.rtol,

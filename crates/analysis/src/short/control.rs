@@ -228,22 +228,34 @@ fn l_ld(formulation: Formulation, y: &[f64; 6]) -> (f64, f64) {
     }
 }
 
-/// Integrates `sys` from (t0, y0) to t_end with the feedback run's events; returns the solution.
-#[allow(clippy::too_many_arguments)]
-fn integrate<S: tetherdyn_numerics::OdeSystem<6>>(
-    sys: &S,
-    law: &TensionLaw,
+/// What every segment of a feedback run shares: the law, the formulation's variables, the
+/// sweep's eps, the end conditions and the integrator.
+struct FeedbackCtx<'a> {
+    law: &'a TensionLaw,
     formulation: Formulation,
     eps: f64,
-    settings: &FeedbackSettings,
-    with_reach: bool,
+    settings: &'a FeedbackSettings,
     method: Method,
-    so: &Options,
-    t0: f64,
-    y0: [f64; 6],
-    t_end: f64,
+    so: &'a Options,
+}
+
+/// Integrates `sys` over `span` with the feedback run's events (the length-reached event and the
+/// saturation and rate events only `with_reach`); returns the solution.
+fn integrate<S: tetherdyn_numerics::OdeSystem<6>>(
+    sys: &S,
+    ctx: &FeedbackCtx<'_>,
+    span: &Span<6>,
+    with_reach: bool,
     observer: &mut dyn FnMut(f64, &[f64; 6]),
 ) -> tetherdyn_numerics::Solution<6> {
+    let FeedbackCtx {
+        law,
+        formulation,
+        eps,
+        settings,
+        method,
+        so,
+    } = *ctx;
     let Some((lc, nd_min, nd_max)) = law.controlled() else {
         unreachable!("feedback or reference law")
     };
@@ -298,7 +310,7 @@ fn integrate<S: tetherdyn_numerics::OdeSystem<6>>(
         },
     ];
     let n = if with_reach { 6 } else { 2 };
-    solve(method, sys, &Span::new(t0, y0, t_end), so, &events[..n], observer)
+    solve(method, sys, span, so, &events[..n], observer)
 }
 
 const EV_FULL: usize = 0;
@@ -364,13 +376,20 @@ pub fn feedback_raw(
     };
     let cart = Cartesian { law: *law };
     let sph = Spherical { law: *law };
-    let run = |t0: f64, y0: [f64; 6], t_end: f64, reach: bool, obs: &mut dyn FnMut(f64, &[f64; 6])| match f {
-        Formulation::Cartesian => integrate(
-            &cart, law, f, opts.eps, settings, reach, method, &so, t0, y0, t_end, obs,
-        ),
-        Formulation::Spherical => integrate(
-            &sph, law, f, opts.eps, settings, reach, method, &so, t0, y0, t_end, obs,
-        ),
+    let ctx = FeedbackCtx {
+        law,
+        formulation: f,
+        eps: opts.eps,
+        settings,
+        method,
+        so: &so,
+    };
+    let run = |t0: f64, y0: [f64; 6], t_end: f64, reach: bool, obs: &mut dyn FnMut(f64, &[f64; 6])| {
+        let span = Span::new(t0, y0, t_end);
+        match f {
+            Formulation::Cartesian => integrate(&cart, &ctx, &span, reach, obs),
+            Formulation::Spherical => integrate(&sph, &ctx, &span, reach, obs),
+        }
     };
     let y0 = match f {
         Formulation::Cartesian => Cartesian::initial_state(ip, opts.eps, nd_speed),

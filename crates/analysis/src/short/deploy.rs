@@ -212,8 +212,53 @@ pub fn deploy(
     let ip = InitialPosition::from_deg(theta, phi);
 
     let mut samples: Vec<Sample> = Vec::new();
-    let out = if let Some(profile) = &m.prescribed {
-        let r = run_prescribed(profile, ip.theta0_rad, ip.phi0_rad, &opts, true, &mut |s| {
+    let out = run_law(m, ip, &opts, &mut samples);
+    if out.outcome == "integration_failed" {
+        return Err(DeployError::Integration(format!(
+            "integration: the integration failed at theta0 = {theta} deg, phi0 = {phi} deg after {} accepted \
+             and {} rejected steps (step-size underflow, a non-finite state or the step budget spent); \
+             the mission or the tolerances are outside what the integrator resolves",
+            out.steps,
+            out.rejected
+        )));
+    }
+    let sc = Scales::of(m);
+    let rows = rows_of(&sc, &samples);
+    if rows.iter().any(|r| {
+        !(r.length_frac.is_finite()
+            && r.theta_deg.is_finite()
+            && r.phi_deg.is_finite()
+            && r.tension_nd.is_finite())
+    }) {
+        return Err(DeployError::Input(InputError::field(
+            "mission",
+            "the integration produced non-finite values; check the inputs",
+        )));
+    }
+    let with_tension = law_name(m) != "constant" || m.brake.is_stick_slip();
+    let marker = out.libration.map(|_| out.end.t);
+    let summary = summary_of(m, &out, &samples, (theta, phi), opts.formulation);
+    Ok(Deployment {
+        summary,
+        rows,
+        with_tension,
+        marker,
+    })
+}
+
+/// The law's name in the report ("prescribed" for a prescribed length).
+fn law_name(m: &Resolved) -> &'static str {
+    if m.prescribed.is_some() {
+        "prescribed"
+    } else {
+        m.law.name()
+    }
+}
+
+/// Runs the mission's law from `ip`, its samples into `samples`.
+fn run_law(m: &Resolved, ip: InitialPosition, opts: &SweepOptions, samples: &mut Vec<Sample>) -> RunOut {
+    if let Some(profile) = &m.prescribed {
+        let r = run_prescribed(profile, ip.theta0_rad, ip.phi0_rad, opts, true, &mut |s| {
             samples.push(*s)
         });
         RunOut {
@@ -226,7 +271,7 @@ pub fn deploy(
             rhs_evals: r.stats.rhs_evals,
         }
     } else if m.law.controlled().is_some() {
-        let r = run_feedback(&m.law, m.nd.nd_speed, ip, &opts, &m.feedback, &mut |s| {
+        let r = run_feedback(&m.law, m.nd.nd_speed, ip, opts, &m.feedback, &mut |s| {
             samples.push(*s)
         });
         RunOut {
@@ -239,115 +284,155 @@ pub fn deploy(
             rhs_evals: r.stats.rhs_evals,
         }
     } else if let Some(ts) = opts.brake.static_friction(m.law.tension(opts.eps, 0.0)) {
-        // Stick-slip brake: the phase log gives each sample its tension (sliding: the law; held:
-        // the demanded tension the brake supplies; slack: 0) and the report its events.
-        let law = m.law;
-        let ts = ts.max(law.tension(opts.eps, 0.0));
-        let brake = StickSlip {
-            law: &law,
-            nd_static_friction: ts,
-        };
-        let y0 = Cartesian::initial_state(ip, opts.eps, m.nd.nd_speed);
-        let first = stick_slip_from(&brake, y0, BrakePhase::Sliding, &opts, None, &mut |_, _| {});
-        let dt = (first.end.stop_time / 500.0).max(1e-12);
-        let cart = SweepOptions {
-            formulation: Formulation::Cartesian,
-            ..opts
-        };
-        let mut raw: Vec<(f64, [f64; 6])> = Vec::new();
-        let r = stick_slip_from(&brake, y0, BrakePhase::Sliding, &cart, Some(dt), &mut |t, y| {
-            raw.push((t, *y))
-        });
-        let phase_at = |t: f64| {
-            // The phase of the segment holding t (a switch time belongs to the segment it ends).
-            let k = r.switches.partition_point(|s| s.0 < t).max(1) - 1;
-            r.switches[k].1
-        };
-        for (t, y) in &raw {
-            // The law's tension while sliding; held: the demanded tension the brake supplies.
-            let mut smp = sample_of(Formulation::Cartesian, &law, *t, y);
-            match phase_at(*t) {
-                BrakePhase::Sliding => {}
-                BrakePhase::Held => smp.tension = demanded_tension(y),
-                BrakePhase::Slack => smp.tension = 0.0,
-            }
-            samples.push(smp);
-        }
-        let events = r
-            .switches
-            .iter()
-            .skip(1)
-            .map(|&(t, p)| {
-                let k = raw.partition_point(|x| x.0 < t).min(raw.len() - 1);
-                let y = &raw[k].1;
-                ControlEvent {
-                    name: match p {
-                        BrakePhase::Sliding => "slides",
-                        BrakePhase::Held => "held",
-                        BrakePhase::Slack => "slack",
-                    },
-                    t,
-                    length: Cartesian::length(y),
-                    length_rate: Cartesian::length_rate(y),
-                }
-            })
-            .collect();
-        let last = *samples.last().expect("the observer sees the start");
-        RunOut {
-            outcome: r.end.outcome.as_str(),
-            end: Sample {
-                t: r.end.stop_time,
-                length: r.end.final_fraction,
-                ..last
-            },
-            events,
-            libration: None,
-            steps: r.end.steps,
-            rejected: r.end.rejected,
-            rhs_evals: r.stats.rhs_evals,
-        }
+        run_stick_slip(m, ts, ip, opts, samples)
     } else {
-        let law = m.law;
-        let form = opts.formulation;
-        // A first pass finds the stop time; the second, identical integration samples its dense
-        // output 500 times for a smooth time series (the step ends alone are too coarse to plot).
-        let (first, _) = deploy_scalar(&m.law, m.nd.nd_speed, ip, &opts, &mut |_, _| {});
-        let dt = (first.stop_time / 500.0).max(1e-12);
-        let (end, stats) = deploy_scalar_sampled(&m.law, m.nd.nd_speed, ip, &opts, Some(dt), &mut |t, y| {
-            samples.push(sample_of(form, &law, t, y))
-        });
-        let last = *samples.last().expect("the observer sees the start");
-        RunOut {
-            outcome: end.outcome.as_str(),
-            end: Sample {
-                t: end.stop_time,
-                length: end.final_fraction,
-                ..last
-            },
-            events: Vec::new(),
-            libration: None,
-            steps: end.steps,
-            rejected: end.rejected,
-            rhs_evals: stats.rhs_evals,
-        }
-    };
-    if out.outcome == "integration_failed" {
-        return Err(DeployError::Integration(format!(
-            "integration: the integration failed at theta0 = {theta} deg, phi0 = {phi} deg after {} accepted \
-             and {} rejected steps (step-size underflow, a non-finite state or the step budget spent); \
-             the mission or the tolerances are outside what the integrator resolves",
-            out.steps,
-            out.rejected
-        )));
+        run_friction(m, ip, opts, samples)
     }
-    let omega = m.dim.as_ref().map(|d| d.orbital_rate());
-    let lf = m.dim.as_ref().map(|d| d.length_m);
-    let vscale = omega.zip(lf).map(|(w, l)| w * l);
-    let fscale = m
-        .dim
-        .as_ref()
-        .map(|d| d.mass_kg * d.length_m * d.orbital_rate().powi(2));
-    let rows: Vec<TrajectoryRow> = samples
+}
+
+/// The stick-slip brake's run (static friction `ts`).
+fn run_stick_slip(
+    m: &Resolved,
+    ts: f64,
+    ip: InitialPosition,
+    opts: &SweepOptions,
+    samples: &mut Vec<Sample>,
+) -> RunOut {
+    // Stick-slip brake: the phase log gives each sample its tension (sliding: the law; held:
+    // the demanded tension the brake supplies; slack: 0) and the report its events.
+    let law = m.law;
+    let ts = ts.max(law.tension(opts.eps, 0.0));
+    let brake = StickSlip {
+        law: &law,
+        nd_static_friction: ts,
+    };
+    let y0 = Cartesian::initial_state(ip, opts.eps, m.nd.nd_speed);
+    let first = stick_slip_from(&brake, y0, BrakePhase::Sliding, opts, None, &mut |_, _| {});
+    let dt = (first.end.stop_time / 500.0).max(1e-12);
+    let cart = SweepOptions {
+        formulation: Formulation::Cartesian,
+        ..*opts
+    };
+    let mut raw: Vec<(f64, [f64; 6])> = Vec::new();
+    let r = stick_slip_from(&brake, y0, BrakePhase::Sliding, &cart, Some(dt), &mut |t, y| {
+        raw.push((t, *y))
+    });
+    let phase_at = |t: f64| {
+        // The phase of the segment holding t (a switch time belongs to the segment it ends).
+        let k = r.switches.partition_point(|s| s.0 < t).max(1) - 1;
+        r.switches[k].1
+    };
+    for (t, y) in &raw {
+        // The law's tension while sliding; held: the demanded tension the brake supplies.
+        let mut smp = sample_of(Formulation::Cartesian, &law, *t, y);
+        match phase_at(*t) {
+            BrakePhase::Sliding => {}
+            BrakePhase::Held => smp.tension = demanded_tension(y),
+            BrakePhase::Slack => smp.tension = 0.0,
+        }
+        samples.push(smp);
+    }
+    let events = r
+        .switches
+        .iter()
+        .skip(1)
+        .map(|&(t, p)| {
+            let k = raw.partition_point(|x| x.0 < t).min(raw.len() - 1);
+            let y = &raw[k].1;
+            ControlEvent {
+                name: match p {
+                    BrakePhase::Sliding => "slides",
+                    BrakePhase::Held => "held",
+                    BrakePhase::Slack => "slack",
+                },
+                t,
+                length: Cartesian::length(y),
+                length_rate: Cartesian::length_rate(y),
+            }
+        })
+        .collect();
+    let last = *samples.last().expect("the observer sees the start");
+    RunOut {
+        outcome: r.end.outcome.as_str(),
+        end: Sample {
+            t: r.end.stop_time,
+            length: r.end.final_fraction,
+            ..last
+        },
+        events,
+        libration: None,
+        steps: r.end.steps,
+        rejected: r.end.rejected,
+        rhs_evals: r.stats.rhs_evals,
+    }
+}
+
+/// The friction law's run without a brake.
+fn run_friction(m: &Resolved, ip: InitialPosition, opts: &SweepOptions, samples: &mut Vec<Sample>) -> RunOut {
+    let law = m.law;
+    let form = opts.formulation;
+    // A first pass finds the stop time; the second, identical integration samples its dense
+    // output 500 times for a smooth time series (the step ends alone are too coarse to plot).
+    let (first, _) = deploy_scalar(&m.law, m.nd.nd_speed, ip, opts, &mut |_, _| {});
+    let dt = (first.stop_time / 500.0).max(1e-12);
+    let (end, stats) = deploy_scalar_sampled(&m.law, m.nd.nd_speed, ip, opts, Some(dt), &mut |t, y| {
+        samples.push(sample_of(form, &law, t, y))
+    });
+    let last = *samples.last().expect("the observer sees the start");
+    RunOut {
+        outcome: end.outcome.as_str(),
+        end: Sample {
+            t: end.stop_time,
+            length: end.final_fraction,
+            ..last
+        },
+        events: Vec::new(),
+        libration: None,
+        steps: end.steps,
+        rejected: end.rejected,
+        rhs_evals: stats.rhs_evals,
+    }
+}
+
+/// The dimensional scales of a mission (`None` for a nondimensional one).
+struct Scales {
+    /// Orbital rate Omega, 1/s.
+    omega: Option<f64>,
+    /// Full length Lf, m.
+    lf: Option<f64>,
+    /// Speed scale Omega Lf, m/s.
+    vscale: Option<f64>,
+    /// Force scale mbar Lf Omega^2, N.
+    fscale: Option<f64>,
+}
+
+impl Scales {
+    fn of(m: &Resolved) -> Scales {
+        let omega = m.dim.as_ref().map(|d| d.orbital_rate());
+        let lf = m.dim.as_ref().map(|d| d.length_m);
+        let vscale = omega.zip(lf).map(|(w, l)| w * l);
+        let fscale = m
+            .dim
+            .as_ref()
+            .map(|d| d.mass_kg * d.length_m * d.orbital_rate().powi(2));
+        Scales {
+            omega,
+            lf,
+            vscale,
+            fscale,
+        }
+    }
+}
+
+/// The time-series rows of the samples.
+fn rows_of(sc: &Scales, samples: &[Sample]) -> Vec<TrajectoryRow> {
+    let Scales {
+        omega,
+        lf,
+        vscale,
+        fscale,
+    } = *sc;
+    samples
         .iter()
         .map(|s| TrajectoryRow {
             t_nd: s.t,
@@ -363,18 +448,23 @@ pub fn deploy(
             tension_nd: s.tension,
             tension_n: fscale.map(|f| s.tension * f),
         })
-        .collect();
-    if rows.iter().any(|r| {
-        !(r.length_frac.is_finite()
-            && r.theta_deg.is_finite()
-            && r.phi_deg.is_finite()
-            && r.tension_nd.is_finite())
-    }) {
-        return Err(DeployError::Input(InputError::field(
-            "mission",
-            "the integration produced non-finite values; check the inputs",
-        )));
-    }
+        .collect()
+}
+
+/// The run's summary; `(theta, phi)` the initial position in degrees.
+fn summary_of(
+    m: &Resolved,
+    out: &RunOut,
+    samples: &[Sample],
+    (theta, phi): (f64, f64),
+    formulation: Formulation,
+) -> DeploySummary {
+    let Scales {
+        omega,
+        lf,
+        vscale,
+        fscale,
+    } = Scales::of(m);
     let t_end = out.end.t;
     let upto = |s: &&Sample| s.t <= t_end;
     let theta_max = samples
@@ -388,14 +478,8 @@ pub fn deploy(
     let tmin = samples.iter().fold(f64::INFINITY, |a, s| a.min(s.tension));
     let tmax = samples.iter().fold(f64::NEG_INFINITY, |a, s| a.max(s.tension));
     let slack = out.events.iter().find(|e| e.name == "slack").map(|e| e.t);
-    let law_name = if m.prescribed.is_some() {
-        "prescribed"
-    } else {
-        m.law.name()
-    };
-    let with_tension = law_name != "constant" || m.brake.is_stick_slip();
-    let marker = out.libration.map(|_| t_end);
-    let summary = DeploySummary {
+    let law_name = law_name(m);
+    DeploySummary {
         outcome: out.outcome,
         law: law_name,
         brake: m.brake.name(),
@@ -441,14 +525,8 @@ pub fn deploy(
         steps: out.steps,
         rejected_steps: out.rejected,
         rhs_evaluations: out.rhs_evals,
-        formulation: m.prescribed.is_none().then_some(opts.formulation),
-    };
-    Ok(Deployment {
-        summary,
-        rows,
-        with_tension,
-        marker,
-    })
+        formulation: m.prescribed.is_none().then_some(formulation),
+    }
 }
 
 #[cfg(test)]

@@ -13,6 +13,8 @@
 use crate::figures::{render, render_to};
 use crate::{axis_formatter, tick_label, FONT};
 use anyhow::Result;
+use plotters::coord::cartesian::Cartesian2d;
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -572,32 +574,91 @@ where
         )?;
     }
     if plane.cell_values && cell >= 16.0 {
-        let size = if cell >= 40.0 { 12 } else { 9 };
-        for it in 0..nt {
-            for is in 0..ns {
-                let v = values[it][is];
-                let text = format!("{v:.0}");
-                let style = TextStyle::from((FONT, size).into_font())
-                    .color(if v > 55.0 { &BLACK } else { &WHITE })
-                    .pos(Pos::new(HPos::Center, VPos::Center));
-                let (w, h) = root.estimate_text_size(&text, &style)?;
-                let (px, py) = chart.backend_coord(&(ux[is], uy[it]));
-                // The box stays inside the cell, clear of the target frame at its edge.
-                let (ax, ay) = chart.backend_coord(&(ex[is], ey[it]));
-                let (bx, by) = chart.backend_coord(&(ex[is + 1], ey[it + 1]));
-                let inset = (0.04 * (bx - ax) as f64) as i32 + 3;
-                let (half_w, half_h) = (w as i32 / 2 + 3, h as i32 / 2 + 2);
-                let boxed = [
-                    ((px - half_w).max(ax + inset), (py - half_h).max(by + inset)),
-                    ((px + half_w).min(bx - inset), (py + half_h).min(ay - inset)),
-                ];
-                root.draw(&Rectangle::new(boxed, grey(v).filled()))?;
-                root.draw(&Text::new(text, (px, py), style))?;
-            }
+        let cells = Cells {
+            ux: &ux,
+            uy: &uy,
+            ex: &ex,
+            ey: &ey,
+        };
+        draw_cell_values(&root, &chart, &cells, values, cell)?;
+    }
+    draw_marks(&root, &chart, plane, (lx, ly), cell)?;
+    chart.draw_series(std::iter::once(Rectangle::new(
+        [(x0, y0), (x1, y1)],
+        BLACK.stroke_width(1),
+    )))?;
+
+    draw_side(&side, metric, &contours, plane)?;
+    root.present()?;
+    Ok(())
+}
+
+/// The heatmap's chart: the plotted coordinates (u, v) of [`to_u`] on both axes.
+type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// The cells in plotted coordinates: centres (`ux`, `uy`) and edges (`ex`, `ey`).
+struct Cells<'a> {
+    ux: &'a [f64],
+    uy: &'a [f64],
+    ex: &'a [f64],
+    ey: &'a [f64],
+}
+
+/// Every cell's value (`values[it][is]`) on a small opaque box in its cell's shade, so that no
+/// contour line runs through a value; `cell` the smallest cell in pixels.
+fn draw_cell_values<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    chart: &Chart<'_, DB>,
+    cells: &Cells<'_>,
+    values: &[Vec<f64>],
+    cell: f64,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let Cells { ux, uy, ex, ey } = *cells;
+    let (nt, ns) = (uy.len(), ux.len());
+    let size = if cell >= 40.0 { 12 } else { 9 };
+    for it in 0..nt {
+        for is in 0..ns {
+            let v = values[it][is];
+            let text = format!("{v:.0}");
+            let style = TextStyle::from((FONT, size).into_font())
+                .color(if v > 55.0 { &BLACK } else { &WHITE })
+                .pos(Pos::new(HPos::Center, VPos::Center));
+            let (w, h) = root.estimate_text_size(&text, &style)?;
+            let (px, py) = chart.backend_coord(&(ux[is], uy[it]));
+            // The box stays inside the cell, clear of the target frame at its edge.
+            let (ax, ay) = chart.backend_coord(&(ex[is], ey[it]));
+            let (bx, by) = chart.backend_coord(&(ex[is + 1], ey[it + 1]));
+            let inset = (0.04 * (bx - ax) as f64) as i32 + 3;
+            let (half_w, half_h) = (w as i32 / 2 + 3, h as i32 / 2 + 2);
+            let boxed = [
+                ((px - half_w).max(ax + inset), (py - half_h).max(by + inset)),
+                ((px + half_w).min(bx - inset), (py + half_h).min(ay - inset)),
+            ];
+            root.draw(&Rectangle::new(boxed, grey(v).filled()))?;
+            root.draw(&Text::new(text, (px, py), style))?;
         }
     }
-    // Marked points inside the plotted range, each labelled on white above its circle (below it
-    // at the top edge), kept inside the plot.
+    Ok(())
+}
+
+/// The plane's marked points inside the plotted range, each labelled on white above its circle
+/// (below it at the top edge), kept inside the plot; `(lx, ly)`: log axes; `cell` the smallest
+/// cell in pixels.
+fn draw_marks<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    chart: &Chart<'_, DB>,
+    plane: &Plane,
+    (lx, ly): (bool, bool),
+    cell: f64,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let (xr, yr) = (chart.x_range(), chart.y_range());
+    let (x0, x1, y0, y1) = (xr.start, xr.end, yr.start, yr.end);
     let radius = (0.3 * cell).clamp(4.0, 16.0) as i32;
     let mark_style = TextStyle::from((FONT, if cell < 40.0 { 11 } else { 13 }).into_font()).color(&MARK);
     let (left, top) = chart.backend_coord(&(x0, y1));
@@ -623,11 +684,20 @@ where
         ))?;
         root.draw(&Text::new(m.label.clone(), (tx, ty), mark_style.clone()))?;
     }
-    chart.draw_series(std::iter::once(Rectangle::new(
-        [(x0, y0), (x1, y1)],
-        BLACK.stroke_width(1),
-    )))?;
+    Ok(())
+}
 
+/// The side panel: the shade bar (0 %, black, at the bottom to 100 %, white, at the top) and the
+/// legend of the contours drawn, the target frame and the marked points.
+fn draw_side<DB: DrawingBackend>(
+    side: &DrawingArea<DB, Shift>,
+    metric: Metric,
+    contours: &[Contour],
+    plane: &Plane,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
     // Shade bar: 0 % (black, bottom) to 100 % (white, top).
     let (bx0, bx1, by0, by1) = (24, 54, 70, 440);
     side.draw(&Text::new(
@@ -657,7 +727,7 @@ where
         side.draw(&Text::new("contours".to_string(), (bx0 - 10, y), (FONT, 14)))?;
         y += 26;
     }
-    for c in &contours {
+    for c in contours {
         side.draw(&PathElement::new(
             vec![(bx0 - 10, y + 7), (bx0 + 20, y + 7)],
             c.colour.stroke_width(c.width),
@@ -693,7 +763,6 @@ where
         side.draw(&Circle::new((bx0 + 5, y + 8), 8, MARK.stroke_width(3)))?;
         side.draw(&Text::new("marked point".to_string(), (bx0 + 28, y), (FONT, 13)))?;
     }
-    root.present()?;
     Ok(())
 }
 

@@ -59,6 +59,17 @@ fn grid(tens: &[f64], speeds: &[f64], opts: &SweepOptions) -> (f64, usize, usize
     (start.elapsed().as_secs_f64(), trajectories, ips)
 }
 
+/// What every case shares: repeats, sweep options, IP grid, the base mission's law and speed, and
+/// a one-thread pool.
+struct Bench {
+    reps: usize,
+    opts: SweepOptions,
+    g: IpGrid,
+    law: TensionLaw,
+    v0: f64,
+    one: rayon::ThreadPool,
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let quick = args.iter().any(|a| a == "--quick");
@@ -80,18 +91,34 @@ fn main() {
     println!("{:<48} {:>12} {:>14} {:>14}", "case", "time", "traj/s", "IPs/s");
 
     let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    let b = Bench {
+        reps,
+        opts,
+        g,
+        law,
+        v0,
+        one,
+    };
+    map_cases(&b);
+    lane_cases(&b);
+    scalar_case(&b);
+    grid_cases(&b, log101);
+}
+
+/// The default map, 1 thread and all threads, then without the phi mirror.
+fn map_cases(b: &Bench) {
     for (name, pool_threads) in [
         ("default map (1369 IPs), 1 thread", 1usize),
         ("default map (1369 IPs), all threads", 0),
     ] {
         let mut t = Vec::new();
         let mut n = 0;
-        for _ in 0..reps {
+        for _ in 0..b.reps {
             let s = Instant::now();
             let sw = if pool_threads == 1 {
-                one.install(|| sweep(&law, v0, &g, &opts))
+                b.one.install(|| sweep(&b.law, b.v0, &b.g, &b.opts))
             } else {
-                sweep(&law, v0, &g, &opts)
+                sweep(&b.law, b.v0, &b.g, &b.opts)
             };
             t.push(s.elapsed().as_secs_f64());
             n = sw.trajectories;
@@ -109,12 +136,12 @@ fn main() {
     {
         let o = SweepOptions {
             symmetry: false,
-            ..opts
+            ..b.opts
         };
         let mut t = Vec::new();
-        for _ in 0..reps {
+        for _ in 0..b.reps {
             let s = Instant::now();
-            one.install(|| sweep(&law, v0, &g, &o));
+            b.one.install(|| sweep(&b.law, b.v0, &b.g, &o));
             t.push(s.elapsed().as_secs_f64());
         }
         let m = median(t);
@@ -126,64 +153,76 @@ fn main() {
             1369.0 / m
         );
     }
-    // The same lanes built for the baseline instruction set (SSE2) instead of AVX2, 1 thread.
-    {
-        let mut jobs = Vec::new();
-        lane_jobs_for(&law, v0, &g, &opts, &mut jobs);
-        let bo = batch_options(&opts);
-        let mut out = vec![LaneOutcome::<6>::default(); jobs.len()];
-        for (name, avx) in [
-            ("default map lanes, AVX2 dispatch, 1 thread", true),
-            ("default map lanes, baseline SSE2, 1 thread", false),
-        ] {
-            let mut t = Vec::new();
-            for _ in 0..reps {
-                let s = Instant::now();
-                let mut p = CartesianLanes::<LANES>::default();
-                if avx {
-                    run_batch::<_, 6, LANES, 2>(&mut p, &jobs, &bo, &mut out);
-                } else {
-                    run_batch_baseline::<_, 6, LANES, 2>(&mut p, &jobs, &bo, &mut out);
-                }
-                t.push(s.elapsed().as_secs_f64());
-            }
-            let m = median(t);
-            println!(
-                "{:<48} {:>10.2}ms {:>14.0} {:>14}",
-                name,
-                m * 1e3,
-                jobs.len() as f64 / m,
-                ""
-            );
-        }
-    }
-    // Scalar (one trajectory at a time) DP5 on the same IPs, 1 thread.
-    {
-        let pts = g.points();
+}
+
+/// The default map's lanes with AVX2 dispatch and built for the baseline instruction set (SSE2), 1 thread.
+fn lane_cases(b: &Bench) {
+    let mut jobs = Vec::new();
+    lane_jobs_for(&b.law, b.v0, &b.g, &b.opts, &mut jobs);
+    let bo = batch_options(&b.opts);
+    let mut out = vec![LaneOutcome::<6>::default(); jobs.len()];
+    for (name, avx) in [
+        ("default map lanes, AVX2 dispatch, 1 thread", true),
+        ("default map lanes, baseline SSE2, 1 thread", false),
+    ] {
         let mut t = Vec::new();
-        for _ in 0..reps.min(5) {
+        for _ in 0..b.reps {
             let s = Instant::now();
-            let mut acc = 0.0;
-            for &(th, ph) in &pts {
-                acc += deploy_scalar(&law, v0, InitialPosition::from_deg(th, ph), &opts, &mut |_, _| {})
-                    .0
-                    .final_fraction;
+            let mut p = CartesianLanes::<LANES>::default();
+            if avx {
+                run_batch::<_, 6, LANES, 2>(&mut p, &jobs, &bo, &mut out);
+            } else {
+                run_batch_baseline::<_, 6, LANES, 2>(&mut p, &jobs, &bo, &mut out);
             }
-            assert!(acc > 0.0);
             t.push(s.elapsed().as_secs_f64());
         }
         let m = median(t);
         println!(
-            "{:<48} {:>10.2}ms {:>14.0} {:>14.0}",
-            "default map, scalar DP5, no mirror, 1 thread",
+            "{:<48} {:>10.2}ms {:>14.0} {:>14}",
+            name,
             m * 1e3,
-            1369.0 / m,
-            1369.0 / m
+            jobs.len() as f64 / m,
+            ""
         );
     }
-    // Grids over the dissertation's ranges.
+}
+
+/// Scalar (one trajectory at a time) DP5 on the same IPs, 1 thread.
+fn scalar_case(b: &Bench) {
+    let pts = b.g.points();
+    let mut t = Vec::new();
+    for _ in 0..b.reps.min(5) {
+        let s = Instant::now();
+        let mut acc = 0.0;
+        for &(th, ph) in &pts {
+            acc += deploy_scalar(
+                &b.law,
+                b.v0,
+                InitialPosition::from_deg(th, ph),
+                &b.opts,
+                &mut |_, _| {},
+            )
+            .0
+            .final_fraction;
+        }
+        assert!(acc > 0.0);
+        t.push(s.elapsed().as_secs_f64());
+    }
+    let m = median(t);
+    println!(
+        "{:<48} {:>10.2}ms {:>14.0} {:>14.0}",
+        "default map, scalar DP5, no mirror, 1 thread",
+        m * 1e3,
+        1369.0 / m,
+        1369.0 / m
+    );
+}
+
+/// Grids over the dissertation's ranges (and the 101 x 101 log plot with `log101`).
+fn grid_cases(b: &Bench, log101: bool) {
+    let (opts, one) = (&b.opts, &b.one);
     let lin = (axis(0.1, 220.0, 30, false), axis(0.2, 22.0, 30, false));
-    let (s, n, ips) = grid(&lin.0, &lin.1, &opts);
+    let (s, n, ips) = grid(&lin.0, &lin.1, opts);
     println!(
         "{:<48} {:>11.2}s {:>14.0} {:>14.0}",
         "30 x 30 grid (1.23 M IPs), all threads",
@@ -192,7 +231,7 @@ fn main() {
         ips as f64 / s
     );
     let lg = (axis(0.1, 220.0, 30, true), axis(0.2, 22.0, 30, true));
-    let (s, n, ips) = grid(&lg.0, &lg.1, &opts);
+    let (s, n, ips) = grid(&lg.0, &lg.1, opts);
     println!(
         "{:<48} {:>11.2}s {:>14.0} {:>14.0}",
         "30 x 30 log grid, all threads",
@@ -200,7 +239,7 @@ fn main() {
         n as f64 / s,
         ips as f64 / s
     );
-    let (s, n, ips) = one.install(|| grid(&lg.0, &lg.1, &opts));
+    let (s, n, ips) = one.install(|| grid(&lg.0, &lg.1, opts));
     println!(
         "{:<48} {:>11.2}s {:>14.0} {:>14.0}",
         "30 x 30 log grid, 1 thread",
@@ -210,7 +249,7 @@ fn main() {
     );
     if log101 {
         let lg = (axis(0.1, 220.0, 101, true), axis(0.2, 22.0, 101, true));
-        let (s, n, ips) = grid(&lg.0, &lg.1, &opts);
+        let (s, n, ips) = grid(&lg.0, &lg.1, opts);
         println!(
             "{:<48} {:>11.2}s {:>14.0} {:>14.0}",
             "101 x 101 log plot (13.97 M IPs), all threads",

@@ -13,7 +13,7 @@
 
 #![allow(clippy::needless_range_loop)] // lane loops index several arrays by lane
 
-use crate::crossing::{brent, crosses, step_crossing, FILTER_SAFETY};
+use crate::crossing::{brent, crosses, step_crossing, StepEnds, FILTER_SAFETY};
 use crate::tableau::{DP5_A, DP5_D, DP5_E};
 use crate::Direction;
 
@@ -502,7 +502,7 @@ fn run_impl<P, const N: usize, const W: usize, const E: usize>(
                             gs[e]
                         };
                         let c = if e == 0 { &mut c0 } else { &mut other };
-                        roots[e] = step_crossing(&mut gf, g0, g1, r0, r1, dirs[e], tol, c);
+                        roots[e] = step_crossing(&mut gf, &StepEnds::new(g0, g1, r0, r1), dirs[e], tol, c);
                     }
                     // No event may cross unseen before the earliest crossing: check each other
                     // event's sign there, and locate a crossing on [0, s] where it has changed.

@@ -52,27 +52,50 @@ pub fn may_cross_inside(g0: f64, g1: f64, gd0: f64, gd1: f64, h: f64) -> bool {
     !finite || !(monotone || far)
 }
 
-/// The earliest crossing in `dir` inside one step, in s in (0, 1], from the end values `g0`, `g1`
-/// and the end slopes `sd0`, `sd1` = dg/ds: a sign change with g monotone at both ends (slopes of
-/// the sign of g1 − g0) is solved directly; a sign change otherwise, or a step that
-/// [`may_cross_inside`] flags, is searched by [`earliest_crossing`] (which lowers `closest`).
-#[allow(clippy::too_many_arguments)]
+/// The ends of one step of an event function g(s), s in [0, 1]: the values `g0` = g(0),
+/// `g1` = g(1) and the slopes `gd0`, `gd1` = dg/ds there.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepEnds {
+    /// g(0).
+    pub g0: f64,
+    /// g(1).
+    pub g1: f64,
+    /// dg/ds at s = 0.
+    pub gd0: f64,
+    /// dg/ds at s = 1.
+    pub gd1: f64,
+}
+
+impl StepEnds {
+    /// The ends from their values and slopes.
+    pub const fn new(g0: f64, g1: f64, gd0: f64, gd1: f64) -> Self {
+        StepEnds { g0, g1, gd0, gd1 }
+    }
+}
+
+/// The earliest crossing in `dir` inside one step, in s in (0, 1], from the step's `ends` (the
+/// values `g0`, `g1` and the slopes `sd0`, `sd1` = dg/ds): a sign change with g monotone at both
+/// ends (slopes of the sign of g1 − g0) is solved directly; a sign change otherwise, or a step
+/// that [`may_cross_inside`] flags, is searched by [`earliest_crossing`] (which lowers `closest`).
 pub fn step_crossing(
     g: &mut dyn FnMut(f64) -> f64,
-    g0: f64,
-    g1: f64,
-    sd0: f64,
-    sd1: f64,
+    ends: &StepEnds,
     dir: Direction,
     tol: f64,
     closest: &mut f64,
 ) -> Option<f64> {
+    let StepEnds {
+        g0,
+        g1,
+        gd0: sd0,
+        gd1: sd1,
+    } = *ends;
     let cross = crosses(dir, g0, g1);
     if cross && sd0 * sd1 > 0.0 && (g1 - g0) * sd0 > 0.0 {
         return Some(brent(g, 0.0, 1.0, g0, g1, tol));
     }
     if cross || may_cross_inside(g0, g1, sd0, sd1, 1.0) {
-        return earliest_crossing(g, g0, g1, sd0, sd1, dir, tol, closest);
+        return earliest_crossing(g, &StepEnds::new(g0, g1, sd0, sd1), dir, tol, closest);
     }
     None
 }
@@ -191,22 +214,19 @@ fn golden_toward_zero(g: &mut dyn FnMut(f64) -> f64, a: f64, b: f64, sign: f64) 
     }
 }
 
-/// The earliest crossing in `dir` of `g(s)` on (0, 1], where g(0) = `g0`, g(1) = `g1`, and
-/// `gd0`, `gd1` are dg/ds at the ends (used to look for an extremum right at an end). `tol` is the
-/// tolerance in s. Returns s on the already-crossed side of the root, or `None`. `closest` is
+/// The earliest crossing in `dir` of `g(s)` on (0, 1], where the `ends` give g(0) = `g0`,
+/// g(1) = `g1`, and `gd0`, `gd1` = dg/ds at the ends (used to look for an extremum right at an
+/// end). `tol` is the tolerance in s. Returns s on the already-crossed side of the root, or `None`. `closest` is
 /// lowered to the |g| of every extremum refined toward zero (the closest approach of a graze; for
 /// a pair found through its extremum, the |g| of the first crossed point found).
-#[allow(clippy::too_many_arguments)]
 pub fn earliest_crossing(
     g: &mut dyn FnMut(f64) -> f64,
-    g0: f64,
-    g1: f64,
-    gd0: f64,
-    gd1: f64,
+    ends: &StepEnds,
     dir: Direction,
     tol: f64,
     closest: &mut f64,
 ) -> Option<f64> {
+    let StepEnds { g0, g1, gd0, gd1 } = *ends;
     const M: usize = SAMPLES;
     let s: [f64; M + 1] = std::array::from_fn(|j| j as f64 / M as f64);
     let mut v = [0.0; M + 1];
@@ -314,18 +334,26 @@ mod tests {
                     "filter, c={c} depth={depth}"
                 );
                 let mut gm = g;
-                let r = earliest_crossing(&mut gm, g0, g1, gd0, gd1, Direction::Falling, 1e-14, &mut {
-                    f64::INFINITY
-                })
+                let r = earliest_crossing(
+                    &mut gm,
+                    &StepEnds::new(g0, g1, gd0, gd1),
+                    Direction::Falling,
+                    1e-14,
+                    &mut { f64::INFINITY },
+                )
                 .unwrap_or_else(|| panic!("missed c={c} depth={depth}"));
                 let exact = c - (depth / a).sqrt();
                 assert!((r - exact).abs() < 1e-9, "c={c} depth={depth}: {r} vs {exact}");
                 assert!(g(r) <= 0.0);
                 // The same pair is not a rising crossing's business... but its second root is.
                 let mut gm = g;
-                let r2 = earliest_crossing(&mut gm, g0, g1, gd0, gd1, Direction::Rising, 1e-14, &mut {
-                    f64::INFINITY
-                });
+                let r2 = earliest_crossing(
+                    &mut gm,
+                    &StepEnds::new(g0, g1, gd0, gd1),
+                    Direction::Rising,
+                    1e-14,
+                    &mut { f64::INFINITY },
+                );
                 if let Some(r2) = r2 {
                     assert!((r2 - (c + (depth / a).sqrt())).abs() < 1e-9);
                 }
@@ -342,10 +370,7 @@ mod tests {
             let mut gm = g;
             let r = earliest_crossing(
                 &mut gm,
-                g(0.0),
-                g(1.0),
-                -2.0 * c,
-                2.0 * (1.0 - c),
+                &StepEnds::new(g(0.0), g(1.0), -2.0 * c, 2.0 * (1.0 - c)),
                 Direction::Falling,
                 1e-14,
                 &mut { f64::INFINITY },
@@ -377,10 +402,7 @@ mod tests {
         let mut gm = g;
         let r = earliest_crossing(
             &mut gm,
-            g(0.0),
-            g(1.0),
-            -0.4,
-            -0.5,
+            &StepEnds::new(g(0.0), g(1.0), -0.4, -0.5),
             Direction::Falling,
             1e-14,
             &mut { f64::INFINITY },

@@ -1,7 +1,7 @@
 //! The driver: integrates with a [`Stepper`], locates event crossings on the dense output and
 //! reports them.
 
-use crate::crossing::{brent, crosses, may_cross_inside, step_crossing};
+use crate::crossing::{brent, crosses, may_cross_inside, step_crossing, StepEnds};
 use crate::stepper::{Method, Options, Stats, Stepper, Termination};
 use crate::{Direction, OdeSystem};
 
@@ -231,10 +231,7 @@ impl<const N: usize> Scratch<N> {
                 };
                 let r = step_crossing(
                     &mut gf,
-                    g0,
-                    g1,
-                    gd0 * h,
-                    gd1 * h,
+                    &StepEnds::new(g0, g1, gd0 * h, gd1 * h),
                     ev.direction,
                     tol,
                     &mut self.closest[i],

@@ -180,40 +180,75 @@ fn count_params(list: &[char]) -> usize {
         .count()
 }
 
-/// The `#[cfg(test)]` module bodies of `code`, as ranges of char indices.
-fn test_modules(code: &[char]) -> Vec<(usize, usize)> {
+/// The item after an attribute ending at byte `from` of `text`: other attributes and whitespace
+/// skipped, and a `pub` / `pub(crate)` visibility.
+fn item_after(text: &str, mut from: usize) -> &str {
+    loop {
+        let rest = text[from..].trim_start();
+        from = text.len() - rest.len();
+        if !rest.starts_with("#[") {
+            break;
+        }
+        let (mut depth, mut end) = (0i64, rest.len());
+        for (k, c) in rest.char_indices() {
+            match c {
+                '[' => depth += 1,
+                ']' => {
+                    depth -= 1;
+                    if depth == 0 {
+                        end = k + 1;
+                        break;
+                    }
+                }
+                _ => {}
+            }
+        }
+        from += end;
+    }
+    let rest = text[from..].trim_start();
+    rest.strip_prefix("pub(crate) ")
+        .or_else(|| rest.strip_prefix("pub "))
+        .unwrap_or(rest)
+}
+
+/// The `#[cfg(test)]` module bodies of `code`, as ranges of char indices, and the names of the
+/// `#[cfg(test)]` modules declared here with their body in a file of their own.
+fn test_modules(code: &[char]) -> (Vec<(usize, usize)>, Vec<String>) {
     let text: String = code.iter().collect();
-    let mut out = Vec::new();
+    let (mut bodies, mut files) = (Vec::new(), Vec::new());
     let mut from = 0;
     while let Some(at) = text[from..].find("#[cfg(test)]") {
         let start = from + at;
         from = start + 1;
-        // The item after the attribute: skip other attributes and whitespace.
-        let rest = &text[start + "#[cfg(test)]".len()..];
-        let trimmed = rest.trim_start();
-        let item = trimmed
-            .strip_prefix("pub(crate) ")
-            .or_else(|| trimmed.strip_prefix("pub "))
-            .unwrap_or(trimmed);
-        if item.starts_with("mod ") {
-            let brace = text[start..].find(['{', ';']).map(|b| start + b);
-            if let Some(b) = brace.filter(|&b| text[b..].starts_with('{')) {
-                // `text` and `code` index alike: the code is ASCII-safe only at brackets, so map
-                // the byte offset back to a char index.
+        let item = item_after(&text, start + "#[cfg(test)]".len());
+        let Some(decl) = item.strip_prefix("mod ") else {
+            continue;
+        };
+        let name: String = decl
+            .trim_start()
+            .chars()
+            .take_while(|c| c.is_alphanumeric() || *c == '_')
+            .collect();
+        let item_at = text.len() - item.len();
+        match text[item_at..].find(['{', ';']).map(|b| item_at + b) {
+            Some(b) if text[b..].starts_with('{') => {
+                // `text` indexes bytes, `code` chars: map the brace back to its char index.
                 let ci = text[..b].chars().count();
                 if let Some(end) = closing(code, ci) {
-                    out.push((ci, end));
+                    bodies.push((ci, end));
                 }
             }
+            Some(_) => files.push(name),
+            None => {}
         }
     }
-    out
+    (bodies, files)
 }
 
 /// Every function with a body in `text`, outside `#[cfg(test)]` modules.
 fn functions(text: &str) -> Vec<Function> {
     let code = code_only(text);
-    let skip = test_modules(&code);
+    let (skip, _) = test_modules(&code);
     let line_of = {
         let mut lines = Vec::with_capacity(code.len());
         let mut n = 1;
@@ -334,8 +369,28 @@ fn offenders() -> Vec<String> {
     for d in &dirs {
         sources(d, &mut files);
     }
+    // Files holding a `#[cfg(test)] mod name;`: `name.rs` or `name/mod.rs` beside a `lib.rs`,
+    // `main.rs` or `mod.rs`, else in the folder named after the declaring file.
+    let mut test_files = Vec::new();
+    for f in &files {
+        let text = std::fs::read_to_string(f).unwrap();
+        let (_, names) = test_modules(&code_only(&text));
+        let stem = f.file_stem().unwrap().to_string_lossy().into_owned();
+        let dir = if ["lib", "main", "mod"].contains(&stem.as_str()) {
+            f.parent().unwrap().to_path_buf()
+        } else {
+            f.with_extension("")
+        };
+        for n in names {
+            test_files.push(dir.join(format!("{n}.rs")));
+            test_files.push(dir.join(&n).join("mod.rs"));
+        }
+    }
     let mut bad = Vec::new();
     for f in files {
+        if test_files.contains(&f) {
+            continue;
+        }
         let rel = f
             .strip_prefix(&root)
             .unwrap()
@@ -390,10 +445,18 @@ impl X {
 mod tests {
     fn hidden(a: u8, b: u8, c: u8, d: u8, e: u8, f: u8, g: u8) {}
 }
+#[cfg(test)]
+#[allow(dead_code)]
+pub(crate) mod more_tests {
+    fn hidden_too(a: u8, b: u8, c: u8, d: u8, e: u8, f: u8, g: u8) {}
+}
+#[cfg(test)]
+mod in_a_file;
 "##;
     let f = functions(src);
     let got: Vec<(&str, usize, usize)> = f.iter().map(|f| (f.name.as_str(), f.lines, f.params)).collect();
     assert_eq!(got, vec![("a", 7, 3), ("b", 1, 1), ("c", 1, 1)]);
+    assert_eq!(test_modules(&code_only(src)).1, vec!["in_a_file".to_string()]);
 }
 
 /// Lists the current offenders without failing (run with `--nocapture` to read them).

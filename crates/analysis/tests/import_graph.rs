@@ -1,4 +1,5 @@
-//! The crate's modules import one another in one direction only: the graph of `crate::` and
+//! The crate's modules (and every other crate's of the repository) import one another in one
+//! direction only, and no CLI command imports another command: the graph of `crate::` and
 //! `super::` paths between the files of `src/` has no circle (issue 23, item 6). A module's own
 //! `mod` declarations are not edges, nor are the paths of its `#[cfg(test)]` unit tests; a path that names the crate root (`crate::InputError`) is
 //! not either, since `lib.rs` only declares modules and re-exports.
@@ -141,24 +142,65 @@ fn circle(graph: &BTreeMap<String, BTreeSet<String>>) -> Option<Vec<String>> {
     None
 }
 
-#[test]
-fn the_module_graph_has_no_circle() {
+/// The module graph of the crate whose sources are in `src` (relative to the workspace root).
+fn graph_of(src: &str) -> BTreeMap<String, BTreeSet<String>> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").join(src);
     let mut files = BTreeMap::new();
-    modules(
-        &Path::new(env!("CARGO_MANIFEST_DIR")).join("src"),
-        &[],
-        &mut files,
-    );
+    modules(&root, &[], &mut files);
+    assert!(!files.is_empty(), "no sources in {}", root.display());
     let known: BTreeSet<String> = files.keys().cloned().collect();
-    let graph: BTreeMap<String, BTreeSet<String>> = files
+    files
         .iter()
         .map(|(m, text)| (m.clone(), edges(m, text, &known)))
-        .collect();
+        .collect()
+}
+
+#[test]
+fn the_module_graph_has_no_circle() {
+    let graph = graph_of("crates/analysis/src");
     // The graph is what it claims to be: the edges the layering rests on are seen.
     assert!(graph["short::sweep"].contains("short::ip"));
     assert!(graph["short::grid"].contains("short::checkpoint"));
     assert!(graph["flights"].contains("validation::case"));
     if let Some(c) = circle(&graph) {
         panic!("import circle: {}", c.join(" -> "));
+    }
+}
+
+/// Every other crate of the repository (the workspace's members with sources) has no circle
+/// either, and no CLI command imports another command.
+#[test]
+fn no_crate_of_the_repository_has_a_circle_and_no_command_imports_another() {
+    let manifest = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../Cargo.toml"))
+        .expect("workspace manifest");
+    let members: Vec<String> = manifest
+        .split("members = [")
+        .nth(1)
+        .and_then(|r| r.split(']').next())
+        .expect("members list")
+        .split(',')
+        .map(|m| m.trim().trim_matches('"').to_string())
+        .filter(|m| !m.is_empty())
+        .collect();
+    assert!(members.len() >= 5, "{members:?}");
+    for m in &members {
+        let graph = graph_of(&format!("{m}/src"));
+        if let Some(c) = circle(&graph) {
+            panic!("import circle in {m}: {}", c.join(" -> "));
+        }
+    }
+    let cli = graph_of("crates/tetherdyn/src");
+    let command = |m: &str| {
+        m.strip_prefix("commands::")
+            .map(|r| r.split("::").next().unwrap_or(r).to_string())
+    };
+    assert!(cli.keys().any(|m| command(m).is_some()), "the CLI has commands");
+    for (m, to) in &cli {
+        let Some(a) = command(m) else { continue };
+        for t in to {
+            if let Some(b) = command(t) {
+                assert_eq!(a, b, "command `{a}` ({m}) imports command `{b}` ({t})");
+            }
+        }
     }
 }

@@ -4,11 +4,18 @@
 //! shared by every input type (missions, long-tether cases, elevator requests): each names its
 //! field in the one-line [`InputError`].
 
+mod accepts;
+mod options;
 mod table;
 mod value;
 
+pub use accepts::{accepts, refuse};
+pub use options::{
+    angle_pair, grid_spec_from, ip_grid_from, option, options_from, pair, OptionInput, OPTIONS,
+};
+
 pub use table::{
-    field, server_count, server_names, toml_field, Field, FlexFields, Group, Kind, MissionInput, Section,
+    field, server_count, server_names, toml_field, Field, COMMANDS, FlexFields, Group, Kind, MissionInput, Section,
     FIELDS,
 };
 pub use value::{unknown_key, values_of, Dialect, FromValue, Value};

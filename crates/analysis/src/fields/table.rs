@@ -97,6 +97,12 @@ pub enum Group {
     FlexibleLimit,
     /// `deploy`'s initial position.
     InitialPosition,
+    /// The integrator's options ([`super::options::OPTIONS`]).
+    Numerics,
+    /// The grid of initial positions of a sweep ([`super::options::OPTIONS`]).
+    IpGrid,
+    /// The (T~0, L~'0) grid of `grid` ([`super::options::OPTIONS`]).
+    Grid,
 }
 
 /// One field of the mission.
@@ -130,11 +136,79 @@ pub struct Field {
     pub json_refused: Option<&'static str>,
     /// Whether the Python package takes it as a keyword.
     pub python: bool,
+    /// The commands that take it, of [`COMMANDS`] (what each command accepts:
+    /// [`super::accepts::refuse`]).
+    pub commands: &'static [&'static str],
+}
+
+/// The commands whose fields the rule governs (the short-tether commands).
+pub const COMMANDS: &[&str] = &["deploy", "map", "study", "design", "identify", "grid"];
+
+const MISSION: &[&str] = &["deploy", "map", "study", "design", "identify"];
+const BRAKE: &[&str] = &["deploy", "map", "study", "design", "identify", "grid"];
+const MODEL: &[&str] = &["deploy", "map", "study"];
+const DEPLOY: &[&str] = &["deploy"];
+const MAP_DEPLOY: &[&str] = &["deploy", "map"];
+pub(super) const SWEEPS: &[&str] = &["map", "study", "design", "identify", "grid"];
+pub(super) const GRID: &[&str] = &["grid"];
+
+/// The commands that take the fields of `group` (a law's parameters: [`by_laws`]).
+pub(super) const fn by_group(group: Group) -> &'static [&'static str] {
+    match group {
+        Group::Mission | Group::DeployerLaw => MISSION,
+        Group::Brake => BRAKE,
+        Group::Model
+        | Group::EndMasses
+        | Group::FlexibleTether
+        | Group::FlexibleOrbit
+        | Group::FlexibleLimit => MODEL,
+        Group::FlexibleRun | Group::InitialPosition => DEPLOY,
+        Group::Numerics => COMMANDS,
+        Group::IpGrid => SWEEPS,
+        Group::Grid => GRID,
+    }
+}
+
+/// The commands that take a parameter of the laws `laws` (`commands` when every law's).
+pub(super) const fn by_laws(laws: &[&str], commands: &'static [&'static str]) -> &'static [&'static str] {
+    if has(laws, "prescribed") {
+        DEPLOY
+    } else if has(laws, "feedback") || has(laws, "reference") {
+        MAP_DEPLOY
+    } else {
+        commands
+    }
+}
+
+const fn has(list: &[&str], name: &str) -> bool {
+    let mut i = 0;
+    while i < list.len() {
+        if eq(list[i], name) {
+            return true;
+        }
+        i += 1;
+    }
+    false
+}
+
+const fn eq(a: &str, b: &str) -> bool {
+    let (a, b) = (a.as_bytes(), b.as_bytes());
+    if a.len() != b.len() {
+        return false;
+    }
+    let mut i = 0;
+    while i < a.len() {
+        if a[i] != b[i] {
+            return false;
+        }
+        i += 1;
+    }
+    true
 }
 
 /// A field of `group` named `name`, as text, in its group's section, taken by every front end
 /// (the builders below set the rest).
-const fn f(name: &'static str, group: Group) -> Field {
+pub(super) const fn f(name: &'static str, group: Group) -> Field {
     let section = match group {
         Group::DeployerLaw | Group::Brake => Section::Deployer,
         Group::FlexibleTether => Section::Tether,
@@ -160,67 +234,78 @@ const fn f(name: &'static str, group: Group) -> Field {
         json,
         json_refused: None,
         python: !matches!(group, Group::InitialPosition),
+        commands: by_group(group),
     }
 }
 
 impl Field {
-    const fn q(self, dim: Dim, unit: &'static str) -> Self {
+    pub(super) const fn q(self, dim: Dim, unit: &'static str) -> Self {
         Field {
             kind: Kind::Quantity(dim),
             unit,
             ..self
         }
     }
-    const fn num(self) -> Self {
+    pub(super) const fn num(self) -> Self {
         Field {
             kind: Kind::Number,
             ..self
         }
     }
-    const fn kind(self, kind: Kind) -> Self {
+    pub(super) const fn kind(self, kind: Kind) -> Self {
         Field { kind, ..self }
     }
-    const fn unit(self, unit: &'static str) -> Self {
+    pub(super) const fn unit(self, unit: &'static str) -> Self {
         Field { unit, ..self }
     }
-    const fn range(self, r: &'static str) -> Self {
+    pub(super) const fn range(self, r: &'static str) -> Self {
         Field {
             range: Some(r),
             ..self
         }
     }
-    const fn default(self, d: &'static str) -> Self {
+    pub(super) const fn default(self, d: &'static str) -> Self {
         Field {
             default: Some(d),
             ..self
         }
     }
-    const fn key(self, toml_key: &'static str) -> Self {
+    pub(super) const fn key(self, toml_key: &'static str) -> Self {
         Field { toml_key, ..self }
     }
     const fn laws(self, laws: &'static [&'static str]) -> Self {
-        Field { laws, ..self }
+        Field {
+            laws,
+            commands: by_laws(laws, self.commands),
+            ..self
+        }
     }
-    const fn no_cli(self) -> Self {
+    pub(super) const fn no_cli(self) -> Self {
         Field { cli: false, ..self }
     }
-    const fn no_json(self) -> Self {
+    pub(super) const fn no_json(self) -> Self {
         Field { json: false, ..self }
     }
-    const fn no_toml(self) -> Self {
+    pub(super) const fn no_toml(self) -> Self {
         Field {
             section: Section::None,
             ..self
         }
     }
-    const fn refused_by_server(self, why: &'static str) -> Self {
+    pub(super) const fn refused_by_server(self, why: &'static str) -> Self {
         Field {
             json: false,
             json_refused: Some(why),
             ..self
         }
     }
-    const fn help(self, help: &'static str) -> Self {
+    pub(super) const fn json(self) -> Self {
+        Field { json: true, ..self }
+    }
+    pub(super) const fn commands(self, commands: &'static [&'static str]) -> Self {
+        Field { commands, ..self }
+    }
+    pub(super) const fn help(self, help: &'static str) -> Self {
         Field {
             help: help.trim_ascii(),
             ..self

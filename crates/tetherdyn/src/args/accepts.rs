@@ -7,39 +7,13 @@
 //! the flexible model's start and sampling flags belong to `deploy` (`map` and `study` run
 //! every IP from the deploying start).
 //! The flags a command does not take are hidden from its `--help`, its `--law` help lists only
-//! its laws, and giving such a flag is a one-line error (exit 2) naming it.
+//! its laws, and giving such a flag is a one-line error (exit 2) naming it: the rule and its
+//! message are the library's ([`tetherdyn_analysis::fields::refuse`]), which the server and
+//! Python apply too.
 
 use clap::parser::ValueSource;
 use clap::{ArgMatches, Command};
-use tetherdyn_analysis::fields::{Field, Group, FIELDS};
-
-/// The clap ids of the mission fields `pick` selects, in the library's table order.
-fn ids(pick: impl Fn(&Field) -> bool) -> Vec<String> {
-    FIELDS
-        .iter()
-        .filter(|f| f.cli && pick(f))
-        .map(|f| f.name.replace('-', "_"))
-        .collect()
-}
-/// Flags of the feedback law (the reference law takes them too but feedback-c).
-fn feedback() -> Vec<String> {
-    ids(|f| f.laws.contains(&"feedback"))
-}
-/// Flags of the reference law alone.
-fn reference() -> Vec<String> {
-    ids(|f| f.laws == ["reference"])
-}
-/// Flags of the prescribed law.
-fn prescribed() -> Vec<String> {
-    ids(|f| f.laws == ["prescribed"])
-}
-/// Flags of one flexible run (`deploy --model flexible`) that a map over the IPs does not use:
-/// every IP is a deploying start and keeps only its end.
-fn flex_run() -> Vec<String> {
-    ids(|f| f.group == Group::FlexibleRun)
-}
-/// Flags of IP sweeps that one deployment does not use.
-const SWEEP_ONLY: &[&str] = &["threads", "keep_going"];
+use tetherdyn_analysis::fields;
 
 const LAW_ALL: &str = "Tension law: constant (T = T0, default), quadratic (T = T0 + k L'^2), barberpole \
     ((T0 + k L'^2) e^(2 pi mu n), n = --turns), feedback (T = mbar Omega^2 [a (L - Lc) + b L'/Omega + \
@@ -54,33 +28,36 @@ const LAW_PASSIVE: &str = "Tension law: constant (T = T0, default), quadratic (T
     barberpole ((T0 + k L'^2) e^(2 pi mu n)); feedback and reference run in `map` and `deploy`, \
     prescribed in `deploy`";
 
-/// Per subcommand: the help of `--law`, the laws it runs (the library's list, in order: the
-/// passive laws, feedback, prescribed) and the flags it does not accept (the barberpole law's
-/// flags are accepted by every command: it is a friction law).
-#[allow(clippy::type_complexity)]
-fn table() -> [(&'static str, &'static str, &'static [&'static str], Vec<String>); 5] {
-    let passive: Vec<String> = [feedback(), reference(), prescribed()].concat();
-    let map: Vec<String> = [prescribed(), flex_run()].concat();
-    let study: Vec<String> = [passive.clone(), flex_run()].concat();
+/// Per subcommand: the help of `--law` and the laws it runs (the library's list, in order: the
+/// passive laws, feedback, reference, prescribed). The flags it does not accept are the
+/// library's rule ([`fields::accepts`]).
+fn table() -> [(&'static str, &'static str, &'static [&'static str]); 5] {
     let laws = crate::args::choices::LAW;
-    let sweep_only = SWEEP_ONLY.iter().map(|s| s.to_string()).collect();
     [
-        ("deploy", LAW_ALL, laws, sweep_only),
-        ("map", LAW_MAP, &laws[..5], map),
-        ("study", LAW_PASSIVE, &laws[..3], study),
-        ("design", LAW_PASSIVE, &laws[..3], passive.clone()),
-        ("identify", LAW_PASSIVE, &laws[..3], passive),
+        ("deploy", LAW_ALL, laws),
+        ("map", LAW_MAP, &laws[..5]),
+        ("study", LAW_PASSIVE, &laws[..3]),
+        ("design", LAW_PASSIVE, &laws[..3]),
+        ("identify", LAW_PASSIVE, &laws[..3]),
     ]
+}
+
+/// The clap ids of the flags of `sub` that the library's rule refuses for command `name`.
+fn hidden(name: &str, sub: &Command) -> Vec<String> {
+    sub.get_arguments()
+        .filter(|a| a.get_long().is_some_and(|l| !fields::accepts(name, l)))
+        .map(|a| a.get_id().to_string())
+        .collect()
 }
 
 /// The CLI with each subcommand's unaccepted flags hidden and its `--law` help narrowed.
 pub fn command(mut cli: Command) -> Command {
-    for (name, law, laws, hidden) in table() {
+    for (name, law, laws) in table() {
         cli = cli.mut_subcommand(name, |mut sub| {
             sub = sub.mut_arg("law", |a| {
                 a.help(law).value_parser(crate::args::choices::OneOf(laws))
             });
-            for id in hidden {
+            for id in hidden(name, &sub) {
                 sub = sub.mut_arg(&id, |a| a.hide(true));
             }
             sub
@@ -89,26 +66,18 @@ pub fn command(mut cli: Command) -> Command {
     cli
 }
 
-/// The one-line refusal of a flag the chosen subcommand does not accept, if one was given.
+/// The one-line refusal of a flag the chosen subcommand does not accept, if one was given: the
+/// library's rule over the flags given on the command line ([`fields::refuse`]; a mission file's
+/// fields are the mission's rules').
 pub fn refused(m: &ArgMatches) -> Option<String> {
     let (name, sub) = m.subcommand()?;
-    let (_, _, _, hidden) = table().into_iter().find(|(n, _, _, _)| *n == name)?;
-    hidden
-        .into_iter()
-        .find(|id| sub.value_source(id) == Some(ValueSource::CommandLine))
-        .map(|id| {
-            let flag = id.replace('_', "-");
-            let why = if feedback().contains(&id) {
-                "a feedback-law flag; that law runs in `map` and `deploy`"
-            } else if prescribed().contains(&id) {
-                "a prescribed-law flag; that law runs in `deploy` only"
-            } else if flex_run().contains(&id) {
-                "a flag of one flexible run, `deploy --model flexible`; every IP here starts deploying"
-            } else {
-                "one deployment runs on one thread and has no IPs to keep going over"
-            };
-            format!("{flag}: not accepted by `tetherdyn {name}` ({why})")
-        })
+    table().iter().find(|(n, _, _)| *n == name)?;
+    let given: Vec<String> = sub
+        .ids()
+        .filter(|id| sub.value_source(id.as_str()) == Some(ValueSource::CommandLine))
+        .map(|id| id.as_str().replace('_', "-"))
+        .collect();
+    fields::refuse(name, given).err().map(|e| e.to_string())
 }
 
 #[cfg(test)]
@@ -117,15 +86,29 @@ mod tests {
     use clap::CommandFactory;
 
     #[test]
-    fn every_listed_flag_exists_in_its_subcommand() {
+    fn every_refused_flag_is_hidden_in_its_subcommand() {
         let cli = command(crate::Cli::command());
-        for (name, _, _, hidden) in table() {
+        let raw = crate::Cli::command();
+        for (name, _, _) in table() {
             let sub = cli.find_subcommand(name).expect(name);
             assert!(sub.get_arguments().any(|a| a.get_id() == "law"), "{name}");
-            for id in hidden {
+            let ids = hidden(name, raw.find_subcommand(name).unwrap());
+            assert!(!ids.is_empty(), "{name}");
+            for id in ids {
                 let arg = sub.get_arguments().find(|a| a.get_id() == id.as_str());
                 assert!(arg.is_some_and(|a| a.is_hide_set()), "{name}: {id}");
             }
         }
+    }
+
+    #[test]
+    fn the_refusal_is_the_librarys() {
+        let m = command(crate::Cli::command())
+            .try_get_matches_from(["tetherdyn", "map", "--law", "prescribed", "--rate", "0.5"])
+            .unwrap();
+        assert_eq!(
+            refused(&m).unwrap(),
+            "rate: not accepted by `tetherdyn map` (a prescribed-law flag; that law runs in `deploy` only)"
+        );
     }
 }

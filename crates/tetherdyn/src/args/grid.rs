@@ -1,16 +1,16 @@
-//! The grid flags of `tetherdyn grid` (axes, deployer law, brake), shared with `serve`'s
-//! `/api/grid`, which takes the same fields: both build the library's [`GridSpec`] here, with the
-//! same one-line errors.
+//! The grid flags of `tetherdyn grid` (axes, deployer law, brake): the library's option fields
+//! of group grid ([`tetherdyn_analysis::fields::OPTIONS`]) and the brake fields of the mission's
+//! table, converted with the IP and numerics flags by the library's one conversion
+//! ([`fields::grid_spec_from`], which the server's `/api/grid` calls too).
 
-use crate::args::num::{pair, IpArgs, NumArgs};
-use crate::error::input;
-use crate::input_bail;
+use crate::args::num::{IpArgs, NumArgs};
 use anyhow::Result;
+use tetherdyn_analysis::fields::{self, values_of, Dialect};
 use tetherdyn_analysis::short::grid::GridSpec;
-use tetherdyn_models::short::Brake;
 
-/// The grid's axes, law and brake.
-#[derive(clap::Args, Debug, Clone, Default)]
+/// The grid's axes, law and brake (serialised by their names onto the library's fields).
+#[derive(clap::Args, Debug, Clone, Default, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
 pub struct GridArgs {
     /// T~0 = T0/(mbar Lf Omega^2) range (rows) as MIN,MAX [default: 0.1,220].
     #[arg(
@@ -61,56 +61,11 @@ pub struct GridArgs {
 }
 
 impl GridArgs {
-    /// The validated grid spec.
+    /// The validated grid spec (the library's conversion, [`fields::grid_spec_from`]).
     pub fn spec(&self, ips: &IpArgs, num: &NumArgs) -> Result<GridSpec> {
-        let mut s = GridSpec::default();
-        if let Some(r) = &self.nd_tension_range {
-            (s.nd_tension.min, s.nd_tension.max) = pair("nd-tension-range", r)?;
-        }
-        if let Some(r) = &self.nd_speed_range {
-            (s.nd_speed.min, s.nd_speed.max) = pair("nd-speed-range", r)?;
-        }
-        if let Some(n) = self.points {
-            s.nd_tension.points = n;
-            s.nd_speed.points = n;
-        }
-        if let Some(n) = self.tension_points {
-            s.nd_tension.points = n;
-        }
-        if let Some(n) = self.speed_points {
-            s.nd_speed.points = n;
-        }
-        s.nd_tension.log = self.log || self.log_tension;
-        s.nd_speed.log = self.log || self.log_speed;
-        s.nd_k = self.friction_k_nd;
-        s.ip_grid = ips.grid()?;
-        s.options = num.options()?;
-        s.options.brake = match self.brake.as_deref().unwrap_or("locking") {
-            "locking" => {
-                if self.nd_static_friction.is_some() {
-                    input_bail!("nd-static-friction: only used by brake stick-slip (the brake is locking)");
-                }
-                Brake::Locking
-            }
-            "stick-slip" => {
-                if let Some(v) = self.nd_static_friction {
-                    if !(v.is_finite() && v >= s.nd_tension.max && v <= 1e6) {
-                        input_bail!(
-                            "nd-static-friction: must be in [the largest T~0 = {}, 1e6] (static friction is at least the sliding friction), got {v}",
-                            s.nd_tension.max
-                        );
-                    }
-                }
-                Brake::StickSlip {
-                    nd_static_friction: self.nd_static_friction,
-                }
-            }
-            other => input_bail!(
-                "brake: unknown brake '{other}' (allowed: {})",
-                crate::args::choices::BRAKE.join(", ")
-            ),
-        };
-        s.validate().map_err(|e| input(e.to_string()))?;
-        Ok(s)
+        let mut pairs = values_of(self)?;
+        pairs.extend(values_of(ips)?);
+        pairs.extend(values_of(num)?);
+        Ok(fields::grid_spec_from(pairs, Dialect::Cli)?)
     }
 }

@@ -1,12 +1,14 @@
-//! Numerical and IP-grid flags shared by the short-tether commands.
+//! Numerical and IP-grid flags shared by the short-tether commands: the library's option fields
+//! ([`tetherdyn_analysis::fields::OPTIONS`], groups numerics and IP grid), serialised by their
+//! names and converted by the library ([`fields::options_from`], [`fields::ip_grid_from`]).
 
-use crate::error::input;
-use crate::input_bail;
 use anyhow::Result;
+use tetherdyn_analysis::fields::{self, values_of, Dialect, OptionInput};
 use tetherdyn_analysis::short::sweep::{IpGrid, SweepOptions};
 
-/// Integrator flags.
-#[derive(clap::Args, Debug, Clone, Default)]
+/// Integrator flags (serialised by their names onto the library's option fields).
+#[derive(clap::Args, Debug, Clone, Default, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
 #[command(next_help_heading = "Numerics")]
 pub struct NumArgs {
     /// Equations: cartesian (orbital frame, default) or spherical (the dissertation's eqs. 2.7-2.9).
@@ -75,45 +77,23 @@ impl NumArgs {
         Ok(())
     }
 
-    /// Builds validated sweep options.
+    /// Builds validated sweep options (the library's conversion of the numerics fields).
     pub fn options(&self) -> Result<SweepOptions> {
-        let mut o = SweepOptions::default();
-        if let Some(f) = &self.formulation {
-            o.set_formulation(f)?;
-        }
-        if let Some(m) = &self.method {
-            o.set_method(m)?;
-        }
-        if let Some(v) = self.rtol {
-            o.rtol = v;
-        }
-        if let Some(v) = self.atol {
-            o.atol = v;
-        }
-        if let Some(v) = self.eps {
-            o.eps = v;
-        }
-        if let Some(v) = self.time_limit {
-            o.t_max = v;
-        }
-        o.validate().map_err(|e| input(e.to_string()))?;
-        Ok(o)
+        Ok(fields::options_from(values_of(self)?, Dialect::Cli)?)
     }
 
     /// Installs the thread pool size (once per process).
     pub fn install_threads(&self) -> Result<()> {
-        if let Some(n) = self.threads {
-            if n == 0 || n > 1024 {
-                input_bail!("threads: must be in [1, 1024], got {n}");
-            }
+        if let Some(n) = OptionInput::from_fields(values_of(self)?, Dialect::Cli)?.threads()? {
             let _ = rayon::ThreadPoolBuilder::new().num_threads(n).build_global();
         }
         Ok(())
     }
 }
 
-/// IP-grid flags.
-#[derive(clap::Args, Debug, Clone, Default)]
+/// IP-grid flags (serialised by their names onto the library's option fields).
+#[derive(clap::Args, Debug, Clone, Default, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
 #[command(next_help_heading = "Initial positions")]
 pub struct IpArgs {
     /// Step of theta0 and phi0 in degrees (5 or 5deg) [default: 5, giving 37 x 37 = 1369 IPs].
@@ -127,48 +107,82 @@ pub struct IpArgs {
     pub phi_range: Option<String>,
 }
 
-/// Parses "A,B" into two angles in degrees, each a bare number or with `deg`/`°`.
-pub fn angle_pair(field: &str, s: &str) -> Result<(f64, f64)> {
-    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
-    if parts.len() != 2 {
-        input_bail!("{field}: expected MIN,MAX, got '{s}'");
-    }
-    let one = |t: &str| crate::units::angle_deg(t).map_err(|e| input(format!("{field}: {e}")));
-    Ok((one(parts[0])?, one(parts[1])?))
-}
-
-/// Parses "A,B" into two finite numbers.
-pub fn pair(field: &str, s: &str) -> Result<(f64, f64)> {
-    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
-    if parts.len() != 2 {
-        input_bail!("{field}: expected MIN,MAX, got '{s}'");
-    }
-    let a: f64 = parts[0]
-        .parse()
-        .map_err(|_| input(format!("{field}: '{}' is not a number", parts[0])))?;
-    let b: f64 = parts[1]
-        .parse()
-        .map_err(|_| input(format!("{field}: '{}' is not a number", parts[1])))?;
-    if !(a.is_finite() && b.is_finite()) {
-        input_bail!("{field}: values must be finite");
-    }
-    Ok((a, b))
-}
-
 impl IpArgs {
-    /// Builds a validated IP grid.
+    /// Builds a validated IP grid (the library's conversion of the IP fields).
     pub fn grid(&self) -> Result<IpGrid> {
-        let mut g = IpGrid::default();
-        if let Some(s) = self.ip_step {
-            g.step_deg = s;
+        Ok(fields::ip_grid_from(values_of(self)?, Dialect::Cli)?)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{IpArgs, NumArgs};
+    use crate::args::grid::GridArgs;
+    use clap::{Args, CommandFactory};
+    use tetherdyn_analysis::fields::{field, Group, OPTIONS};
+
+    /// The clap ids of an argument group.
+    fn ids<A: Args>() -> Vec<String> {
+        A::augment_args(clap::Command::new("x"))
+            .get_arguments()
+            .map(|a| a.get_id().to_string())
+            .collect()
+    }
+
+    /// Every option field of the library's table is a flag of its name in its group, and every
+    /// numerics, IP-grid and grid flag is a field (the grid's brake flags: of the mission's table).
+    #[test]
+    fn every_option_field_is_a_flag_and_every_flag_a_field() {
+        let groups: [(Group, Vec<String>); 3] = [
+            (Group::Numerics, ids::<NumArgs>()),
+            (Group::IpGrid, ids::<IpArgs>()),
+            (Group::Grid, ids::<GridArgs>()),
+        ];
+        for (group, flags) in &groups {
+            for f in OPTIONS.iter().filter(|f| f.group == *group) {
+                assert!(flags.contains(&f.python_name()), "no flag --{} in {group:?}", f.name);
+            }
+            for id in flags {
+                let name = id.replace('_', "-");
+                let f = OPTIONS.iter().find(|f| f.name == name);
+                let f = f.or_else(|| field(&name).filter(|f| f.group == Group::Brake));
+                assert!(f.is_some(), "flag --{name} is no field of the table");
+                assert!(f.unwrap().cli, "--{name}");
+            }
         }
-        if let Some(r) = &self.theta_range {
-            (g.theta_min_deg, g.theta_max_deg) = angle_pair("theta-range", r)?;
+        // The flags are the table's names in every command that takes the group.
+        let cli = crate::Cli::command();
+        for name in ["deploy", "map", "study", "design", "identify", "grid"] {
+            let sub = cli.find_subcommand(name).expect(name);
+            for a in sub.get_arguments() {
+                if let Some(f) = OPTIONS.iter().find(|f| f.python_name() == a.get_id().as_str()) {
+                    assert_eq!(a.get_long(), Some(f.name), "{name}");
+                }
+            }
         }
-        if let Some(r) = &self.phi_range {
-            (g.phi_min_deg, g.phi_max_deg) = angle_pair("phi-range", r)?;
-        }
-        g.validate().map_err(|e| input(e.to_string()))?;
-        Ok(g)
+    }
+
+    /// The flags convert as the library converts its fields.
+    #[test]
+    fn flags_are_the_tables_fields() {
+        let n = NumArgs {
+            rtol: Some(1e-9),
+            formulation: Some("spherical".into()),
+            ..Default::default()
+        };
+        let o = n.options().unwrap();
+        assert_eq!(o.rtol, 1e-9);
+        let e = NumArgs {
+            threads: Some(0),
+            ..Default::default()
+        };
+        assert_eq!(e.install_threads().unwrap_err().to_string(), "threads: must be in [1, 1024], got 0");
+        let g = IpArgs {
+            ip_step: Some(30.0),
+            theta_range: Some("-30deg,30".into()),
+            ..Default::default()
+        };
+        let g = g.grid().unwrap();
+        assert_eq!((g.step_deg, g.theta_min_deg, g.theta_max_deg), (30.0, -30.0, 30.0));
     }
 }

@@ -5,6 +5,7 @@
 
 /// A user-input error: names the field and what is allowed (the library's type, so that a
 /// library error returned through `?` keeps exit code 2).
+#[allow(unused_imports)] // used by the commands as they move to the library
 pub use tetherdyn_analysis::InputError;
 
 /// Builds an `anyhow::Error` carrying an [`InputError`]; the field is the text before the first

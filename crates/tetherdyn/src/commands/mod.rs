@@ -1,6 +1,6 @@
 //! One module per subcommand (as ruff does); each has its `Args` and `run`, and none imports
 //! another. `deploy` and `map` keep their `--model flexible` paths in a `flexible` submodule;
-//! `serve` keeps its request mapping and its embedded page under `serve/`.
+//! `serve` starts the server of its own crate (`tetherdyn-server`).
 
 pub mod deploy;
 pub mod design;

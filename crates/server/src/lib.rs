@@ -1,21 +1,20 @@
-//! `tetherdyn serve`: a local web server with the one-page design-space explorer and a JSON API
-//! that mirrors the library (`/api/map`, `/api/deploy`, `/api/grid`), documented in docs/serve.md.
+//! The tetherdyn server (`tetherdyn serve`): a local web server with the one-page design-space
+//! explorer and a JSON API that mirrors the library (`/api/map`, `/api/deploy`, `/api/grid`),
+//! documented in docs/serve.md. It depends on the library only; the CLI starts it with [`run`].
 //!
-//! Requests take the command's flag names as JSON fields ([`request`]) and go through the same
-//! argument groups and library calls as `map`, `deploy` and `grid`, so a result is the CLI's to
-//! the last bit and bad input gets the CLI's one-line message (HTTP 400). The downloads
+//! Requests take the command's flag names as JSON fields (`request`): the library's field
+//! tables, converted by the library's conversions and checked by its rules (what each command
+//! accepts, [`tetherdyn_analysis::fields::refuse`]) as the CLI's flags are, so a result is the
+//! CLI's to the last bit and bad input gets the CLI's one-line message (HTTP 400). The downloads
 //! (`?format=csv|json`) are the CLI's files, written by the same code
 //! (`tetherdyn_analysis::formats`). Work is bounded per request (IP count, grid size, the
 //! nondimensional time limit, a wall-clock limit on grids) and at most `--max-heavy` computations run at once;
 //! others wait up to `--queue-seconds` and then get HTTP 503. Every asset is embedded in the binary.
 
+#![warn(missing_docs)]
+
 mod request;
 
-use crate::args::mission::MissionArgs;
-use crate::error::{compact_numbers, input, InputError};
-use crate::output::csv_bytes;
-use crate::{errln, outln};
-use anyhow::Result;
 use axum::body::Bytes;
 use axum::extract::{Query, State};
 use axum::http::{header, StatusCode};
@@ -28,9 +27,13 @@ use std::collections::{HashMap, VecDeque};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
+use tetherdyn_analysis::error::{check_failures, compact_numbers, input};
 use tetherdyn_analysis::formats::{
-    grid_csv_bytes, grid_summary, ip_rows, ips_csv_bytes, with_points, IpRow, MapSummary, RunInfo,
+    csv_bytes, grid_csv_bytes, grid_summary, ip_rows, ips_csv_bytes, with_points, IpRow, MapSummary,
+    RunInfo,
 };
+use tetherdyn_analysis::mission::exponential_note;
+use tetherdyn_analysis::{Error, InputError};
 use tetherdyn_analysis::short::checkpoint::{run_resumable, MemoryCheckpoint, ResumeOptions};
 use tetherdyn_analysis::short::deploy::{deploy, DeploySummary, TrajectoryRow};
 use tetherdyn_analysis::short::grid::{GridSpec, Shard};
@@ -40,33 +43,24 @@ use tokio::sync::Semaphore;
 /// Finished grids kept for repeated requests (the page asks again after a reload).
 const GRID_CACHE: usize = 8;
 
-/// Flags of `tetherdyn serve`.
-#[derive(clap::Args)]
-pub struct Args {
-    /// Address to listen on; anything but a loopback address serves every machine that can reach
-    /// it (a warning says so: there is no authentication).
-    #[arg(long, default_value = "127.0.0.1", value_name = "ADDR")]
+/// How the server runs (the flags of `tetherdyn serve`, whose help documents each).
+#[derive(Debug, Clone)]
+pub struct Config {
+    /// Address to listen on (a warning when it is not a loopback address).
     pub host: String,
-    /// Port to listen on (0: any free port; the URL printed names it).
-    #[arg(long, default_value_t = 8017, value_name = "PORT")]
+    /// Port to listen on (0: any free port).
     pub port: u16,
-    /// Heavy requests (map, deploy, grid) computed at once; more wait, then get HTTP 503.
-    #[arg(long, default_value_t = 2, value_name = "N")]
+    /// Heavy requests (map, deploy, grid) computed at once, in [1, 64].
     pub max_heavy: usize,
-    /// Most IPs in one map, and per grid point (5329 = ip-step 2.5 over the full range).
-    #[arg(long, default_value_t = 5329, value_name = "N")]
+    /// Most IPs in one map, and per grid point.
     pub max_ips: usize,
-    /// Most deployments in one grid request (grid points x IPs per point).
-    #[arg(long, default_value_t = 20_000_000, value_name = "N")]
+    /// Most deployments in one grid request.
     pub max_grid_ips: usize,
-    /// Wall-clock limit of one grid request in seconds (it stops after the chunk in progress).
-    #[arg(long, default_value_t = 300.0, value_name = "S")]
+    /// Wall-clock limit of one grid request in seconds.
     pub grid_seconds: f64,
-    /// How long a heavy request waits for a free slot before it is refused with HTTP 503, in s.
-    #[arg(long, default_value_t = 20.0, value_name = "S")]
+    /// How long a heavy request waits for a free slot, in s, in [0, 3600].
     pub queue_seconds: f64,
-    /// Worker threads of the computations (default: all cores). Results do not depend on it.
-    #[arg(long)]
+    /// Worker threads of the computations (default: all cores), in [1, 1024].
     pub threads: Option<usize>,
 }
 
@@ -131,26 +125,42 @@ impl ApiError {
     }
 }
 
-impl From<anyhow::Error> for ApiError {
-    fn from(e: anyhow::Error) -> Self {
+impl From<Error> for ApiError {
+    fn from(e: Error) -> Self {
         // One line, as the CLI prints it after "error: ".
-        let msg = e.chain().map(|c| c.to_string()).collect::<Vec<_>>().join(": ");
-        let message = compact_numbers(&msg.replace('\n', " "));
+        let message = compact_numbers(&e.to_string().replace('\n', " "));
         // The status from the library's table of kinds; the field the error names, for the page
         // to show it there.
-        let kind = crate::error::kind(&e);
-        let status = StatusCode::from_u16(kind.http_status()).unwrap_or(StatusCode::INTERNAL_SERVER_ERROR);
-        let field = e
-            .chain()
-            .find_map(tetherdyn_analysis::error::field_of)
-            .unwrap_or("")
-            .to_string();
+        let status =
+            StatusCode::from_u16(e.kind().http_status()).unwrap_or(StatusCode::INTERNAL_SERVER_ERROR);
+        let field = e.field_name().unwrap_or("").to_string();
         ApiError {
             status,
             message,
             field,
         }
     }
+}
+
+impl From<InputError> for ApiError {
+    fn from(e: InputError) -> Self {
+        Error::from(e).into()
+    }
+}
+
+/// An internal failure (writing a response), HTTP 500.
+fn internal(e: impl std::fmt::Display) -> ApiError {
+    Error::Internal(e.to_string()).into()
+}
+
+/// The failure policy over a result's failed integrations (the CLI's, with its warning on the
+/// server's stderr).
+fn failures(failed: usize, total: usize, first: &str, keep_going: bool) -> Result<(), ApiError> {
+    let remedy = "pass --keep-going to write the results anyway";
+    if let Some(w) = check_failures(failed, total, first, keep_going, remedy)? {
+        eprintln!("warning: {w}; written as integration_failed (--keep-going)");
+    }
+    Ok(())
 }
 
 impl IntoResponse for ApiError {
@@ -197,7 +207,7 @@ fn file(bytes: Vec<u8>, mime: &'static str, name: &str) -> Response {
 }
 
 fn json_response<T: Serialize>(v: &T) -> ApiResult {
-    let text = serde_json::to_string(v).map_err(|e| ApiError::from(anyhow::Error::new(e)))?;
+    let text = serde_json::to_string(v).map_err(internal)?;
     Ok(([(header::CONTENT_TYPE, "application/json")], text).into_response())
 }
 
@@ -244,13 +254,13 @@ struct MapResponse<'a> {
 async fn api_map(State(app): State<Shared>, Query(q): Query<Format>, body: Bytes) -> ApiResult {
     let kind = q.kind()?.to_string();
     let mut f = Fields::parse(&body)?;
+    f.accepted_by("map")?;
     let mission = f.mission(true)?;
-    let ips = f.ips()?;
-    let num = f.num()?;
-    f.finish(&[request::MISSION_FIELDS, request::IP_FIELDS, request::NUM_FIELDS])?;
-    let (i, note) = mission.input()?;
-    let m = MissionArgs::resolve_input(i, note)?;
-    let grid = ips.grid()?;
+    let (ips, num) = (request::ip_fields(), request::num_fields());
+    let o = f.options(&[&ips, &num])?;
+    f.finish(&[&request::mission_fields(), &ips, &num])?;
+    let m = mission.input().resolve_sweepable()?;
+    let grid = o.ip_grid()?;
     let n = grid.points().len();
     if n > app.limits.max_ips {
         return Err(input(format!(
@@ -259,7 +269,8 @@ async fn api_map(State(app): State<Shared>, Query(q): Query<Format>, body: Bytes
         ))
         .into());
     }
-    let mut opts = num.options()?;
+    let keep_going = o.keep_going();
+    let mut opts = o.options()?;
     opts.brake = m.brake;
     heavy(&app, move || {
         let start = Instant::now();
@@ -271,17 +282,17 @@ async fn api_map(State(app): State<Shared>, Query(q): Query<Format>, body: Bytes
             .find(|r| r.end.outcome == Outcome::Failed)
             .map(|r| format!("theta0 = {} deg, phi0 = {} deg", r.theta0_deg, r.phi0_deg))
             .unwrap_or_default();
-        num.check_failures(sw.summary.failed, sw.summary.n_ips, &first)?;
+        failures(sw.summary.failed, sw.summary.n_ips, &first, keep_going)?;
         let summary = MapSummary::new(&m, &sw, grid, opts, runtime);
         Ok(match kind.as_str() {
             "csv" => file(
-                ips_csv_bytes(&sw.ips, m.dim.as_ref()).map_err(anyhow::Error::new)?,
+                ips_csv_bytes(&sw.ips, m.dim.as_ref()).map_err(internal)?,
                 "text/csv",
                 "ips.csv",
             ),
             "json" => file(
                 serde_json::to_string_pretty(&summary)
-                    .map_err(anyhow::Error::new)?
+                    .map_err(internal)?
                     .into_bytes(),
                 "application/json",
                 "summary.json",
@@ -313,18 +324,19 @@ struct DeployResponse<'a> {
 async fn api_deploy(State(app): State<Shared>, Query(q): Query<Format>, body: Bytes) -> ApiResult {
     let kind = q.kind()?.to_string();
     let mut f = Fields::parse(&body)?;
+    f.accepted_by("deploy")?;
     let mission = f.mission(true)?;
     let (theta, phi) = f.position()?;
-    let num = f.num()?;
-    f.finish(&[
-        request::MISSION_FIELDS,
-        request::DEPLOY_FIELDS,
-        request::NUM_FIELDS,
-    ])?;
-    let (i, note) = mission.input()?;
-    let m = MissionArgs::resolve_input_for_deploy(i, note)?;
-    let opts = num.options()?;
-    if m.prescribed.is_some() && num.formulation.is_some() {
+    let num = request::num_fields();
+    let o = f.options(&[&num])?;
+    f.finish(&[&request::mission_fields(), request::DEPLOY_FIELDS, &num])?;
+    let m = mission.input().resolve()?;
+    // As `tetherdyn deploy` notes it, on the server's stderr.
+    if let Some(note) = m.prescribed.as_ref().and_then(exponential_note) {
+        eprintln!("{note}");
+    }
+    let opts = o.options()?;
+    if m.prescribed.is_some() && o.formulation.is_some() {
         return Err(input(
             "formulation: does not apply to law prescribed (its model has its own state theta, phi and their rates)",
         )
@@ -334,13 +346,13 @@ async fn api_deploy(State(app): State<Shared>, Query(q): Query<Format>, body: By
         let d = match deploy(&m, theta, phi, &opts) {
             Ok(d) => d,
             // Bad input 400, a failed integration 422: the library's kind decides.
-            Err(e) => return Err(anyhow::Error::new(e).into()),
+            Err(e) => return Err(e.into()),
         };
         Ok(match kind.as_str() {
-            "csv" => file(csv_bytes(&d.rows)?, "text/csv", "trajectory.csv"),
+            "csv" => file(csv_bytes(&d.rows).map_err(internal)?, "text/csv", "trajectory.csv"),
             "json" => file(
                 serde_json::to_string(&d.summary)
-                    .map_err(anyhow::Error::new)?
+                    .map_err(internal)?
                     .into_bytes(),
                 "application/json",
                 "deploy.json",
@@ -382,11 +394,12 @@ async fn api_grid(State(app): State<Shared>, Query(q): Query<Format>, body: Byte
     let kind = q.kind()?.to_string();
     let job = job_id(&q)?;
     let mut f = Fields::parse(&body)?;
-    let grid = f.grid()?;
-    let ips = f.ips()?;
-    let num = f.num()?;
-    f.finish(&[request::GRID_FIELDS, request::IP_FIELDS, request::NUM_FIELDS])?;
-    let spec = grid.spec(&ips, &num)?;
+    let groups = [request::grid_fields(), request::ip_fields(), request::num_fields()];
+    let groups: Vec<&[&str]> = groups.iter().map(Vec::as_slice).collect();
+    let o = f.options(&groups)?;
+    f.finish(&groups)?;
+    let keep_going = o.keep_going();
+    let spec = o.grid_spec()?;
     let per = spec.ips_per_point();
     if per > app.limits.max_ips {
         return Err(input(format!(
@@ -438,7 +451,7 @@ async fn api_grid(State(app): State<Shared>, Query(q): Query<Format>, body: Byte
                     }
                 };
                 let run = run_resumable(&spec, Shard::default(), Vec::new(), &opts, &mut store, &tick)
-                    .map_err(|e| anyhow::Error::new(InputError::from(e)))?;
+                    .map_err(InputError::from)?;
                 if !run.is_complete() {
                     return Err(ApiError::at(
                         StatusCode::SERVICE_UNAVAILABLE,
@@ -458,7 +471,7 @@ async fn api_grid(State(app): State<Shared>, Query(q): Query<Format>, body: Byte
                     let (i, _) = points.iter().find(|(_, s)| s.failed > 0).expect("a failed point");
                     let p = spec.points()[*i];
                     let first = format!("at the grid point T~0 = {}, L~'0 = {}", p.nd_tension, p.nd_speed);
-                    num.check_failures(failed, points.len() * per, &first)?;
+                    failures(failed, points.len() * per, &first, keep_going)?;
                 }
                 Ok(Arc::new(GridDone {
                     spec,
@@ -487,13 +500,13 @@ async fn api_grid(State(app): State<Shared>, Query(q): Query<Format>, body: Byte
     let summary = grid_summary(&done.spec, Shard::default(), &done.points, info);
     match kind.as_str() {
         "csv" => Ok(file(
-            grid_csv_bytes(&done.spec, &done.points).map_err(anyhow::Error::new)?,
+            grid_csv_bytes(&done.spec, &done.points).map_err(internal)?,
             "text/csv",
             "grid.csv",
         )),
         "json" => Ok(file(
             serde_json::to_string_pretty(&summary)
-                .map_err(anyhow::Error::new)?
+                .map_err(internal)?
                 .into_bytes(),
             "application/json",
             "summary.json",
@@ -516,14 +529,10 @@ async fn api_progress(State(app): State<Shared>, Query(q): Query<Format>) -> Api
 }
 
 async fn api_limits(State(app): State<Shared>) -> ApiResult {
-    let map = [request::MISSION_FIELDS, request::IP_FIELDS, request::NUM_FIELDS].concat();
-    let deploy = [
-        request::MISSION_FIELDS,
-        request::DEPLOY_FIELDS,
-        request::NUM_FIELDS,
-    ]
-    .concat();
-    let grid = [request::GRID_FIELDS, request::IP_FIELDS, request::NUM_FIELDS].concat();
+    let (mission, ips, num) = (request::mission_fields(), request::ip_fields(), request::num_fields());
+    let map = [&mission[..], &ips, &num].concat();
+    let deploy = [&mission[..], request::DEPLOY_FIELDS, &num].concat();
+    let grid = [&request::grid_fields()[..], &ips, &num].concat();
     json_response(&serde_json::json!({
         "limits": app.limits,
         "fields": {
@@ -579,62 +588,85 @@ fn router(app: Shared) -> Router {
         .with_state(app)
 }
 
-/// Runs the subcommand: serves until killed.
-pub fn run(args: Args) -> Result<()> {
-    if args.max_heavy == 0 || args.max_heavy > 64 {
-        crate::input_bail!("max-heavy: must be in [1, 64], got {}", args.max_heavy);
+/// Checks the configuration's bounds (one line naming the flag).
+fn check(c: &Config) -> Result<(), InputError> {
+    if c.max_heavy == 0 || c.max_heavy > 64 {
+        return Err(input(format!("max-heavy: must be in [1, 64], got {}", c.max_heavy)));
     }
-    if args.max_ips == 0 {
-        crate::input_bail!("max-ips: must be at least 1, got 0");
+    if c.max_ips == 0 {
+        return Err(input("max-ips: must be at least 1, got 0"));
     }
-    if !(args.grid_seconds.is_finite() && args.grid_seconds > 0.0) {
-        crate::input_bail!("grid-seconds: must be > 0, got {}", args.grid_seconds);
+    if !(c.grid_seconds.is_finite() && c.grid_seconds > 0.0) {
+        return Err(input(format!("grid-seconds: must be > 0, got {}", c.grid_seconds)));
     }
-    if !(args.queue_seconds.is_finite() && (0.0..=3600.0).contains(&args.queue_seconds)) {
-        crate::input_bail!("queue-seconds: must be in [0, 3600], got {}", args.queue_seconds);
+    if !(c.queue_seconds.is_finite() && (0.0..=3600.0).contains(&c.queue_seconds)) {
+        return Err(input(format!(
+            "queue-seconds: must be in [0, 3600], got {}",
+            c.queue_seconds
+        )));
     }
-    if let Some(n) = args.threads {
+    if let Some(n) = c.threads {
         if n == 0 || n > 1024 {
-            crate::input_bail!("threads: must be in [1, 1024], got {n}");
+            return Err(input(format!("threads: must be in [1, 1024], got {n}")));
         }
+    }
+    Ok(())
+}
+
+/// Serves until killed: prints `serving   http://HOST:PORT/ (Ctrl-C to stop)` on stdout once it
+/// listens (and a warning on stderr when the address is not a loopback one).
+pub fn run(config: Config) -> Result<(), Error> {
+    check(&config)?;
+    if let Some(n) = config.threads {
         let _ = rayon::ThreadPoolBuilder::new().num_threads(n).build_global();
     }
     let limits = Limits {
-        max_heavy: args.max_heavy,
-        max_ips: args.max_ips,
-        max_grid_ips: args.max_grid_ips,
-        grid_seconds: args.grid_seconds,
+        max_heavy: config.max_heavy,
+        max_ips: config.max_ips,
+        max_grid_ips: config.max_grid_ips,
+        grid_seconds: config.grid_seconds,
         max_time_limit_nd: request::MAX_TIME_LIMIT,
-        queue_wait_s: args.queue_seconds,
+        queue_wait_s: config.queue_seconds,
     };
     let app = Arc::new(App {
         limits,
-        heavy: Arc::new(Semaphore::new(args.max_heavy)),
+        heavy: Arc::new(Semaphore::new(config.max_heavy)),
         jobs: Mutex::new(HashMap::new()),
         grids: Mutex::new(VecDeque::new()),
     });
     let rt = tokio::runtime::Builder::new_multi_thread()
         .worker_threads(2)
-        .max_blocking_threads(args.max_heavy + 2)
+        .max_blocking_threads(config.max_heavy + 2)
         .enable_all()
         .build()?;
-    rt.block_on(async move {
-        let listener = tokio::net::TcpListener::bind((args.host.as_str(), args.port))
-            .await
-            .map_err(|e| input(format!("host: cannot listen on {}:{}: {e}", args.host, args.port)))?;
-        let addr = listener.local_addr()?;
-        if !addr.ip().is_loopback() {
-            errln!(
-                "warning: listening on {addr}, not a loopback address: anyone who can reach it can run computations here (there is no authentication)"
-            )?;
-        }
-        let host = match addr {
-            std::net::SocketAddr::V6(a) => format!("[{}]", a.ip()),
-            std::net::SocketAddr::V4(a) => a.ip().to_string(),
-        };
-        outln!("serving   http://{host}:{}/ (Ctrl-C to stop)", addr.port())?;
-        crate::output::flush_stdout()?;
-        axum::serve(listener, router(app)).await?;
-        Ok(())
-    })
+    rt.block_on(serve(config, app))
+}
+
+/// Listens and serves `app` (the runtime's task of [`run`]).
+async fn serve(config: Config, app: Shared) -> Result<(), Error> {
+    use std::io::Write;
+    let listener = tokio::net::TcpListener::bind((config.host.as_str(), config.port))
+        .await
+        .map_err(|e| {
+            input(format!(
+                "host: cannot listen on {}:{}: {e}",
+                config.host, config.port
+            ))
+        })?;
+    let addr = listener.local_addr()?;
+    if !addr.ip().is_loopback() {
+        eprintln!(
+            "warning: listening on {addr}, not a loopback address: anyone who can reach it can run computations here (there is no authentication)"
+        );
+    }
+    let host = match addr {
+        std::net::SocketAddr::V6(a) => format!("[{}]", a.ip()),
+        std::net::SocketAddr::V4(a) => a.ip().to_string(),
+    };
+    let mut out = std::io::stdout().lock();
+    writeln!(out, "serving   http://{host}:{}/ (Ctrl-C to stop)", addr.port())?;
+    out.flush()?;
+    drop(out);
+    axum::serve(listener, router(app)).await?;
+    Ok(())
 }

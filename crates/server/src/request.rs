@@ -1,67 +1,75 @@
 //! The JSON requests of the API: a request is one flat object whose keys are the command's flag
-//! names (`tension`, `nd-speed`, `ip-step`, `nd-tension-range`, ...). The mission's fields are
-//! the library's field table ([`tetherdyn_analysis::fields::FIELDS`]), converted by the library
-//! as every front end's; the other groups map onto the CLI's argument groups, so the library
-//! validates a request exactly as it validates the flags, with the same one-line messages. A quantity is a string with a unit (`"75mN"`) or a bare SI number;
-//! a range is `"MIN,MAX"` or `[MIN, MAX]`; `null` is "not given".
+//! names (`tension`, `nd-speed`, `ip-step`, `nd-tension-range`, ...): the library's field tables
+//! ([`tetherdyn_analysis::fields::FIELDS`] for the mission, [`fields::OPTIONS`] for the
+//! numerics, the IP grid and the grid), converted by the library as every front end's, so the
+//! library validates a request exactly as it validates the flags, with the same one-line
+//! messages. A quantity is a string with a unit (`"75mN"`) or a bare SI number; a range is
+//! `"MIN,MAX"` or `[MIN, MAX]`; `null` is "not given".
 
-use crate::args::grid::GridArgs;
-use crate::args::num::{IpArgs, NumArgs};
-use crate::error::input;
-use anyhow::Result;
 use serde_json::{Map, Value};
-use tetherdyn_analysis::fields::{self, Dialect};
+use tetherdyn_analysis::error::input;
+use tetherdyn_analysis::fields::{self, Dialect, Group, OptionInput, OPTIONS};
 use tetherdyn_analysis::mission::MissionInput;
+use tetherdyn_analysis::InputError;
+
+type Result<T> = std::result::Result<T, InputError>;
 
 /// A request's mission fields: the library's input (the server reads no mission file).
 pub struct Mission(MissionInput);
 
 impl Mission {
-    /// The input, and no deprecation note (there is no file), as `MissionArgs::input` gives them.
-    pub fn input(self) -> Result<(MissionInput, Option<String>)> {
-        Ok((self.0, None))
+    /// The input (there is no file under it).
+    pub fn input(self) -> MissionInput {
+        self.0
     }
 }
 
 /// The mission and deployer-law fields (`map`, `deploy`): the library's table, in its order.
-pub const MISSION_FIELDS: &[&str] = &fields::server_names::<{ fields::server_count(false) }>(false);
-/// The integrator fields (every endpoint).
-pub const NUM_FIELDS: &[&str] = &[
-    "formulation",
-    "method",
-    "rtol",
-    "atol",
-    "eps",
-    "time-limit",
-    "keep-going",
-];
-/// The IP-grid fields (`map`, `grid`).
-pub const IP_FIELDS: &[&str] = &["ip-step", "theta-range", "phi-range"];
+const MISSION_FIELDS: &[&str] = &fields::server_names::<{ fields::server_count(false) }>(false);
 /// `deploy`'s initial position: the library's table, in its order.
 pub const DEPLOY_FIELDS: &[&str] = &fields::server_names::<{ fields::server_count(true) }>(true);
+/// The grid's fields of the mission's table (its brake), taken by `grid`.
+const GRID_BRAKE: [&str; 2] = ["brake", "nd-static-friction"];
+
+/// The request fields of the option group `group`, in the table's order.
+fn options_of(group: Group) -> Vec<&'static str> {
+    OPTIONS
+        .iter()
+        .filter(|f| f.json && f.group == group)
+        .map(|f| f.name)
+        .collect()
+}
+
+/// The mission and deployer-law fields (`map`, `deploy`).
+pub fn mission_fields() -> Vec<&'static str> {
+    MISSION_FIELDS.to_vec()
+}
+/// The integrator fields (every endpoint).
+pub fn num_fields() -> Vec<&'static str> {
+    options_of(Group::Numerics)
+}
+/// The IP-grid fields (`map`, `grid`).
+pub fn ip_fields() -> Vec<&'static str> {
+    options_of(Group::IpGrid)
+}
 /// The grid's axes, law and brake (`grid`).
-pub const GRID_FIELDS: &[&str] = &[
-    "nd-tension-range",
-    "nd-speed-range",
-    "points",
-    "tension-points",
-    "speed-points",
-    "log",
-    "log-tension",
-    "log-speed",
-    "friction-k-nd",
-    "brake",
-    "nd-static-friction",
+pub fn grid_fields() -> Vec<&'static str> {
+    let mut v = options_of(Group::Grid);
+    v.extend(GRID_BRAKE);
+    v
+}
+/// The mission's fields a request does not list but reads, for the dumbbell to refuse them by
+/// name as it refuses the CLI's flags (`segments: only used by the flexible model ...`).
+const FLEXIBLE: [Group; 4] = [
+    Group::FlexibleTether,
+    Group::FlexibleOrbit,
+    Group::FlexibleRun,
+    Group::FlexibleLimit,
 ];
-/// Flags of the CLI that the server refuses, with the reason (and the mission fields the table
-/// marks refused, [`fields::Field::json_refused`]).
-const REFUSED: &[(&str, &str)] = &[
-    ("mission", "the server reads no files; give the mission's fields"),
-    (
-        "threads",
-        "the server's thread count is set by `tetherdyn serve --threads`",
-    ),
-];
+
+/// Flags of the CLI that the server refuses, with the reason (and the fields the tables mark
+/// refused, [`fields::Field::json_refused`]).
+const REFUSED: &[(&str, &str)] = &[("mission", "the server reads no files; give the mission's fields")];
 
 /// The largest nondimensional time limit one request may integrate to (the CLI allows 1e6).
 pub const MAX_TIME_LIMIT: f64 = 1000.0;
@@ -91,64 +99,14 @@ impl Fields {
         self.map.remove(key).filter(|v| !v.is_null())
     }
 
-    fn number(&mut self, key: &str) -> Result<Option<f64>> {
-        match self.take(key) {
-            None => Ok(None),
-            Some(Value::Number(n)) => Ok(n.as_f64()),
-            Some(v) => Err(input(format!("{key}: expected a number, got {}", kind(&v)))),
-        }
-    }
-
-    fn count(&mut self, key: &str) -> Result<Option<usize>> {
-        match self.take(key) {
-            None => Ok(None),
-            Some(Value::Number(n)) => match n.as_u64() {
-                Some(k) => Ok(Some(usize::try_from(k).unwrap_or(usize::MAX))),
-                None => Err(input(format!("{key}: expected a whole number >= 0, got {n}"))),
-            },
-            Some(v) => Err(input(format!("{key}: expected a whole number, got {}", kind(&v)))),
-        }
-    }
-
-    fn text(&mut self, key: &str) -> Result<Option<String>> {
-        match self.take(key) {
-            None => Ok(None),
-            Some(Value::String(s)) => Ok(Some(s)),
-            Some(v) => Err(input(format!("{key}: expected a string, got {}", kind(&v)))),
-        }
-    }
-
-    fn flag(&mut self, key: &str) -> Result<bool> {
-        match self.take(key) {
-            None => Ok(false),
-            Some(Value::Bool(b)) => Ok(b),
-            Some(v) => Err(input(format!("{key}: expected true or false, got {}", kind(&v)))),
-        }
-    }
-
-    /// An angle in degrees: a number, or a string as the CLI takes it (`5deg`, `5°`).
-    fn angle(&mut self, key: &str) -> Result<Option<f64>> {
-        match self.take(key) {
-            None => Ok(None),
-            Some(Value::Number(n)) => Ok(n.as_f64()),
-            Some(Value::String(s)) => crate::units::angle_deg(&s)
-                .map(Some)
-                .map_err(|e| input(format!("{key}: {e}"))),
-            Some(v) => Err(input(format!(
-                "{key}: expected an angle in degrees (a number or a string such as \"5deg\"), got {}",
-                kind(&v)
-            ))),
-        }
-    }
-
     /// A range as the CLI's `MIN,MAX` text: from that text or from `[MIN, MAX]`.
-    fn range(&mut self, key: &str) -> Result<Option<String>> {
+    fn range(&mut self, key: &str) -> Result<Option<fields::Value>> {
         match self.take(key) {
             None => Ok(None),
-            Some(Value::String(s)) => Ok(Some(s)),
+            Some(Value::String(s)) => Ok(Some(fields::Value::Text(s))),
             Some(Value::Array(a)) if a.len() == 2 && a.iter().all(Value::is_number) => {
                 let f = |v: &Value| format!("{}", v.as_f64().unwrap_or(f64::NAN));
-                Ok(Some(format!("{},{}", f(&a[0]), f(&a[1]))))
+                Ok(Some(fields::Value::Text(format!("{},{}", f(&a[0]), f(&a[1])))))
             }
             Some(v) => Err(input(format!(
                 "{key}: expected \"MIN,MAX\" or [MIN, MAX], got {}",
@@ -163,7 +121,11 @@ impl Fields {
             return Ok(());
         };
         let refused = REFUSED.iter().find(|(k, _)| k == key).map(|(_, why)| *why);
-        let refused = refused.or_else(|| fields::field(key).and_then(|f| f.json_refused));
+        let refused = refused.or_else(|| {
+            fields::field(key)
+                .or_else(|| fields::option(key))
+                .and_then(|f| f.json_refused)
+        });
         if let Some(why) = refused {
             return Err(input(format!("{key}: not accepted by the server ({why})")));
         }
@@ -189,26 +151,40 @@ impl Fields {
     pub fn mission(&mut self, with_brake: bool) -> Result<Mission> {
         let mut m = MissionInput::default();
         for name in MISSION_FIELDS {
-            if with_brake || !GRID_FIELDS.contains(name) {
+            if with_brake || !GRID_BRAKE.contains(name) {
                 self.field(&mut m, name)?;
             }
+        }
+        // The flexible model's fields: the dumbbell refuses them by name when it resolves.
+        for f in fields::FIELDS.iter().filter(|f| f.cli && FLEXIBLE.contains(&f.group)) {
+            self.field(&mut m, f.name)?;
         }
         Ok(Mission(m))
     }
 
-    /// The integrator fields as the CLI's flags, with the server's bound on the time limit.
-    pub fn num(&mut self) -> Result<NumArgs> {
-        let n = NumArgs {
-            formulation: self.text("formulation")?,
-            method: self.text("method")?,
-            rtol: self.number("rtol")?,
-            atol: self.number("atol")?,
-            eps: self.number("eps")?,
-            time_limit: self.number("time-limit")?,
-            threads: None,
-            keep_going: self.flag("keep-going")?,
-        };
-        if let Some(t) = n.time_limit {
+    /// Refuses the first given field that `command` does not accept: the library's rule, as the
+    /// CLI applies it to its flags ([`fields::refuse`]).
+    pub fn accepted_by(&self, command: &str) -> Result<()> {
+        let given = self.map.iter().filter(|(_, v)| !v.is_null()).map(|(k, _)| k);
+        fields::refuse(command, given)
+    }
+
+    /// The option fields of `groups` (in order: their type errors come in this order) as the
+    /// library's input, converted by their kinds, with the server's bound on the time limit.
+    pub fn options(&mut self, groups: &[&[&str]]) -> Result<OptionInput> {
+        let mut pairs = Vec::new();
+        for &name in groups.iter().flat_map(|g| g.iter()) {
+            let v = if name.ends_with("-range") {
+                self.range(name)?
+            } else {
+                self.take(name).map(|v| fields::Value::from_json(&v))
+            };
+            if let Some(v) = v {
+                pairs.push((name, v));
+            }
+        }
+        let o = OptionInput::from_fields(pairs, Dialect::Json)?;
+        if let Some(t) = o.time_limit {
             if !(t.is_finite() && (1e-6..=MAX_TIME_LIMIT).contains(&t)) {
                 return Err(input(format!(
                     "time-limit: must be in [1e-6, {MAX_TIME_LIMIT}] nondimensional units in serve \
@@ -216,16 +192,7 @@ impl Fields {
                 )));
             }
         }
-        Ok(n)
-    }
-
-    /// The IP-grid fields as the CLI's flags.
-    pub fn ips(&mut self) -> Result<IpArgs> {
-        Ok(IpArgs {
-            ip_step: self.angle("ip-step")?,
-            theta_range: self.range("theta-range")?,
-            phi_range: self.range("phi-range")?,
-        })
+        Ok(o)
     }
 
     /// `deploy`'s initial position (theta, phi) in degrees [default: 0, 0].
@@ -237,22 +204,6 @@ impl Fields {
         Ok((m.theta.unwrap_or(0.0), m.phi.unwrap_or(0.0)))
     }
 
-    /// The grid fields as the CLI's flags.
-    pub fn grid(&mut self) -> Result<GridArgs> {
-        Ok(GridArgs {
-            nd_tension_range: self.range("nd-tension-range")?,
-            nd_speed_range: self.range("nd-speed-range")?,
-            points: self.count("points")?,
-            tension_points: self.count("tension-points")?,
-            speed_points: self.count("speed-points")?,
-            log: self.flag("log")?,
-            log_tension: self.flag("log-tension")?,
-            log_speed: self.flag("log-speed")?,
-            friction_k_nd: self.number("friction-k-nd")?,
-            brake: self.text("brake")?,
-            nd_static_friction: self.number("nd-static-friction")?,
-        })
-    }
 }
 
 /// The JSON type of a value, for messages.
@@ -296,7 +247,7 @@ mod tests {
                 (m.theta, m.phi) = (Some(theta), Some(phi));
                 (m, true)
             } else {
-                (req.mission(true).unwrap().input().unwrap().0, false)
+                (req.mission(true).unwrap().input(), false)
             };
             req.finish(&[]).unwrap();
             let text = match f.section {

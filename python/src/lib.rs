@@ -210,6 +210,20 @@ fn mission_input_with(
     }
 }
 
+/// Refuses the first keyword of `fields` and `opts` that `command` does not accept: the
+/// library's rule, as the CLI applies it to its flags and the server to its fields
+/// ([`tetherdyn_analysis::fields::refuse`]).
+fn accepted_by(command: &str, fields: &Bound<'_, PyDict>, opts: &Bound<'_, PyDict>) -> PyResult<()> {
+    let mut given = Vec::new();
+    for d in [fields, opts] {
+        each_given(d, |key, _| {
+            given.push(key.to_string());
+            Ok(())
+        })?;
+    }
+    tetherdyn_analysis::fields::refuse(command, given).map_err(value_error)
+}
+
 /// Refuses a flexible mission where only the dumbbell runs (`what`: the function's name).
 fn dumbbell_only(fields: &Bound<'_, PyDict>, what: &str) -> PyResult<()> {
     if is_flexible(fields)? {
@@ -354,6 +368,7 @@ fn deploy<'py>(
     phi: f64,
     opts: &Bound<'py, PyDict>,
 ) -> PyResult<(String, Bound<'py, PyDict>)> {
+    accepted_by("deploy", fields, opts)?;
     let m = resolved(fields, false)?;
     let o = options(opts)?;
     // The CLI's and the server's rule (commands/deploy.rs).
@@ -458,6 +473,7 @@ fn map<'py>(
     phi_range: Option<&Bound<'py, PyAny>>,
     keep_going: bool,
 ) -> PyResult<(String, Bound<'py, PyDict>)> {
+    accepted_by("map", fields, opts)?;
     let m = resolved(fields, true)?;
     let mut o = options(opts)?;
     o.brake = m.brake;
@@ -715,6 +731,7 @@ fn design<'py>(
     phi_range: Option<&Bound<'py, PyAny>>,
     keep_going: bool,
 ) -> PyResult<String> {
+    accepted_by("design", fields, opts)?;
     dumbbell_only(fields, "design")?;
     let m = resolved(fields, true)?;
     let mut req = RangeRequest::default();
@@ -756,6 +773,7 @@ fn identify<'py>(
     phi_range: Option<&Bound<'py, PyAny>>,
     keep_going: bool,
 ) -> PyResult<String> {
+    accepted_by("identify", fields, opts)?;
     dumbbell_only(fields, "identify")?;
     let from_file = fields.get_item("file")?.is_some_and(|f| !f.is_none());
     let (mission, _note) = mission_input(fields)?;
@@ -1346,6 +1364,7 @@ fn study<'py>(
     phi_range: Option<&Bound<'py, PyAny>>,
     keep_going: bool,
 ) -> PyResult<String> {
+    accepted_by("study", fields, opts)?;
     let lists = study_lists(vary)?;
     if is_flexible(fields)? {
         return flexible_study(

@@ -342,17 +342,10 @@ ROWS = [
     Row("map-bad-theta-range", ["map", "--theta-range", "50,10"], False),
     Row("map-both-tensions", ["map", "--nd-tension", "2", "--tension", "75mN"], False),
     Row("map-bad-formulation", ["map", "--formulation", "bogus"], False),
-    Row("map-prescribed", ["map", "--law", "prescribed", "--rate", "0.5"], False,
-        xfail="CLI: 'rate: not accepted by `tetherdyn map` (a prescribed-law flag; that law runs in `deploy` "
-              "only)' (its per-command flag table, args/accepts.rs); server and Python: the library's 'law: "
-              "prescribed is accepted only by `tetherdyn deploy` (the prescribed length does not depend on "
-              "the initial position, so there is nothing to map, sweep or design)'"),
+    Row("map-prescribed", ["map", "--law", "prescribed", "--rate", "0.5"], False),
     Row("map-bad-static-friction", ["map", "--brake", "stick-slip", "--static-friction", "50mN"], False),
     Row("map-dumbbell-refuses-segments", ["map", "--segments", "4"], False, server=False),
-    Row("map-dumbbell-refuses-segments-server", ["map", "--segments", "4"], False,
-        xfail="server: \"request: unknown field 'segments' (allowed: tension, ...)\" (field 'request'; "
-              "the server has no flexible fields); CLI and Python: the library's 'segments: only used by "
-              "the flexible model (--model flexible), not the dumbbell'"),
+    Row("map-dumbbell-refuses-segments-server", ["map", "--segments", "4"], False),
     Row("map-bad-model", ["map", "--model", "sticky"], False, server=False),
     # map, flexible
     Row("map-flexible", ["map", *FLEX, "--ip-step", "90"], True, server=False),
@@ -417,10 +410,7 @@ ROWS = [
     Row("study-table-and-list", ["study", "--table-2-1", "--vary-speed", "3m/s"], False, server=False),
     Row("study-nondimensional", ["study", "--nd-tension", "2", "--nd-speed", "1.5", "--vary-speed", "3m/s"], False,
         server=False),
-    Row("study-feedback", ["study", "--law", "feedback", "--t-max", "4N", "--vary-speed", "3m/s"], False, server=False,
-        xfail="CLI: 't-max: not accepted by `tetherdyn study` (a feedback-law flag; that law runs in `map` "
-              "and `deploy`)' (args/accepts.rs); Python: the study rule 'law: study supports the constant, "
-              "quadratic and barberpole laws'"),
+    Row("study-feedback", ["study", "--law", "feedback", "--t-max", "4N", "--vary-speed", "3m/s"], False, server=False),
     Row("study-static-friction", ["study", "--brake", "stick-slip", "--static-friction", "80mN",
                                   "--vary-tension", "100mN"], False, server=False),
     Row("study-flexible-vary-mass", ["study", *FLEX, "--vary-mass", "10kg"], False, server=False),

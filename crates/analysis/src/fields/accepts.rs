@@ -55,7 +55,10 @@ fn why(f: &Field) -> (usize, &'static str) {
 
 /// Refuses the first of the given fields (by name, kebab-case or Python's snake_case) that
 /// `command` does not accept: `field: not accepted by \`tetherdyn command\` (why)`, naming the
-/// field.
+/// field. The rule governs the fields a command shares with the others and takes only in part:
+/// a law's parameters, one flexible run's fields and the sweeps' options; a field of a group the
+/// command does not take at all is each front end's to refuse as unknown (clap's error, the
+/// server's `request: unknown field`, Python's own message).
 pub fn refuse<K: AsRef<str>>(command: &str, given: impl IntoIterator<Item = K>) -> Result<(), InputError> {
     let names: Vec<String> = given.into_iter().map(|k| k.as_ref().replace('_', "-")).collect();
     let first = FIELDS
@@ -63,6 +66,7 @@ pub fn refuse<K: AsRef<str>>(command: &str, given: impl IntoIterator<Item = K>) 
         .chain(OPTIONS)
         .enumerate()
         .filter(|(_, f)| names.iter().any(|n| n == f.name) && !accepts(command, f.name))
+        .filter(|(_, f)| why(f).0 < 5)
         .min_by_key(|(i, f)| (why(f).0, *i));
     match first {
         Some((_, f)) => Err(InputError::field(
@@ -98,5 +102,8 @@ mod tests {
         assert!(refuse("deploy", ["rate", "t-max", "sample-interval", "theta"]).is_ok());
         assert!(refuse("map", ["segments", "t-max", "threads", "nd-tension"]).is_ok());
         assert!(refuse("long", ["rate"]).is_ok());
+        // A group the command does not take at all is the front end's to refuse.
+        assert!(refuse("deploy", ["ip-step", "points"]).is_ok());
+        assert!(!accepts("deploy", "ip-step"));
     }
 }

@@ -15,8 +15,8 @@ pub use options::{
 };
 
 pub use table::{
-    field, server_count, server_names, toml_field, Field, COMMANDS, FlexFields, Group, Kind, MissionInput, Section,
-    FIELDS,
+    field, server_count, server_names, toml_field, Field, FlexFields, Group, Kind, MissionInput, Section,
+    COMMANDS, FIELDS,
 };
 pub use value::{unknown_key, values_of, Dialect, FromValue, Value};
 

@@ -29,15 +29,14 @@ use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 use tetherdyn_analysis::error::{check_failures, compact_numbers, input};
 use tetherdyn_analysis::formats::{
-    csv_bytes, grid_csv_bytes, grid_summary, ip_rows, ips_csv_bytes, with_points, IpRow, MapSummary,
-    RunInfo,
+    csv_bytes, grid_csv_bytes, grid_summary, ip_rows, ips_csv_bytes, with_points, IpRow, MapSummary, RunInfo,
 };
 use tetherdyn_analysis::mission::exponential_note;
-use tetherdyn_analysis::{Error, InputError};
 use tetherdyn_analysis::short::checkpoint::{run_resumable, MemoryCheckpoint, ResumeOptions};
 use tetherdyn_analysis::short::deploy::{deploy, DeploySummary, TrajectoryRow};
 use tetherdyn_analysis::short::grid::{GridSpec, Shard};
 use tetherdyn_analysis::short::sweep::{band_of, sweep_with_progress, Outcome, Summary, BAND_LABELS};
+use tetherdyn_analysis::{Error, InputError};
 use tokio::sync::Semaphore;
 
 /// Finished grids kept for repeated requests (the page asks again after a reload).
@@ -256,7 +255,7 @@ async fn api_map(State(app): State<Shared>, Query(q): Query<Format>, body: Bytes
     let mut f = Fields::parse(&body)?;
     f.accepted_by("map")?;
     let mission = f.mission(true)?;
-    let (ips, num) = (request::ip_fields(), request::num_fields());
+    let (ips, num) = (request::ip_fields(), request::num_fields("map"));
     let o = f.options(&[&ips, &num])?;
     f.finish(&[&request::mission_fields(), &ips, &num])?;
     let m = mission.input().resolve_sweepable()?;
@@ -327,7 +326,7 @@ async fn api_deploy(State(app): State<Shared>, Query(q): Query<Format>, body: By
     f.accepted_by("deploy")?;
     let mission = f.mission(true)?;
     let (theta, phi) = f.position()?;
-    let num = request::num_fields();
+    let num = request::num_fields("deploy");
     let o = f.options(&[&num])?;
     f.finish(&[&request::mission_fields(), request::DEPLOY_FIELDS, &num])?;
     let m = mission.input().resolve()?;
@@ -349,11 +348,13 @@ async fn api_deploy(State(app): State<Shared>, Query(q): Query<Format>, body: By
             Err(e) => return Err(e.into()),
         };
         Ok(match kind.as_str() {
-            "csv" => file(csv_bytes(&d.rows).map_err(internal)?, "text/csv", "trajectory.csv"),
+            "csv" => file(
+                csv_bytes(&d.rows).map_err(internal)?,
+                "text/csv",
+                "trajectory.csv",
+            ),
             "json" => file(
-                serde_json::to_string(&d.summary)
-                    .map_err(internal)?
-                    .into_bytes(),
+                serde_json::to_string(&d.summary).map_err(internal)?.into_bytes(),
                 "application/json",
                 "deploy.json",
             ),
@@ -394,7 +395,11 @@ async fn api_grid(State(app): State<Shared>, Query(q): Query<Format>, body: Byte
     let kind = q.kind()?.to_string();
     let job = job_id(&q)?;
     let mut f = Fields::parse(&body)?;
-    let groups = [request::grid_fields(), request::ip_fields(), request::num_fields()];
+    let groups = [
+        request::grid_fields(),
+        request::ip_fields(),
+        request::num_fields("grid"),
+    ];
     let groups: Vec<&[&str]> = groups.iter().map(Vec::as_slice).collect();
     let o = f.options(&groups)?;
     f.finish(&groups)?;
@@ -529,10 +534,15 @@ async fn api_progress(State(app): State<Shared>, Query(q): Query<Format>) -> Api
 }
 
 async fn api_limits(State(app): State<Shared>) -> ApiResult {
-    let (mission, ips, num) = (request::mission_fields(), request::ip_fields(), request::num_fields());
-    let map = [&mission[..], &ips, &num].concat();
-    let deploy = [&mission[..], request::DEPLOY_FIELDS, &num].concat();
-    let grid = [&request::grid_fields()[..], &ips, &num].concat();
+    let (mission, ips) = (request::mission_fields(), request::ip_fields());
+    let map = [&mission[..], &ips, &request::num_fields("map")].concat();
+    let deploy = [
+        &mission[..],
+        request::DEPLOY_FIELDS,
+        &request::num_fields("deploy"),
+    ]
+    .concat();
+    let grid = [&request::grid_fields()[..], &ips, &request::num_fields("grid")].concat();
     json_response(&serde_json::json!({
         "limits": app.limits,
         "fields": {
@@ -591,13 +601,19 @@ fn router(app: Shared) -> Router {
 /// Checks the configuration's bounds (one line naming the flag).
 fn check(c: &Config) -> Result<(), InputError> {
     if c.max_heavy == 0 || c.max_heavy > 64 {
-        return Err(input(format!("max-heavy: must be in [1, 64], got {}", c.max_heavy)));
+        return Err(input(format!(
+            "max-heavy: must be in [1, 64], got {}",
+            c.max_heavy
+        )));
     }
     if c.max_ips == 0 {
         return Err(input("max-ips: must be at least 1, got 0"));
     }
     if !(c.grid_seconds.is_finite() && c.grid_seconds > 0.0) {
-        return Err(input(format!("grid-seconds: must be > 0, got {}", c.grid_seconds)));
+        return Err(input(format!(
+            "grid-seconds: must be > 0, got {}",
+            c.grid_seconds
+        )));
     }
     if !(c.queue_seconds.is_finite() && (0.0..=3600.0).contains(&c.queue_seconds)) {
         return Err(input(format!(

@@ -44,9 +44,11 @@ fn options_of(group: Group) -> Vec<&'static str> {
 pub fn mission_fields() -> Vec<&'static str> {
     MISSION_FIELDS.to_vec()
 }
-/// The integrator fields (every endpoint).
-pub fn num_fields() -> Vec<&'static str> {
-    options_of(Group::Numerics)
+/// The integrator fields of `command` (`deploy` takes no sweep options: the library's rule).
+pub fn num_fields(command: &str) -> Vec<&'static str> {
+    let mut v = options_of(Group::Numerics);
+    v.retain(|name| fields::accepts(command, name));
+    v
 }
 /// The IP-grid fields (`map`, `grid`).
 pub fn ip_fields() -> Vec<&'static str> {
@@ -156,7 +158,10 @@ impl Fields {
             }
         }
         // The flexible model's fields: the dumbbell refuses them by name when it resolves.
-        for f in fields::FIELDS.iter().filter(|f| f.cli && FLEXIBLE.contains(&f.group)) {
+        for f in fields::FIELDS
+            .iter()
+            .filter(|f| f.cli && FLEXIBLE.contains(&f.group))
+        {
             self.field(&mut m, f.name)?;
         }
         Ok(Mission(m))
@@ -203,7 +208,6 @@ impl Fields {
         }
         Ok((m.theta.unwrap_or(0.0), m.phi.unwrap_or(0.0)))
     }
-
 }
 
 /// The JSON type of a value, for messages.

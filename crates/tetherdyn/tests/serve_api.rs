@@ -366,7 +366,22 @@ fn server_only_refusals_are_400_naming_the_field() {
             r#"{"ip-step": 1}"#,
             "ip-step: the grid has 32761 IPs, more than serve's limit of 5329",
         ),
-        ("/api/map", r#"{"law": "prescribed", "rate": "2m/s"}"#, "law: "),
+        // What each command accepts is the library's rule, with the CLI's message.
+        (
+            "/api/map",
+            r#"{"law": "prescribed", "rate": "2m/s"}"#,
+            "rate: not accepted by `tetherdyn map` (a prescribed-law flag",
+        ),
+        (
+            "/api/deploy",
+            r#"{"keep-going": true}"#,
+            "keep-going: not accepted by `tetherdyn deploy`",
+        ),
+        (
+            "/api/map",
+            r#"{"segments": 4}"#,
+            "segments: only used by the flexible model",
+        ),
         (
             "/api/grid",
             r#"{"points": 200}"#,

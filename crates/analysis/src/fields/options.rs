@@ -332,8 +332,14 @@ mod tests {
     #[test]
     fn the_conversions_give_the_defaults_and_the_messages() {
         let none: [(&str, Value); 0] = [];
-        assert_eq!(options_from(none.clone(), Dialect::Cli).unwrap(), SweepOptions::default());
-        assert_eq!(ip_grid_from(none.clone(), Dialect::Cli).unwrap(), IpGrid::default());
+        assert_eq!(
+            options_from(none.clone(), Dialect::Cli).unwrap(),
+            SweepOptions::default()
+        );
+        assert_eq!(
+            ip_grid_from(none.clone(), Dialect::Cli).unwrap(),
+            IpGrid::default()
+        );
         assert_eq!(grid_spec_from(none, Dialect::Cli).unwrap(), GridSpec::default());
         let err = |k: &str, v: Value, d| grid_spec_from([(k, v)], d).unwrap_err().to_string();
         assert_eq!(
@@ -348,14 +354,27 @@ mod tests {
             err("nd-static-friction", Value::Float(3.0), Dialect::Json),
             "nd-static-friction: only used by brake stick-slip (the brake is locking)"
         );
-        assert_eq!(err("rtol", Value::Text("x".into()), Dialect::Json), "rtol: expected a number, got a string");
-        assert_eq!(err("log", Value::Int(1), Dialect::Json), "log: expected true or false, got a number");
+        assert_eq!(
+            err("rtol", Value::Text("x".into()), Dialect::Json),
+            "rtol: expected a number, got a string"
+        );
+        assert_eq!(
+            err("log", Value::Int(1), Dialect::Json),
+            "log: expected true or false, got a number"
+        );
         assert!(err("bogus", Value::Int(1), Dialect::Json).starts_with("options: unknown field 'bogus'"));
         let s = grid_spec_from(
-            [("points", Value::Int(3)), ("log-speed", Value::Bool(true)), ("ip-step", Value::Text("30deg".into()))],
+            [
+                ("points", Value::Int(3)),
+                ("log-speed", Value::Bool(true)),
+                ("ip-step", Value::Text("30deg".into())),
+            ],
             Dialect::Json,
         )
         .unwrap();
-        assert_eq!((s.nd_tension.points, s.nd_speed.log, s.ip_grid.step_deg), (3, true, 30.0));
+        assert_eq!(
+            (s.nd_tension.points, s.nd_speed.log, s.ip_grid.step_deg),
+            (3, true, 30.0)
+        );
     }
 }

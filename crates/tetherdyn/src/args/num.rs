@@ -140,7 +140,11 @@ mod tests {
         ];
         for (group, flags) in &groups {
             for f in OPTIONS.iter().filter(|f| f.group == *group) {
-                assert!(flags.contains(&f.python_name()), "no flag --{} in {group:?}", f.name);
+                assert!(
+                    flags.contains(&f.python_name()),
+                    "no flag --{} in {group:?}",
+                    f.name
+                );
             }
             for id in flags {
                 let name = id.replace('_', "-");
@@ -176,13 +180,19 @@ mod tests {
             threads: Some(0),
             ..Default::default()
         };
-        assert_eq!(e.install_threads().unwrap_err().to_string(), "threads: must be in [1, 1024], got 0");
+        assert_eq!(
+            e.install_threads().unwrap_err().to_string(),
+            "threads: must be in [1, 1024], got 0"
+        );
         let g = IpArgs {
             ip_step: Some(30.0),
             theta_range: Some("-30deg,30".into()),
             ..Default::default()
         };
         let g = g.grid().unwrap();
-        assert_eq!((g.step_deg, g.theta_min_deg, g.theta_max_deg), (30.0, -30.0, 30.0));
+        assert_eq!(
+            (g.step_deg, g.theta_min_deg, g.theta_max_deg),
+            (30.0, -30.0, 30.0)
+        );
     }
 }

@@ -5,6 +5,7 @@
 //! field in the one-line [`InputError`].
 
 mod accepts;
+mod field;
 mod options;
 mod table;
 mod value;

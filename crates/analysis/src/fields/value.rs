@@ -4,7 +4,7 @@
 //! errors ([`Dialect`]): a mission file's are serde's (`invalid type: string "x", expected f64`),
 //! a request's and a keyword's name the field (`nd-speed: expected a number, got a string`).
 
-use super::table::{Field, Kind};
+use super::field::{Field, Kind};
 use crate::error::input;
 use crate::InputError;
 use serde::de::{Error as _, Unexpected};

@@ -59,7 +59,8 @@ def test_bad_options_and_fields():
         td.Mission(mass=[1, 2])
     with pytest.raises(ValueError, match="^theta: must be in"):
         td.deploy(theta=91)
-    with pytest.raises(ValueError, match="^law: prescribed is accepted only by"):
+    # What each command accepts is the library's rule, with the CLI's message.
+    with pytest.raises(ValueError, match="^rate: not accepted by `tetherdyn map` \\(a prescribed-law flag"):
         td.map(td.Mission(law="prescribed", rate="1m/s"))
     with pytest.raises(ValueError, match="^ip-step"):
         td.map(ip_step=0)

@@ -7,13 +7,12 @@
 //! definitions, so that no front end lists the fields again. Meaning of the flexible fields:
 //! docs/flexible.md, "Command line and mission file"; of the laws: docs/laws.md.
 
-pub use super::field::{Field, Group, Kind, Section};
 use super::choices;
+pub use super::field::{Field, Group, Kind, Section};
 use super::value::{Dialect, FromValue, Value};
 use crate::units::Dim;
 use crate::InputError;
 use std::path::PathBuf;
-
 
 /// The commands whose fields the rule governs (the short-tether commands).
 pub const COMMANDS: &[&str] = &["deploy", "map", "study", "design", "identify", "grid"];

@@ -1,8 +1,8 @@
-//! The vocabulary of the field tables: a field's TOML section, kind, group and the [`Field`]
-//! entry itself (the tables are in the sibling modules; the conversion of front ends' values by a
-//! field's kind is `fields::value`).
+//! The types of the field tables ([`super::FIELDS`], [`super::OPTIONS`]): a field, its kind,
+//! its group and its mission-file section.
 
 use crate::units::Dim;
+
 /// The TOML section of a mission file that holds a field.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Section {
@@ -87,6 +87,12 @@ pub enum Group {
     FlexibleLimit,
     /// `deploy`'s initial position.
     InitialPosition,
+    /// The integrator's options ([`super::options::OPTIONS`]).
+    Numerics,
+    /// The grid of initial positions of a sweep ([`super::options::OPTIONS`]).
+    IpGrid,
+    /// The (T~0, L~'0) grid of `grid` ([`super::options::OPTIONS`]).
+    Grid,
 }
 
 /// One field of the mission.
@@ -120,110 +126,7 @@ pub struct Field {
     pub json_refused: Option<&'static str>,
     /// Whether the Python package takes it as a keyword.
     pub python: bool,
-}
-
-/// A field of `group` named `name`, as text, in its group's section, taken by every front end
-/// (the builders below set the rest).
-pub(super) const fn f(name: &'static str, group: Group) -> Field {
-    let section = match group {
-        Group::DeployerLaw | Group::Brake => Section::Deployer,
-        Group::FlexibleTether => Section::Tether,
-        Group::FlexibleOrbit => Section::Orbit,
-        _ => Section::Top,
-    };
-    let json = matches!(
-        group,
-        Group::Mission | Group::DeployerLaw | Group::Brake | Group::InitialPosition
-    );
-    Field {
-        name,
-        toml_key: name,
-        section,
-        kind: Kind::Text,
-        unit: "",
-        range: None,
-        default: None,
-        help: "",
-        group,
-        laws: &[],
-        cli: true,
-        json,
-        json_refused: None,
-        python: !matches!(group, Group::InitialPosition),
-    }
-}
-
-impl Field {
-    pub(super) const fn q(self, dim: Dim, unit: &'static str) -> Self {
-        Field {
-            kind: Kind::Quantity(dim),
-            unit,
-            ..self
-        }
-    }
-    pub(super) const fn num(self) -> Self {
-        Field {
-            kind: Kind::Number,
-            ..self
-        }
-    }
-    pub(super) const fn kind(self, kind: Kind) -> Self {
-        Field { kind, ..self }
-    }
-    pub(super) const fn unit(self, unit: &'static str) -> Self {
-        Field { unit, ..self }
-    }
-    pub(super) const fn range(self, r: &'static str) -> Self {
-        Field {
-            range: Some(r),
-            ..self
-        }
-    }
-    pub(super) const fn default(self, d: &'static str) -> Self {
-        Field {
-            default: Some(d),
-            ..self
-        }
-    }
-    pub(super) const fn key(self, toml_key: &'static str) -> Self {
-        Field { toml_key, ..self }
-    }
-    pub(super) const fn laws(self, laws: &'static [&'static str]) -> Self {
-        Field { laws, ..self }
-    }
-    pub(super) const fn no_cli(self) -> Self {
-        Field { cli: false, ..self }
-    }
-    pub(super) const fn no_json(self) -> Self {
-        Field { json: false, ..self }
-    }
-    pub(super) const fn no_toml(self) -> Self {
-        Field {
-            section: Section::None,
-            ..self
-        }
-    }
-    pub(super) const fn refused_by_server(self, why: &'static str) -> Self {
-        Field {
-            json: false,
-            json_refused: Some(why),
-            ..self
-        }
-    }
-    pub(super) const fn help(self, help: &'static str) -> Self {
-        Field {
-            help: help.trim_ascii(),
-            ..self
-        }
-    }
-
-    /// The Python keyword: the name in snake_case.
-    pub fn python_name(&self) -> String {
-        self.name.replace('-', "_")
-    }
-
-    /// Whether a mission file holds it.
-    pub const fn in_file(&self) -> bool {
-        !matches!(self.section, Section::None)
-    }
+    /// The commands that take it, of [`super::COMMANDS`] (what each command accepts:
+    /// [`super::accepts::refuse`]).
+    pub commands: &'static [&'static str],
 }

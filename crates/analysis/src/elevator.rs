@@ -83,7 +83,7 @@ pub enum ElevatorError {
 }
 
 /// What holds the tether down at the anchor.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub enum Anchor {
     /// Anchor tension T0 in N.
     TensionN(f64),
@@ -93,7 +93,7 @@ pub enum Anchor {
 }
 
 /// Inputs of one elevator sizing.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct ElevatorInput {
     /// The central body (GM, equatorial radius, rotation period).
     pub body: Body,
@@ -463,7 +463,8 @@ pub fn integrate(f: impl Fn(f64) -> f64, a: f64, b: f64) -> (f64, bool) {
 /// An elevator sizing as the user gives it (the CLI's flags, the Python keywords): every field
 /// optional, quantities as text with a unit or a bare SI number. [`ElevatorRequest::resolve`]
 /// validates it into an [`ElevatorInput`] with one-line errors naming the field.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct ElevatorRequest {
     /// Body by name (earth, mantri2007, mars, moon) [default: earth].
     pub body: Option<String>,

@@ -663,6 +663,15 @@ pub fn check_names(names: &[String]) -> Result<(), crate::InputError> {
 /// Runs the cases named in `names` (all, or with `quick` the quick ones, when empty).
 /// Unknown names are an input error ([`check_names`]).
 pub fn run(names: &[String], quick: bool) -> Result<Vec<CaseResult>, crate::InputError> {
+    run_until(names, quick, &|| false)
+}
+
+/// [`run`] that asks `stop` before each case and returns the cases run so far once it says yes.
+pub fn run_until(
+    names: &[String],
+    quick: bool,
+    stop: &dyn Fn() -> bool,
+) -> Result<Vec<CaseResult>, crate::InputError> {
     check_names(names)?;
     let all = defs();
     Ok(all
@@ -674,6 +683,7 @@ pub fn run(names: &[String], quick: bool) -> Result<Vec<CaseResult>, crate::Inpu
                 names.iter().any(|n| n == d.info.name)
             }
         })
+        .take_while(|_| !stop())
         .map(|d| {
             FIGURES.with(|v| v.borrow_mut().clear());
             let checks = (d.run)();

@@ -175,6 +175,17 @@ impl Case {
 
     /// Checks every field (and builds the model once, so bead-mass exhaustion is caught too).
     pub fn validate(&self) -> Result<(), CaseError> {
+        self.validate_sizes()?;
+        self.validate_span()?;
+        self.validate_thrusts_and_numerics()?;
+        if self.model == ModelKind::Bead {
+            self.validate_bead()?;
+        }
+        Ok(())
+    }
+
+    /// The body, the masses, the speed, the lengths, the orbit and the angle.
+    fn validate_sizes(&self) -> Result<(), CaseError> {
         let fin = |v: f64| v.is_finite();
         need(fin(self.body.gm_m3_s2) && self.body.gm_m3_s2 > 0.0, || {
             "body.gm_m3_s2: must be > 0".into()
@@ -240,6 +251,12 @@ impl Case {
             fin(self.theta0_rad) && self.theta0_rad.abs() < std::f64::consts::FRAC_PI_2,
             || "theta: must lie in (-90, 90) deg".into(),
         )?;
+        Ok(())
+    }
+
+    /// The duration, the initial length against the altitude and the escape radius.
+    fn validate_span(&self) -> Result<(), CaseError> {
+        let fin = |v: f64| v.is_finite();
         if let Some(d) = self.duration_s {
             need(fin(d) && d > 0.0, || {
                 format!("duration: must be > 0 s, got {} s", fmt_g(d))
@@ -268,6 +285,14 @@ impl Case {
                 )
             })?;
         }
+        Ok(())
+    }
+
+    /// The thrusters (their force and the acceleration they give), the run's length in orbits,
+    /// the samples and the tolerance.
+    fn validate_thrusts_and_numerics(&self) -> Result<(), CaseError> {
+        let fin = |v: f64| v.is_finite();
+        let r0 = self.initial_radius_m();
         for (field, f) in [("thrust-a", self.thrust_a_n), ("thrust-b", self.thrust_b_n)] {
             need(fin(f) && f.abs() <= MAX_THRUST_N, || {
                 format!(
@@ -318,30 +343,34 @@ impl Case {
         need(fin(self.rtol) && (1e-14..=1e-3).contains(&self.rtol), || {
             "rtol: must lie in [1e-14, 1e-3]".into()
         })?;
-        if self.model == ModelKind::Bead {
-            need(
-                fin(self.linear_density_kg_m) && self.linear_density_kg_m >= 0.0,
-                || {
-                    format!(
-                        "linear-density: must be >= 0 kg/m, got {} kg/m",
-                        fmt_g(self.linear_density_kg_m)
-                    )
-                },
-            )?;
-            // At least one stage change (2d < Lf), and at most MAX_BEADS beads (Lf/d).
-            let (d, lf) = (self.bead_spacing_m, self.final_length_m);
-            need(fin(d) && d > 0.0 && 2.0 * d < lf && lf / d <= MAX_BEADS, || {
+        Ok(())
+    }
+
+    /// The bead model's linear density and spacing, and its model built once.
+    fn validate_bead(&self) -> Result<(), CaseError> {
+        let fin = |v: f64| v.is_finite();
+        need(
+            fin(self.linear_density_kg_m) && self.linear_density_kg_m >= 0.0,
+            || {
                 format!(
-                    "bead-spacing: must be in [Lf/{MAX_BEADS}, Lf/2) = [{}, {}) for final-length {} \
-                         (at least one stage change, at most {MAX_BEADS} beads), got {}",
-                    km(lf / MAX_BEADS),
-                    km(lf / 2.0),
-                    km(lf),
-                    km(d)
+                    "linear-density: must be >= 0 kg/m, got {} kg/m",
+                    fmt_g(self.linear_density_kg_m)
                 )
-            })?;
-            self.build_bead(&self.scales())?;
-        }
+            },
+        )?;
+        // At least one stage change (2d < Lf), and at most MAX_BEADS beads (Lf/d).
+        let (d, lf) = (self.bead_spacing_m, self.final_length_m);
+        need(fin(d) && d > 0.0 && 2.0 * d < lf && lf / d <= MAX_BEADS, || {
+            format!(
+                "bead-spacing: must be in [Lf/{MAX_BEADS}, Lf/2) = [{}, {}) for final-length {} \
+                     (at least one stage change, at most {MAX_BEADS} beads), got {}",
+                km(lf / MAX_BEADS),
+                km(lf / 2.0),
+                km(lf),
+                km(d)
+            )
+        })?;
+        self.build_bead(&self.scales())?;
         Ok(())
     }
 
@@ -548,7 +577,8 @@ pub fn stress_of(t: &TensionSummary, s: &Section) -> Stress {
 /// A long-tether case as the user gives it (the CLI's flags and case files, the Python keywords):
 /// every field optional, quantities as text with a unit or a bare SI number; defaults are
 /// [`Case::default`]'s. [`CaseInput::cases`] validates it into one [`Case`] per model.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct CaseInput {
     /// Total mass m (end bodies plus tether).
     pub mass: Option<String>,

@@ -272,173 +272,285 @@ pub struct RunResult {
 
 /// Runs one case (validated first).
 pub fn run_case(case: &Case) -> Result<RunResult, CaseError> {
+    let never = std::sync::atomic::AtomicBool::new(false);
+    Ok(run_case_until(case, &never)?.expect("never stopped"))
+}
+
+/// [`run_case`] that looks at `stop` between the smooth segments of the run (deployment-law
+/// pieces, bead stages) and gives up (`Ok(None)`) once it is set.
+pub fn run_case_until(
+    case: &Case,
+    stop: &std::sync::atomic::AtomicBool,
+) -> Result<Option<RunResult>, CaseError> {
     case.validate()?;
     let sc = case.scales();
     match case.model {
-        ModelKind::Massless => Ok(run_model(case, &sc, &case.build_massless(&sc)?)),
-        ModelKind::Bead => Ok(run_model(case, &sc, &case.build_bead(&sc)?)),
+        ModelKind::Massless => Ok(run_model(case, &sc, &case.build_massless(&sc)?, stop)),
+        ModelKind::Bead => Ok(run_model(case, &sc, &case.build_bead(&sc)?, stop)),
     }
 }
 
-fn run_model<M: LongTether>(case: &Case, sc: &Scales, model: &M) -> RunResult {
-    let law = model.law();
-    let t_full = law.full_length_time().filter(|&t| t > 0.0);
-    let t_end = match case.duration_s {
-        Some(d) => d / sc.time_s,
-        // validate() guarantees a deploying law here.
-        None => t_full.unwrap_or(1.0),
-    };
-    let rb = case.body.radius_m / sc.length_m;
-    let r_esc = case.escape_radius_m.map(|r| r / sc.length_m).unwrap_or(5.0);
-    let opts = Options {
-        rtol: case.rtol,
-        atol: case.rtol * 1e-2,
-        max_steps: 20_000_000,
-        // At least 64 steps per initial orbit, so that the sampled trajectory is smooth.
-        h_max: std::f64::consts::TAU / 64.0,
-        ..Default::default()
-    };
-    let dt_sample = t_end / (case.samples.max(2) - 1) as f64;
+/// The message of a failed integration of `r`, `None` when it did not fail.
+pub fn integration_failure(r: &RunResult) -> Option<String> {
+    (r.outcome == Outcome::IntegrationFailed).then(|| {
+        format!(
+            "{} model: the integration failed at t = {:.6e} s ({} steps; step-size underflow, \
+             non-finite state or step limit); nothing was written",
+            r.model.name(),
+            r.event_time_s,
+            r.steps
+        )
+    })
+}
+
+/// The failure policy of long-tether runs: a failed integration is an error
+/// ([`crate::ErrorKind::Integration`]), its truncated trajectory would read as a result.
+pub fn check_integration<'a>(
+    results: impl IntoIterator<Item = &'a RunResult>,
+) -> Result<(), crate::Error> {
+    match results.into_iter().find_map(integration_failure) {
+        Some(m) => Err(crate::Error::integration(m)),
+        None => Ok(()),
+    }
+}
+
+/// The fixed inputs of one run: its end time, the body's radius and the escape radius (model
+/// units), the integrator's options and the sampling interval.
+struct RunSetup {
+    t_end: f64,
+    rb: f64,
+    r_esc: f64,
+    opts: Options,
+    dt_sample: f64,
+}
+
+impl RunSetup {
+    fn new<M: LongTether>(case: &Case, sc: &Scales, model: &M) -> Self {
+        let t_full = model.law().full_length_time().filter(|&t| t > 0.0);
+        let t_end = match case.duration_s {
+            Some(d) => d / sc.time_s,
+            // validate() guarantees a deploying law here.
+            None => t_full.unwrap_or(1.0),
+        };
+        RunSetup {
+            t_end,
+            rb: case.body.radius_m / sc.length_m,
+            r_esc: case.escape_radius_m.map(|r| r / sc.length_m).unwrap_or(5.0),
+            opts: Options {
+                rtol: case.rtol,
+                atol: case.rtol * 1e-2,
+                max_steps: 20_000_000,
+                // At least 64 steps per initial orbit, so that the sampled trajectory is smooth.
+                h_max: std::f64::consts::TAU / 64.0,
+                ..Default::default()
+            },
+            dt_sample: t_end / (case.samples.max(2) - 1) as f64,
+        }
+    }
+}
+
+/// What a run accumulates over its segments (model units).
+struct RunState {
+    y: [f64; N],
+    samples: Vec<Sample>,
+    r_min: f64,
+    r_max: f64,
+    th_max: f64,
+    alt_min: f64,
+    steps: usize,
+    evals: usize,
+    outcome: Outcome,
+    t_stop: f64,
+    contact: Option<Contact>,
+    last_seg: Option<Segment>,
+    last_sample_t: Option<f64>,
+    track: TensionTrack,
+}
+
+/// How one segment's integration ended, for the segment loop.
+enum SegmentEnd {
+    /// The segment's end time: go on with the next.
+    Next,
+    /// A terminal event or a failure: the run ends.
+    Stop,
+}
+
+fn run_model<M: LongTether>(
+    case: &Case,
+    sc: &Scales,
+    model: &M,
+    stop: &std::sync::atomic::AtomicBool,
+) -> Option<RunResult> {
+    let setup = RunSetup::new(case, sc, model);
     let h0 = {
-        let segs = model.segments(t_end);
+        let segs = model.segments(setup.t_end);
         model
             .snapshot(&segs[0], 0.0, &case.initial_state())
             .angular_momentum
     };
-
-    let mut y = case.initial_state();
-    let mut samples: Vec<Sample> = Vec::with_capacity((case.samples + 64).min(1 << 14));
-    let (mut r_min, mut r_max, mut th_max) = (f64::INFINITY, f64::NEG_INFINITY, 0.0_f64);
-    let mut alt_min = f64::INFINITY;
-    let (mut steps, mut evals) = (0, 0);
-    let mut outcome = Outcome::TimeLimit;
-    let mut t_stop = t_end;
-    let mut contact = None;
-    let mut last_seg = None;
-    let mut last_sample_t: Option<f64> = None;
-    let mut track = TensionTrack::new();
-
-    for seg in model.segments(t_end) {
-        last_seg = Some(seg);
-        let sys = model.system(&seg);
-        {
-            let tn = model.tensions(&seg, seg.t0, &y);
-            track.sync(seg.t0, tn.min);
+    let mut st = RunState {
+        y: case.initial_state(),
+        samples: Vec::with_capacity((case.samples + 64).min(1 << 14)),
+        r_min: f64::INFINITY,
+        r_max: f64::NEG_INFINITY,
+        th_max: 0.0,
+        alt_min: f64::INFINITY,
+        steps: 0,
+        evals: 0,
+        outcome: Outcome::TimeLimit,
+        t_stop: setup.t_end,
+        contact: None,
+        last_seg: None,
+        last_sample_t: None,
+        track: TensionTrack::new(),
+    };
+    for seg in model.segments(setup.t_end) {
+        if stop.load(std::sync::atomic::Ordering::SeqCst) {
+            return None;
         }
-        let slack = |t: f64, y: &[f64; N]| model.tensions(&seg, t, y).min;
-        // d/dt of the largest tension along the flow (forward difference): its falling zeros are
-        // the tension's local maxima, so the maximum is located between steps too.
-        let peak = |t: f64, y: &[f64; N]| {
-            let mut f = [0.0; N];
-            sys.rhs(t, y, &mut f);
-            let dt = 1e-7;
-            let mut yd = *y;
-            for (a, b) in yd.iter_mut().zip(&f) {
-                *a += dt * b;
-            }
-            (model.tensions(&seg, t + dt, &yd).max - model.tensions(&seg, t, y).max) / dt
-        };
-        let surface = |t: f64, y: &[f64; N]| {
-            let [sa, sb, _, _] = model.end_offsets(&seg, t);
-            let c = y[idx::THETA].cos();
-            let ra = (y[0] * y[0] + sa * sa + 2.0 * y[0] * sa * c).sqrt();
-            let rbb = (y[0] * y[0] + sb * sb + 2.0 * y[0] * sb * c).sqrt();
-            ra.min(rbb) - rb
-        };
-        let escape = |_t: f64, y: &[f64; N]| {
-            let e = 0.5 * (y[idx::DR].powi(2) + (y[0] * y[idx::DNU]).powi(2)) - 1.0 / y[0];
-            e.min(y[0] - r_esc)
-        };
-        let events = [
-            Event {
-                g: &surface,
-                direction: Direction::Falling,
-                terminal: true,
-            },
-            Event {
-                g: &escape,
-                direction: Direction::Rising,
-                terminal: true,
-            },
-            // Slack starts (2) and ends (3): not terminal.
-            Event {
-                g: &slack,
-                direction: Direction::Falling,
-                terminal: false,
-            },
-            Event {
-                g: &slack,
-                direction: Direction::Rising,
-                terminal: false,
-            },
-            // Local maxima of the tension (4): not terminal.
-            Event {
-                g: &peak,
-                direction: Direction::Falling,
-                terminal: false,
-            },
-        ];
-        let mut observe = |t: f64, yy: &[f64; N]| {
-            r_min = r_min.min(yy[0]);
-            r_max = r_max.max(yy[0]);
-            th_max = th_max.max(yy[idx::THETA].abs());
-            alt_min = alt_min.min(surface(t, yy));
-            track.observe(t, &model.tensions(&seg, t, yy));
-            if last_sample_t.is_none_or(|ts| t - ts >= dt_sample * (1.0 - 1e-9)) {
-                samples.push(sample(model, &seg, sc, rb, t, yy));
-                last_sample_t = Some(t);
-            }
-        };
-        let sol = solve(
-            Method::Dop853,
-            &sys,
-            seg.t0,
-            y,
-            seg.t1,
-            &opts,
-            &events,
-            &mut observe,
-        );
-        steps += sol.stats.accepted;
-        evals += sol.stats.rhs_evals;
-        for (i, te, ye) in &sol.events {
-            match i {
-                2 => track.slack_starts(*te),
-                3 => track.slack_ends(*te),
-                _ => {}
-            }
-            track.observe(*te, &model.tensions(&seg, *te, ye));
-        }
-        y = sol.y;
-        if last_sample_t.is_none_or(|ts| ts < sol.t) {
-            samples.push(sample(model, &seg, sc, rb, sol.t, &y));
-            last_sample_t = Some(sol.t);
-        }
-        match sol.termination {
-            Termination::EndTime => {}
-            Termination::Event { index: 0 } => {
-                outcome = Outcome::Surface;
-                t_stop = sol.t;
-                contact = Some(contact_at(case, model, &seg, sc, sol.t, &y));
-                break;
-            }
-            Termination::Event { .. } => {
-                outcome = Outcome::Escape;
-                t_stop = sol.t;
-                break;
-            }
-            _ => {
-                outcome = Outcome::IntegrationFailed;
-                t_stop = sol.t;
-                break;
-            }
+        st.last_seg = Some(seg);
+        if let SegmentEnd::Stop = run_segment(case, sc, model, &setup, seg, &mut st) {
+            break;
         }
     }
-    let full_reached = law.full_length_time().filter(|&tf| tf <= t_stop * (1.0 + 1e-12));
+    Some(finish_run(case, sc, model, h0, st))
+}
+
+/// Integrates one smooth segment from `st.y`, watching the surface, escape, slack and
+/// tension-peak events, sampling and tracking into `st`.
+fn run_segment<M: LongTether>(
+    case: &Case,
+    sc: &Scales,
+    model: &M,
+    setup: &RunSetup,
+    seg: Segment,
+    st: &mut RunState,
+) -> SegmentEnd {
+    let (rb, r_esc, dt_sample) = (setup.rb, setup.r_esc, setup.dt_sample);
+    let sys = model.system(&seg);
+    {
+        let tn = model.tensions(&seg, seg.t0, &st.y);
+        st.track.sync(seg.t0, tn.min);
+    }
+    let slack = |t: f64, y: &[f64; N]| model.tensions(&seg, t, y).min;
+    // d/dt of the largest tension along the flow (forward difference): its falling zeros are
+    // the tension's local maxima, so the maximum is located between steps too.
+    let peak = |t: f64, y: &[f64; N]| {
+        let mut f = [0.0; N];
+        sys.rhs(t, y, &mut f);
+        let dt = 1e-7;
+        let mut yd = *y;
+        for (a, b) in yd.iter_mut().zip(&f) {
+            *a += dt * b;
+        }
+        (model.tensions(&seg, t + dt, &yd).max - model.tensions(&seg, t, y).max) / dt
+    };
+    let surface = |t: f64, y: &[f64; N]| {
+        let [sa, sb, _, _] = model.end_offsets(&seg, t);
+        let c = y[idx::THETA].cos();
+        let ra = (y[0] * y[0] + sa * sa + 2.0 * y[0] * sa * c).sqrt();
+        let rbb = (y[0] * y[0] + sb * sb + 2.0 * y[0] * sb * c).sqrt();
+        ra.min(rbb) - rb
+    };
+    let escape = |_t: f64, y: &[f64; N]| {
+        let e = 0.5 * (y[idx::DR].powi(2) + (y[0] * y[idx::DNU]).powi(2)) - 1.0 / y[0];
+        e.min(y[0] - r_esc)
+    };
+    let events = [
+        Event {
+            g: &surface,
+            direction: Direction::Falling,
+            terminal: true,
+        },
+        Event {
+            g: &escape,
+            direction: Direction::Rising,
+            terminal: true,
+        },
+        // Slack starts (2) and ends (3): not terminal.
+        Event {
+            g: &slack,
+            direction: Direction::Falling,
+            terminal: false,
+        },
+        Event {
+            g: &slack,
+            direction: Direction::Rising,
+            terminal: false,
+        },
+        // Local maxima of the tension (4): not terminal.
+        Event {
+            g: &peak,
+            direction: Direction::Falling,
+            terminal: false,
+        },
+    ];
+    let y0 = st.y;
+    let mut observe = |t: f64, yy: &[f64; N]| {
+        st.r_min = st.r_min.min(yy[0]);
+        st.r_max = st.r_max.max(yy[0]);
+        st.th_max = st.th_max.max(yy[idx::THETA].abs());
+        st.alt_min = st.alt_min.min(surface(t, yy));
+        st.track.observe(t, &model.tensions(&seg, t, yy));
+        if st
+            .last_sample_t
+            .is_none_or(|ts| t - ts >= dt_sample * (1.0 - 1e-9))
+        {
+            st.samples.push(sample(model, &seg, sc, rb, t, yy));
+            st.last_sample_t = Some(t);
+        }
+    };
+    let sol = solve(
+        Method::Dop853,
+        &sys,
+        seg.t0,
+        y0,
+        seg.t1,
+        &setup.opts,
+        &events,
+        &mut observe,
+    );
+    st.steps += sol.stats.accepted;
+    st.evals += sol.stats.rhs_evals;
+    for (i, te, ye) in &sol.events {
+        match i {
+            2 => st.track.slack_starts(*te),
+            3 => st.track.slack_ends(*te),
+            _ => {}
+        }
+        st.track.observe(*te, &model.tensions(&seg, *te, ye));
+    }
+    st.y = sol.y;
+    if st.last_sample_t.is_none_or(|ts| ts < sol.t) {
+        st.samples.push(sample(model, &seg, sc, rb, sol.t, &st.y));
+        st.last_sample_t = Some(sol.t);
+    }
+    st.outcome = match sol.termination {
+        Termination::EndTime => return SegmentEnd::Next,
+        Termination::Event { index: 0 } => {
+            st.contact = Some(contact_at(case, model, &seg, sc, sol.t, &st.y));
+            Outcome::Surface
+        }
+        Termination::Event { .. } => Outcome::Escape,
+        _ => Outcome::IntegrationFailed,
+    };
+    st.t_stop = sol.t;
+    SegmentEnd::Stop
+}
+
+/// The result of a run from its accumulated state (`h0`: the initial angular momentum).
+fn finish_run<M: LongTether>(case: &Case, sc: &Scales, model: &M, h0: f64, st: RunState) -> RunResult {
+    let law = model.law();
+    let t_stop = st.t_stop;
+    let full_reached = law
+        .full_length_time()
+        .filter(|&tf| tf <= t_stop * (1.0 + 1e-12));
+    let mut outcome = st.outcome;
     if outcome == Outcome::TimeLimit && case.duration_s.is_none() {
         outcome = Outcome::FullLength;
     }
-    let seg = last_seg.expect("at least one segment");
+    let seg = st.last_seg.expect("at least one segment");
+    let y = st.y;
     let snap = model.snapshot(&seg, t_stop, &y);
     RunResult {
         model: case.model,
@@ -446,18 +558,18 @@ fn run_model<M: LongTether>(case: &Case, sc: &Scales, model: &M) -> RunResult {
         event_time_s: t_stop * sc.time_s,
         full_length_time_s: full_reached.map(|t| t * sc.time_s),
         final_length_m: snap.length * sc.length_m,
-        r_min_m: r_min * sc.length_m,
-        r_max_m: r_max * sc.length_m,
+        r_min_m: st.r_min * sc.length_m,
+        r_max_m: st.r_max * sc.length_m,
         r_final_m: y[0] * sc.length_m,
-        theta_max_rad: th_max,
-        min_end_altitude_m: alt_min * sc.length_m,
-        contact,
+        theta_max_rad: st.th_max,
+        min_end_altitude_m: st.alt_min * sc.length_m,
+        contact: st.contact,
         angular_momentum_rel_drift: (snap.angular_momentum - h0) / h0,
         beads_final: snap.beads,
-        tension: track.finish(t_stop, sc),
-        steps,
-        rhs_evals: evals,
-        samples,
+        tension: st.track.finish(t_stop, sc),
+        steps: st.steps,
+        rhs_evals: st.evals,
+        samples: st.samples,
     }
 }
 

@@ -135,13 +135,49 @@ pub fn trace_samples_for(c: &Case, base: usize) -> usize {
 
 /// Runs every case in parallel (rayon); rows in index order whatever the thread count.
 pub fn run_study(study: &Study) -> Result<Vec<StudyRow>, CaseError> {
+    let never = std::sync::atomic::AtomicBool::new(false);
+    Ok(run_study_until(study, &never)?.expect("never stopped"))
+}
+
+/// [`run_study`] that looks at `stop` before each case (and inside each run between its
+/// segments) and gives up (`Ok(None)`) once it is set.
+pub fn run_study_until(
+    study: &Study,
+    stop: &std::sync::atomic::AtomicBool,
+) -> Result<Option<Vec<StudyRow>>, CaseError> {
+    use std::sync::atomic::Ordering;
     study.validate()?;
-    study
+    let rows: Vec<Option<StudyRow>> = study
         .cases()
         .into_par_iter()
         .enumerate()
-        .map(|(index, case)| run_case(&case).map(|result| StudyRow { index, case, result }))
-        .collect()
+        .map(|(index, case)| {
+            if stop.load(Ordering::SeqCst) {
+                return Ok(None);
+            }
+            Ok(run_case_until(&case, stop)?.map(|result| StudyRow { index, case, result }))
+        })
+        .collect::<Result<_, CaseError>>()?;
+    Ok(rows.into_iter().collect())
+}
+
+/// The failure policy of a study: the first case whose integration failed is an error
+/// ([`crate::ErrorKind::Integration`]) naming the case ([`integration_failure`]).
+pub fn check_study_integration(rows: &[StudyRow]) -> Result<(), crate::Error> {
+    for r in rows {
+        if let Some(m) = integration_failure(&r.result) {
+            return Err(crate::Error::integration(format!(
+                "case {} (m~ = {}, L'0 = {} m/s, e = {}, h0 = {} km, theta0 = {} deg): {m}",
+                r.index,
+                r.case.mass_ratio,
+                r.case.speed_m_s,
+                r.case.eccentricity,
+                r.case.altitude_m / 1e3,
+                r.case.theta0_rad.to_degrees()
+            )));
+        }
+    }
+    Ok(())
 }
 
 /// The keys of a long-tether study's case file besides the case's own: the lists and the model.
@@ -157,7 +193,8 @@ pub const STUDY_FILE_KEYS: [&str; 6] = [
 /// A long-tether study as the user gives it (the CLI's flags, the Python keywords): the base case,
 /// the model and the lists, each list a comma-separated text (`"1m/s,5m/s"`); a case file
 /// ([`StudyInput::read_file`]) fills what is not given.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct StudyInput {
     /// The base case (each field over the file's).
     pub case: CaseInput,

@@ -1,10 +1,11 @@
-//! Long-tether case input shared by `long` and `long-study`: the case flags and the refusal of
-//! failed integrations. Case files and body tables are read by the library
-//! (`tetherdyn_analysis::long::CaseFile`, `body_table`); the case file format is documented in
-//! `commands/long.rs`.
+//! Long-tether case input shared by `long` and `long-study`: the case flags, and the control
+//! (notes on stderr) of the commands run through `tetherdyn_analysis::api` here. Case files,
+//! body tables and the refusal of failed integrations are the library's
+//! (`tetherdyn_analysis::api::long`, `tetherdyn_analysis::long::CaseFile`); the case file format
+//! is documented in `commands/long.rs`.
 
-use anyhow::Result;
-use tetherdyn_analysis::long::{CaseInput, Outcome, RunResult};
+use tetherdyn_analysis::api::{Cancel, Control, Observer};
+use tetherdyn_analysis::long::CaseInput;
 
 /// Case flags shared by `long` and `long-study` (all optional; defaults in the help).
 #[derive(clap::Args, Debug, Clone, Default)]
@@ -132,42 +133,19 @@ impl CaseArgs {
     }
 }
 
-/// Refuses results whose integration failed (exit code 1, before any output exists): their
-/// truncated trajectories would read as results.
-pub(crate) fn check_integration<'a>(results: impl IntoIterator<Item = &'a RunResult>) -> Result<()> {
-    for r in results {
-        if r.outcome == Outcome::IntegrationFailed {
-            anyhow::bail!(
-                "{} model: the integration failed at t = {:.6e} s ({} steps; step-size underflow, \
-                 non-finite state or step limit); nothing was written",
-                r.model.name(),
-                r.event_time_s,
-                r.steps
-            );
-        }
+/// The observer of the long-tether and elevator commands: each note goes to stderr as it happens
+/// (`tetherdyn_analysis::api::Observer::note`).
+pub(crate) struct StderrNotes;
+
+impl Observer for StderrNotes {
+    fn note(&self, line: &str) {
+        // Nothing is left to tell when stderr itself fails.
+        let _ = crate::errln!("{line}");
     }
-    Ok(())
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use tetherdyn_analysis::long::{run_case, Case};
-
-    #[test]
-    fn failed_integrations_are_refused_and_negative_zero_is_not_printed() {
-        let c = Case {
-            final_length_m: 3.0e6,
-            speed_m_s: 25.0,
-            ..Case::default()
-        };
-        let mut r = run_case(&c).unwrap();
-        assert!(check_integration([&r]).is_ok());
-        r.outcome = Outcome::IntegrationFailed;
-        let e = check_integration([&r]).unwrap_err();
-        assert!(e.to_string().contains("integration failed"), "{e}");
-        assert!(e.downcast_ref::<crate::error::InputError>().is_none());
-        assert_eq!(crate::output::num(-1e-10, 1), "0.0");
-        assert_eq!(crate::output::num(-0.2, 1), "-0.2");
-    }
+/// The control of a command run by the CLI: Ctrl-C ends the process as before (nothing to save),
+/// so the token is never set; notes go to `observer`.
+pub(crate) fn control(observer: &dyn Observer) -> Control<'_> {
+    Control::new(Cancel::new(), observer)
 }

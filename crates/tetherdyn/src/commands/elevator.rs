@@ -2,18 +2,16 @@
 //! Synchronous radius, characteristic length, Pearson's constant-stress taper, tether and
 //! counterweight masses; a material comparison table, a taper-profile CSV and a figure.
 
+use crate::args::case::{control, StderrNotes};
 use crate::args::mission::body_constants;
-use crate::error::input;
 use crate::outln;
 use crate::output::{csv_bytes, num, num_sig, out_dir, short, sig, write_atomic};
 use anyhow::Result;
 use std::path::PathBuf;
-use tetherdyn_analysis::elevator::{
-    self as el, CompareRow, ElevatorInput, ElevatorRequest, ResolvedElevator, Sizing,
-};
+use tetherdyn_analysis::api::elevator::{self as api, Report};
+use tetherdyn_analysis::elevator::ElevatorRequest;
+use tetherdyn_figures::elevator::draw_figure;
 use tetherdyn_figures::write_figure_atomic;
-use tetherdyn_models::body::Body;
-use tetherdyn_models::material::Material;
 
 /// Flags of `tetherdyn elevator`.
 #[derive(clap::Args)]
@@ -79,21 +77,12 @@ pub struct Args {
     json: bool,
 }
 
-/// The body (and the body file's deprecation note, printed once the run goes on).
-fn request(a: &Args) -> Result<(ElevatorRequest, Option<String>)> {
-    let mut note = None;
-    let custom_body = match &a.body_file {
-        Some(path) => {
-            let (b, n) = tetherdyn_analysis::long::read_body_file(path, "body-file")?;
-            note = n;
-            Some(b)
-        }
-        None => None,
-    };
-    Ok((
-        ElevatorRequest {
+/// The library's request of these flags.
+fn request(a: &Args) -> api::Request {
+    api::Request {
+        elevator: ElevatorRequest {
             body: Some(a.body.clone()),
-            custom_body,
+            custom_body: None,
             gm: a.gm.clone(),
             radius: a.radius.clone(),
             rotation_period: a.rotation_period.clone(),
@@ -105,108 +94,73 @@ fn request(a: &Args) -> Result<(ElevatorRequest, Option<String>)> {
             payload: a.payload.clone(),
             anchor_tension: a.anchor_tension.clone(),
         },
-        note,
-    ))
+        body_file: a.body_file.clone(),
+        points: a.points,
+        compare: a.compare,
+        curves: true,
+    }
 }
 
 /// Runs the subcommand: validates every input, computes, then writes the files (into --out or a
 /// new folder under ./runs/).
 pub fn run(args: Args) -> Result<()> {
     crate::output::check_given(args.out.as_deref())?;
-    // --- validate and compute everything before touching the file system ---
-    let (req, note) = request(&args)?;
-    let ResolvedElevator {
-        input: inp,
-        top_default,
-    } = req.resolve()?;
-    let (body, material, sf, top_radius_m) = (
-        inp.body.clone(),
-        inp.material.clone(),
-        inp.safety_factor,
-        inp.top_radius_m,
-    );
-    let rs = body.synchronous_radius_m();
-    el::check_points(args.points)?;
-    let sizing = el::size(&inp).map_err(|e| input(e.to_string()))?;
-    let tr1 = el::taper_ratio(&body, &material, 1.0).ok();
-    let tr2 = el::taper_ratio(&body, &material, 2.0).ok();
-
-    let compare = if args.compare {
-        Some(el::compare(&inp)?)
-    } else {
-        None
-    };
-
-    // The body file's deprecation note once everything is valid (never before an error line).
-    if let Some(n) = note {
-        crate::errln!("{n}")?;
-    }
-    // Files are prepared in memory first; the folder is created only when everything is valid.
-    let mut written: Vec<PathBuf> = Vec::new();
-    let left_out: Vec<String>;
-    {
-        let profile = el::taper_profile(&body, &material, sf, top_radius_m, args.points)
-            .map_err(|e| input(e.to_string()))?;
-        let rows = el::profile_rows(&profile, &sizing, material.density_kg_m3);
-        let profile_csv = csv_bytes(rows)?;
-        let compare_csv = compare.as_ref().map(|c| csv_bytes(c.iter())).transpose()?;
-        let (curves, not_drawn) = el::taper_curves(&body, &material, sf, top_radius_m, args.points.min(801))?;
-        left_out = not_drawn;
-
-        let dir = out_dir(args.out.as_deref(), "elevator")?;
-        let title = format!("Constant-stress taper, {}, safety factor {}", body.name, sf);
-        let formats: &[(&str, bool)] = if args.svg {
-            &[("taper_profile.png", false), ("taper_profile.svg", true)]
-        } else {
-            &[("taper_profile.png", false)]
-        };
-        for &(name, svg) in formats {
-            let fig = dir.join(name);
-            write_figure_atomic(&fig, |p| draw_figure(p, svg, &title, &curves, rs - body.radius_m))?;
-            written.push(fig);
-        }
-        let p = dir.join("taper_profile.csv");
-        write_atomic(&p, &profile_csv)?;
-        written.push(p);
-        if let Some(bytes) = compare_csv {
-            let p = dir.join("material_comparison.csv");
-            write_atomic(&p, &bytes)?;
-            written.push(p);
-        }
-    }
-
+    // Validate and compute everything before touching the file system.
+    let report = api::run(&request(&args), &control(&StderrNotes))?;
+    let written = write_files(&args, &report)?;
     // Every compared material is in the figure, or said here why not (it stays in the table).
     if args.compare {
-        for why in &left_out {
+        for why in &report.left_out {
             crate::errln!("warning: compare: {why}; its row is in material_comparison.csv")?;
         }
     }
     if args.json {
-        print_json(&inp, top_default, &sizing, compare.as_deref(), &written)?;
+        print_json(&report, &written)?;
     } else {
-        print_text(
-            &body,
-            &material,
-            sf,
-            &sizing,
-            tr1,
-            tr2,
-            top_default,
-            compare.as_deref(),
-            &written,
-        )?;
+        print_text(&report, &written)?;
     }
     Ok(())
 }
 
-fn print_json(
-    inp: &ElevatorInput,
-    top_default: bool,
-    s: &Sizing,
-    compare: Option<&[CompareRow]>,
-    written: &[PathBuf],
-) -> Result<()> {
-    let mut v = el::summary_json(inp, top_default, s, compare)?;
+/// The figure(s), taper_profile.csv and with --compare material_comparison.csv; prepared in
+/// memory first, the folder is created only when everything is valid.
+fn write_files(args: &Args, report: &Report) -> Result<Vec<PathBuf>> {
+    let (body, sf) = (&report.input.body, report.input.safety_factor);
+    let profile_csv = csv_bytes(report.profile_rows())?;
+    let compare_csv = report
+        .compare
+        .as_ref()
+        .map(|c| csv_bytes(c.iter()))
+        .transpose()?;
+    let dir = out_dir(args.out.as_deref(), "elevator")?;
+    let title = format!("Constant-stress taper, {}, safety factor {}", body.name, sf);
+    let formats: &[(&str, bool)] = if args.svg {
+        &[("taper_profile.png", false), ("taper_profile.svg", true)]
+    } else {
+        &[("taper_profile.png", false)]
+    };
+    let sync_altitude = body.synchronous_radius_m() - body.radius_m;
+    let mut written = Vec::new();
+    for &(name, svg) in formats {
+        let fig = dir.join(name);
+        write_figure_atomic(&fig, |p| {
+            draw_figure(p, svg, &title, &report.curves, sync_altitude)
+        })?;
+        written.push(fig);
+    }
+    let p = dir.join("taper_profile.csv");
+    write_atomic(&p, &profile_csv)?;
+    written.push(p);
+    if let Some(bytes) = compare_csv {
+        let p = dir.join("material_comparison.csv");
+        write_atomic(&p, &bytes)?;
+        written.push(p);
+    }
+    Ok(written)
+}
+
+fn print_json(report: &Report, written: &[PathBuf]) -> Result<()> {
+    let mut v = report.summary_json()?;
     if !written.is_empty() {
         v["files"] = serde_json::to_value(
             written
@@ -223,18 +177,14 @@ fn fmt_ratio(x: Option<f64>) -> String {
     x.map(|v| sig(v, 4)).unwrap_or_else(|| "overflow".into())
 }
 
-#[allow(clippy::too_many_arguments)]
-fn print_text(
-    body: &Body,
-    m: &Material,
-    sf: f64,
-    s: &Sizing,
-    tr1: Option<f64>,
-    tr2: Option<f64>,
-    top_default: bool,
-    compare: Option<&[CompareRow]>,
-    written: &[PathBuf],
-) -> Result<()> {
+fn print_text(report: &Report, written: &[PathBuf]) -> Result<()> {
+    let (body, m, sf, s) = (
+        &report.input.body,
+        &report.input.material,
+        report.input.safety_factor,
+        &report.sizing,
+    );
+    let (tr1, tr2, top_default) = (report.taper_ratio_sf1, report.taper_ratio_sf2, report.top_default);
     let r = body.radius_m;
     outln!(
         "space elevator: {}, {} ({} GPa, {} kg/m3), safety factor {}",
@@ -301,41 +251,8 @@ fn print_text(
         sig(s.mass_ratio_to_synchronous, 5),
         sig(s.total_mass_ratio, 5)
     )?;
-    if let Some(rows) = compare {
-        // The run's own safety factor gets a column when it is neither 1 nor 2.
-        let extra = sf != 1.0 && sf != 2.0;
-        outln!()?;
-        let mut head = format!(
-            "{:<22} {:>9} {:>8} {:>9} {:>10} {:>10}",
-            "material", "sigma_GPa", "rho_kg_m3", "Lc_km", "TR_sf1", "TR_sf2"
-        );
-        if extra {
-            head += &format!(" {:>10}", format!("TR_sf{}", short(sf)));
-        }
-        outln!("{head} {:>11} {:>11}", "mass_ratio", "with_cw")?;
-        for c in rows {
-            let mut line = format!(
-                "{:<22} {:>9} {:>9} {:>9} {:>10} {:>10}",
-                c.material,
-                num_sig(c.strength_gpa, 3, 3),
-                num(c.density_kg_m3, 0),
-                num_sig(c.characteristic_length_km, 1, 3),
-                fmt_ratio(c.taper_ratio_sf1),
-                fmt_ratio(c.taper_ratio_sf2)
-            );
-            if extra {
-                line += &format!(" {:>10}", fmt_ratio(c.taper_ratio));
-            }
-            outln!(
-                "{line} {:>11} {:>11}",
-                fmt_ratio(c.mass_ratio),
-                fmt_ratio(c.total_mass_ratio)
-            )?;
-        }
-        outln!(
-            "(mass ratios at safety factor {}: tether / payload, and with the counterweight)",
-            short(sf)
-        )?;
+    if let Some(rows) = &report.compare {
+        print_compare(rows, sf)?;
     }
     for p in written {
         outln!("wrote {}", p.display())?;
@@ -343,4 +260,41 @@ fn print_text(
     Ok(())
 }
 
-use tetherdyn_figures::elevator::draw_figure;
+/// The material comparison table (--compare).
+fn print_compare(rows: &[tetherdyn_analysis::elevator::CompareRow], sf: f64) -> Result<()> {
+    // The run's own safety factor gets a column when it is neither 1 nor 2.
+    let extra = sf != 1.0 && sf != 2.0;
+    outln!()?;
+    let mut head = format!(
+        "{:<22} {:>9} {:>8} {:>9} {:>10} {:>10}",
+        "material", "sigma_GPa", "rho_kg_m3", "Lc_km", "TR_sf1", "TR_sf2"
+    );
+    if extra {
+        head += &format!(" {:>10}", format!("TR_sf{}", short(sf)));
+    }
+    outln!("{head} {:>11} {:>11}", "mass_ratio", "with_cw")?;
+    for c in rows {
+        let mut line = format!(
+            "{:<22} {:>9} {:>9} {:>9} {:>10} {:>10}",
+            c.material,
+            num_sig(c.strength_gpa, 3, 3),
+            num(c.density_kg_m3, 0),
+            num_sig(c.characteristic_length_km, 1, 3),
+            fmt_ratio(c.taper_ratio_sf1),
+            fmt_ratio(c.taper_ratio_sf2)
+        );
+        if extra {
+            line += &format!(" {:>10}", fmt_ratio(c.taper_ratio));
+        }
+        outln!(
+            "{line} {:>11} {:>11}",
+            fmt_ratio(c.mass_ratio),
+            fmt_ratio(c.total_mass_ratio)
+        )?;
+    }
+    outln!(
+        "(mass ratios at safety factor {}: tether / payload, and with the counterweight)",
+        short(sf)
+    )?;
+    Ok(())
+}

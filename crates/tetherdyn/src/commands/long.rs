@@ -26,19 +26,18 @@
 //! # (the first format's gm_m3_s2, radius_m, rotation_period_s are read with a deprecation note)
 //! ```
 
+use crate::args::case::{control, CaseArgs, StderrNotes};
 use crate::args::mission::body_constants;
-use crate::error::input;
-use crate::input_bail;
 use crate::outln;
 use crate::output::OutputArgs;
 use crate::output::{csv_bytes, num, num_sig, short, sig, OutputGuard};
 use anyhow::Result;
-
-use crate::args::case::{check_integration, CaseArgs};
-use tetherdyn_figures::lineplot::{save_plot, Curve};
 use std::path::PathBuf;
-use tetherdyn_analysis::formats::{trajectory_rows, LongReport, LongRunReport, TrajectoryRow};
-use tetherdyn_analysis::long::{run_case, Case, CaseInput, ModelKind, Start};
+use tetherdyn_analysis::api::long::{self as api, Report};
+use tetherdyn_analysis::formats::{trajectory_rows, LongRunReport, TrajectoryRow};
+use tetherdyn_analysis::long::{Case, CaseInput, ModelKind, Start};
+use tetherdyn_figures::lineplot::{save_plot, Curve};
+
 /// Flags of `tetherdyn long`.
 #[derive(clap::Args)]
 pub struct Args {
@@ -73,67 +72,67 @@ pub struct Args {
 /// Runs the subcommand.
 pub fn run(args: Args) -> Result<()> {
     crate::output::check_given(args.output.out.as_deref())?;
-    let (file, note) = match &args.case_file {
-        Some(p) => CaseInput::from_file(p)?,
-        None => (CaseInput::default(), None),
+    let req = api::Request {
+        case: CaseInput {
+            model: args.model.clone(),
+            material: args.material.clone(),
+            area: args.area.clone(),
+            ..args.case.input()
+        },
+        case_file: args.case_file.clone(),
     };
-    let (cases, section) = CaseInput {
-        model: args.model.clone(),
-        material: args.material.clone(),
-        area: args.area.clone(),
-        ..args.case.input()
-    }
-    .over(file)
-    .cases()?;
-    let base = cases[0].clone();
-    // Run everything before any output exists.
-    let mut results = Vec::new();
-    for c in &cases {
-        let t0 = std::time::Instant::now();
-        let r = run_case(c).map_err(|e| input(e.0))?;
-        results.push((r, t0.elapsed().as_secs_f64()));
-    }
-    check_integration(results.iter().map(|(r, _)| r))?;
-    let rows: Vec<TrajectoryRow> = results.iter().flat_map(|(r, _)| trajectory_rows(r)).collect();
-    if rows.iter().any(|r| {
-        !(r.r_km.is_finite()
-            && r.theta_deg.is_finite()
-            && r.tension_deployer_n.is_finite()
-            && r.tension_end_n.is_finite()
-            && r.tension_max_n.is_finite()
-            && r.tension_min_n.is_finite())
-    }) {
-        input_bail!("case: the integration produced non-finite values; check the inputs");
-    }
-
-    // The case file's deprecation note once the case is accepted (never before an error line).
-    if let Some(n) = note {
-        crate::errln!("{n}")?;
-    }
+    let report = api::run(&req, &control(&StderrNotes))?;
     // Every file goes through the guard: an error part-way removes what was written.
     let mut out = OutputGuard::create(args.output.out.as_deref(), "long")?;
     let dir = out.dir().to_path_buf();
+    write_files(&mut out, &report, args.output.svg)?;
+    let summary = report.summary(dir.display().to_string());
+    let json = serde_json::to_string_pretty(&summary)?;
+    out.write("summary.json", json.as_bytes())?;
+    out.commit();
+    if args.output.json {
+        outln!("{}", serde_json::to_string(&summary)?)?;
+    } else {
+        print_text(&report)?;
+        let ext = if args.output.svg { " (+ .svg)" } else { "" };
+        outln!(
+            "wrote        {}/trajectory.csv, r.png, theta.png, tension.png{ext}, summary.json",
+            dir.display()
+        )?;
+    }
+    Ok(())
+}
+
+/// trajectory.csv and the figures r, theta and tension (PNG, and SVG with `svg`).
+fn write_files(out: &mut OutputGuard, report: &Report, svg: bool) -> Result<()> {
+    let rows: Vec<TrajectoryRow> = report
+        .runs
+        .iter()
+        .flat_map(|r| trajectory_rows(&r.result))
+        .collect();
     out.write("trajectory.csv", &csv_bytes(&rows)?)?;
     for name in ["r", "theta", "tension"] {
         out.track(&format!("{name}.png"));
-        if args.output.svg {
+        if svg {
             out.track(&format!("{name}.svg"));
         }
     }
-    let title = title_of(&base);
+    let dir = out.dir().to_path_buf();
+    let title = title_of(report.base());
     let curves = |f: fn(&tetherdyn_analysis::long::Sample) -> f64| -> Vec<Curve> {
-        results
+        report
+            .runs
             .iter()
-            .map(|(r, _)| Curve {
-                label: format!("{} model", r.model.name()),
-                points: r.samples.iter().map(|s| (s.t_s / 86_400.0, f(s))).collect(),
+            .map(|r| Curve {
+                label: format!("{} model", r.result.model.name()),
+                points: r.result.samples.iter().map(|s| (s.t_s / 86_400.0, f(s))).collect(),
             })
             .collect()
     };
     save_plot(
         &dir,
         "r",
-        args.output.svg,
+        svg,
         &title,
         "time (days)",
         "R, distance of C from the body's centre (km)",
@@ -142,16 +141,29 @@ pub fn run(args: Args) -> Result<()> {
     save_plot(
         &dir,
         "theta",
-        args.output.svg,
+        svg,
         &title,
         "time (days)",
         "theta, tether angle from the local vertical (deg)",
         &curves(|s| s.theta_rad.to_degrees()),
     )?;
-    // Tension at the deployer (A) for every model; the bead model's end B and largest segment
-    // tension too (the massless tether's tension is uniform).
+    save_plot(
+        &dir,
+        "tension",
+        svg,
+        &title,
+        "time (days)",
+        "tension demanded by the deployment (N; < 0: slack)",
+        &tension_curves(report),
+    )?;
+    Ok(())
+}
+
+/// Tension at the deployer (A) for every model; the bead model's end B and largest segment
+/// tension too (the massless tether's tension is uniform).
+fn tension_curves(report: &Report) -> Vec<Curve> {
     let mut tension_curves = Vec::new();
-    for (r, _) in &results {
+    for r in report.runs.iter().map(|r| &r.result) {
         let pts = |f: fn(&tetherdyn_analysis::long::Sample) -> f64| -> Vec<(f64, f64)> {
             r.samples.iter().map(|s| (s.t_s / 86_400.0, f(s))).collect()
         };
@@ -176,119 +188,104 @@ pub fn run(args: Args) -> Result<()> {
             }
         }
     }
-    save_plot(
-        &dir,
-        "tension",
-        args.output.svg,
-        &title,
-        "time (days)",
-        "tension demanded by the deployment (N; < 0: slack)",
-        &tension_curves,
-    )?;
+    tension_curves
+}
 
-    let reports: Vec<LongRunReport> = results
-        .iter()
-        .map(|(r, w)| LongRunReport::new(r, *w, section.as_ref()))
-        .collect();
-    let report = LongReport::new(&reports, &base, section.as_ref(), dir.display().to_string());
-    let json = serde_json::to_string_pretty(&report)?;
-    out.write("summary.json", json.as_bytes())?;
-    out.commit();
-    if args.output.json {
-        outln!("{}", serde_json::to_string(&report)?)?;
-    } else {
-        outln!("case         {title}")?;
-        outln!("constants    {}", body_constants(&base.body, true))?;
-        for r in &reports {
-            outln!("[{}]", r.model)?;
-            outln!(
-                "  outcome    {} at t = {} d ({} s)",
-                r.outcome,
-                num_sig(r.event_time_days, 4, 3),
-                num_sig(r.event_time_s, 1, 3)
-            )?;
-            if let (Some(end), Some(lon)) = (r.contact_end, r.contact_longitude_deg) {
-                outln!(
-                    "  contact    end body {end} at longitude {} deg, {} m/s relative to the ground \
-                     ({} m/s downward)",
-                    num(lon, 2),
-                    num(r.contact_ground_speed_m_s.unwrap_or(f64::NAN), 1),
-                    num(r.contact_descent_speed_m_s.unwrap_or(f64::NAN), 1)
-                )?;
-            }
-            match r.full_length_time_s {
-                Some(t) => outln!(
-                    "  full length {} km reached at {} d",
-                    num_sig(base.final_length_m / 1e3, 1, 3),
-                    num_sig(t / 86_400.0, 4, 3)
-                )?,
-                None => outln!(
-                    "  length     {} km at the end (full length not reached)",
-                    num_sig(r.final_length_km, 1, 3)
-                )?,
-            }
-            outln!(
-                "  R          min {} km, max {} km, final {} km",
-                num(r.r_min_km, 1),
-                num(r.r_max_km, 1),
-                num(r.r_final_km, 1)
-            )?;
-            outln!("  theta      max |theta| = {} deg", num(r.theta_max_deg, 3))?;
-            // An end body at the surface has altitude -1e-10 km: `num` prints it as 0.0.
-            outln!(
-                "  ends       lowest altitude {} km",
-                num(r.min_end_altitude_km, 1)
-            )?;
-            outln!(
-                "  tension    max {} at t = {} d (deployer A: max {}, end B: max {}); min {}",
-                newtons(r.max_tension_n),
-                num_sig(r.max_tension_time_s / 86_400.0, 4, 3),
-                newtons(r.max_tension_deployer_n),
-                newtons(r.max_tension_end_n),
-                newtons(r.min_tension_n)
-            )?;
-            if let (Some(a), Some(s)) = (r.area_m2, r.max_stress_pa) {
-                let sf = match (r.strength_pa, r.safety_factor) {
-                    (Some(st), Some(f)) => format!(
-                        ", strength {st:.3e} Pa: safety factor {}{}",
-                        num_sig(f, 3, 3),
-                        if f < 1.0 {
-                            " (below 1: the tether would break)"
-                        } else {
-                            ""
-                        }
-                    ),
-                    (Some(st), None) => format!(", strength {st:.3e} Pa: no safety factor (never taut)"),
-                    _ => String::new(),
-                };
-                outln!("  stress     max {s:.4e} Pa over {a:.4e} m^2{sf}")?;
-            }
-            match r.slack_first_time_s {
-                Some(t) => outln!(
-                    "  slack      first at t = {} d ({} s); {} interval(s), {} d in all \
-                     (flagged only: the {} model cannot represent slack)",
-                    num_sig(t / 86_400.0, 4, 3),
-                    num_sig(t, 1, 3),
-                    r.slack_intervals,
-                    num_sig(r.slack_duration_s / 86_400.0, 4, 3),
-                    r.model
-                )?,
-                None => outln!("  slack      none (the demanded tension stays >= 0)")?,
-            }
-            outln!(
-                "  numerics   {} steps, {} RHS evaluations, H drift {:.2e}, {} s",
-                r.steps,
-                r.rhs_evals,
-                r.angular_momentum_rel_drift,
-                num(r.wall_time_s, 3)
-            )?;
-        }
-        let ext = if args.output.svg { " (+ .svg)" } else { "" };
+/// The text report: the case, its constants and each run.
+fn print_text(report: &Report) -> Result<()> {
+    let base = report.base();
+    outln!("case         {}", title_of(base))?;
+    outln!("constants    {}", body_constants(&base.body, true))?;
+    for r in &report.reports {
+        print_run(r, base)?;
+    }
+    Ok(())
+}
+
+/// One run of the text report.
+fn print_run(r: &LongRunReport, base: &Case) -> Result<()> {
+    outln!("[{}]", r.model)?;
+    outln!(
+        "  outcome    {} at t = {} d ({} s)",
+        r.outcome,
+        num_sig(r.event_time_days, 4, 3),
+        num_sig(r.event_time_s, 1, 3)
+    )?;
+    if let (Some(end), Some(lon)) = (r.contact_end, r.contact_longitude_deg) {
         outln!(
-            "wrote        {}/trajectory.csv, r.png, theta.png, tension.png{ext}, summary.json",
-            dir.display()
+            "  contact    end body {end} at longitude {} deg, {} m/s relative to the ground \
+             ({} m/s downward)",
+            num(lon, 2),
+            num(r.contact_ground_speed_m_s.unwrap_or(f64::NAN), 1),
+            num(r.contact_descent_speed_m_s.unwrap_or(f64::NAN), 1)
         )?;
     }
+    match r.full_length_time_s {
+        Some(t) => outln!(
+            "  full length {} km reached at {} d",
+            num_sig(base.final_length_m / 1e3, 1, 3),
+            num_sig(t / 86_400.0, 4, 3)
+        )?,
+        None => outln!(
+            "  length     {} km at the end (full length not reached)",
+            num_sig(r.final_length_km, 1, 3)
+        )?,
+    }
+    outln!(
+        "  R          min {} km, max {} km, final {} km",
+        num(r.r_min_km, 1),
+        num(r.r_max_km, 1),
+        num(r.r_final_km, 1)
+    )?;
+    outln!("  theta      max |theta| = {} deg", num(r.theta_max_deg, 3))?;
+    // An end body at the surface has altitude -1e-10 km: `num` prints it as 0.0.
+    outln!(
+        "  ends       lowest altitude {} km",
+        num(r.min_end_altitude_km, 1)
+    )?;
+    outln!(
+        "  tension    max {} at t = {} d (deployer A: max {}, end B: max {}); min {}",
+        newtons(r.max_tension_n),
+        num_sig(r.max_tension_time_s / 86_400.0, 4, 3),
+        newtons(r.max_tension_deployer_n),
+        newtons(r.max_tension_end_n),
+        newtons(r.min_tension_n)
+    )?;
+    if let (Some(a), Some(s)) = (r.area_m2, r.max_stress_pa) {
+        let sf = match (r.strength_pa, r.safety_factor) {
+            (Some(st), Some(f)) => format!(
+                ", strength {st:.3e} Pa: safety factor {}{}",
+                num_sig(f, 3, 3),
+                if f < 1.0 {
+                    " (below 1: the tether would break)"
+                } else {
+                    ""
+                }
+            ),
+            (Some(st), None) => format!(", strength {st:.3e} Pa: no safety factor (never taut)"),
+            _ => String::new(),
+        };
+        outln!("  stress     max {s:.4e} Pa over {a:.4e} m^2{sf}")?;
+    }
+    match r.slack_first_time_s {
+        Some(t) => outln!(
+            "  slack      first at t = {} d ({} s); {} interval(s), {} d in all \
+             (flagged only: the {} model cannot represent slack)",
+            num_sig(t / 86_400.0, 4, 3),
+            num_sig(t, 1, 3),
+            r.slack_intervals,
+            num_sig(r.slack_duration_s / 86_400.0, 4, 3),
+            r.model
+        )?,
+        None => outln!("  slack      none (the demanded tension stays >= 0)")?,
+    }
+    outln!(
+        "  numerics   {} steps, {} RHS evaluations, H drift {:.2e}, {} s",
+        r.steps,
+        r.rhs_evals,
+        r.angular_momentum_rel_drift,
+        num(r.wall_time_s, 3)
+    )?;
     Ok(())
 }
 
@@ -323,4 +320,14 @@ pub(crate) fn title_of(c: &Case) -> String {
 /// A force for the text report: N with 5 significant digits (`245.28 N`, `7.8490e-3 N`).
 fn newtons(x: f64) -> String {
     format!("{} N", sig(x, 5))
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn negative_zero_is_not_printed() {
+        // An end body at the surface has altitude -1e-10 km.
+        assert_eq!(crate::output::num(-1e-10, 1), "0.0");
+        assert_eq!(crate::output::num(-0.2, 1), "-0.2");
+    }
 }

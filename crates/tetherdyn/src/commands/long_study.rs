@@ -6,18 +6,17 @@
 //! fixed parameters plus the lists `mass-ratios`, `speeds`, `eccentricities`, `altitudes`,
 //! `thetas` (arrays of numbers or strings with units).
 
-use crate::args::case::{check_integration, CaseArgs};
+use crate::args::case::{control, CaseArgs, StderrNotes};
 use crate::args::mission::body_constants;
-use crate::error::input;
-use crate::input_bail;
 use crate::outln;
 use crate::output::{csv_bytes, num, num_sig, short, OutputGuard};
-use tetherdyn_figures::lineplot::{save_plot, Curve};
 use anyhow::Result;
 use serde::Serialize;
 use std::path::PathBuf;
-use tetherdyn_analysis::formats::{long_study_row, LongStudyCsvRow};
-use tetherdyn_analysis::long::{run_study, Case, Study, StudyInput, StudyRow};
+use tetherdyn_analysis::api::long_study::{self as api, Report};
+use tetherdyn_analysis::formats::LongStudyCsvRow;
+use tetherdyn_analysis::long::{Case, Study, StudyInput, StudyRow};
+use tetherdyn_figures::lineplot::{save_plot, Curve};
 
 /// Flags of `tetherdyn long-study`.
 #[derive(clap::Args)]
@@ -62,67 +61,25 @@ pub struct Args {
 /// Runs the subcommand.
 pub fn run(args: Args) -> Result<()> {
     crate::output::check_given(args.out.as_deref())?;
-    let file = match &args.case_file {
-        Some(p) => Some(StudyInput::read_file(p)?),
-        None => None,
+    let req = api::Request {
+        study: StudyInput {
+            case: args.case.input(),
+            model: args.model.clone(),
+            mass_ratios: args.mass_ratios.clone(),
+            speeds: args.speeds.clone(),
+            eccentricities: args.eccentricities.clone(),
+            altitudes: args.altitudes.clone(),
+            thetas: args.thetas.clone(),
+        },
+        case_file: args.case_file.clone(),
+        threads: args.threads,
     };
-    let note = file.as_ref().and_then(|f| f.note.clone());
-    let study = StudyInput {
-        case: args.case.input(),
-        model: args.model.clone(),
-        mass_ratios: args.mass_ratios.clone(),
-        speeds: args.speeds.clone(),
-        eccentricities: args.eccentricities.clone(),
-        altitudes: args.altitudes.clone(),
-        thetas: args.thetas.clone(),
-    }
-    .study(file.as_ref())?;
-    if let Some(n) = args.threads {
-        if n == 0 || n > 1024 {
-            input_bail!("threads: must lie in [1, 1024]");
-        }
-    }
-    study.validate().map_err(|e| input(e.0))?;
-
-    let rows = match args.threads {
-        Some(n) => rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build()
-            .map_err(|e| anyhow::anyhow!("thread pool: {e}"))?
-            .install(|| run_study(&study)),
-        None => run_study(&study),
-    }
-    .map_err(|e| input(e.0))?;
-
-    check_integration(rows.iter().map(|r| &r.result)).map_err(|e| {
-        let bad = rows
-            .iter()
-            .find(|r| r.result.outcome == tetherdyn_analysis::long::Outcome::IntegrationFailed);
-        match bad {
-            Some(r) => e.context(format!(
-                "case {} (m~ = {}, L'0 = {} m/s, e = {}, h0 = {} km, theta0 = {} deg)",
-                r.index,
-                r.case.mass_ratio,
-                r.case.speed_m_s,
-                r.case.eccentricity,
-                r.case.altitude_m / 1e3,
-                r.case.theta0_rad.to_degrees()
-            )),
-            None => e,
-        }
-    })?;
-
-    // The case file's deprecation note once the study is accepted (never before an error line).
-    if let Some(n) = note {
-        crate::errln!("{n}")?;
-    }
+    let report = api::run(&req, &control(&StderrNotes))?;
     let mut out = OutputGuard::create(args.out.as_deref(), "long-study")?;
     let dir = out.dir().to_path_buf();
-    let table_rows: Vec<LongStudyCsvRow> = rows.iter().map(long_study_row).collect();
-    out.write("summary.csv", &csv_bytes(&table_rows)?)?;
-    let figures = figures(&mut out, &study, &rows, args.svg)?;
+    out.write("summary.csv", &csv_bytes(&report.table)?)?;
+    let figures = figures(&mut out, &report.study, &report.rows, args.svg)?;
     out.commit();
-
     if args.json {
         #[derive(Serialize)]
         struct Out<'a> {
@@ -131,49 +88,55 @@ pub fn run(args: Args) -> Result<()> {
             out_dir: String,
         }
         let out = Out {
-            cases: &table_rows,
+            cases: &report.table,
             figures: &figures,
             out_dir: dir.display().to_string(),
         };
         outln!("{}", serde_json::to_string(&out)?)?;
     } else {
-        outln!("constants {}", body_constants(&study.base.body, true))?;
-        outln!(
-            "{:>4} {:>6} {:>7} {:>5} {:>9} {:>10} {:>12} {:>10} {:>11} {:>10} {:>10} {:>13}",
-            "#",
-            "m~",
-            "L'0_m/s",
-            "e",
-            "h0_km",
-            "theta0_deg",
-            "outcome",
-            "t_end_days",
-            "L_end_km",
-            "R_min_km",
-            "R_max_km",
-            "theta_max_deg"
-        )?;
-        for r in &table_rows {
-            outln!(
-                "{:>4} {:>6} {:>7} {:>5} {:>9} {:>10} {:>12} {:>10} {:>11} {:>10} {:>10} {:>13}",
-                r.index,
-                num_sig(r.mass_ratio, 2, 2),
-                num_sig(r.speed_m_s, 2, 2),
-                num_sig(r.eccentricity, 2, 2),
-                num(r.altitude_km, 0),
-                num(r.theta0_deg, 1),
-                r.outcome,
-                num_sig(r.event_time_days, 3, 3),
-                num_sig(r.final_length_km, 1, 3),
-                num(r.r_min_km, 1),
-                num(r.r_max_km, 1),
-                num(r.theta_max_deg, 2)
-            )?;
-        }
+        print_table(&report)?;
         outln!(
             "wrote {}/summary.csv and {} figures",
             dir.display(),
             figures.len()
+        )?;
+    }
+    Ok(())
+}
+
+/// The text table: the constants, then one line per case.
+fn print_table(report: &Report) -> Result<()> {
+    outln!("constants {}", body_constants(&report.study.base.body, true))?;
+    outln!(
+        "{:>4} {:>6} {:>7} {:>5} {:>9} {:>10} {:>12} {:>10} {:>11} {:>10} {:>10} {:>13}",
+        "#",
+        "m~",
+        "L'0_m/s",
+        "e",
+        "h0_km",
+        "theta0_deg",
+        "outcome",
+        "t_end_days",
+        "L_end_km",
+        "R_min_km",
+        "R_max_km",
+        "theta_max_deg"
+    )?;
+    for r in &report.table {
+        outln!(
+            "{:>4} {:>6} {:>7} {:>5} {:>9} {:>10} {:>12} {:>10} {:>11} {:>10} {:>10} {:>13}",
+            r.index,
+            num_sig(r.mass_ratio, 2, 2),
+            num_sig(r.speed_m_s, 2, 2),
+            num_sig(r.eccentricity, 2, 2),
+            num(r.altitude_km, 0),
+            num(r.theta0_deg, 1),
+            r.outcome,
+            num_sig(r.event_time_days, 3, 3),
+            num_sig(r.final_length_km, 1, 3),
+            num(r.r_min_km, 1),
+            num(r.r_max_km, 1),
+            num(r.theta_max_deg, 2)
         )?;
     }
     Ok(())

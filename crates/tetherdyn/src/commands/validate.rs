@@ -11,7 +11,8 @@ use crate::{errln, outln};
 use anyhow::Result;
 use std::fmt::Write as _;
 use std::path::PathBuf;
-use tetherdyn_analysis::validation::{check_names, list, run as run_cases, CaseResult, Check, Tolerance};
+use tetherdyn_analysis::api::validate::{self as api, Report};
+use tetherdyn_analysis::validation::{list, CaseResult, Check, Tolerance};
 use tetherdyn_figures::lineplot::{save_plot, Curve};
 
 /// Flags of `tetherdyn validate`.
@@ -131,27 +132,16 @@ pub fn run(args: Args) -> Result<()> {
         }
         return Ok(());
     }
+    let req = api::Request {
+        cases: args.cases.clone(),
+        quick: args.quick,
+    };
     // Names are checked before any folder is made.
-    check_names(&args.cases)?;
+    api::check(&req)?;
     let mut files = OutputGuard::create(args.out.as_deref(), "validate")?;
-    let cases = run_cases(&args.cases, args.quick)?;
-    let total: usize = cases.iter().map(|c| c.checks.len()).sum();
-    let failed: usize = cases
-        .iter()
-        .map(|c| c.checks.iter().filter(|k| k.failed()).count())
-        .sum();
-    let unsupported: usize = cases
-        .iter()
-        .map(|c| c.checks.iter().filter(|k| !k.unsupported.is_empty()).count())
-        .sum();
-    let report = serde_json::json!({
-        "checks": total,
-        "failed": failed,
-        "unsupported": unsupported,
-        "pass": failed == 0,
-        "cases": cases,
-    });
-    for c in &cases {
+    let report = api::run(&req, &crate::args::case::control(&tetherdyn_analysis::api::Silent))?;
+    let json = report.json();
+    for c in &report.cases {
         for f in &c.figures {
             let curves: Vec<Curve> = f
                 .curves
@@ -175,49 +165,56 @@ pub fn run(args: Args) -> Result<()> {
     }
     files.write(
         "validation.json",
-        serde_json::to_string_pretty(&report)?.as_bytes(),
+        serde_json::to_string_pretty(&json)?.as_bytes(),
     )?;
     files.write(
         "validation.md",
-        markdown(&cases, failed, unsupported, total).as_bytes(),
+        markdown(&report.cases, report.failed, report.unsupported, report.checks).as_bytes(),
     )?;
     let dir = files.dir().display().to_string();
     files.commit();
     if args.json {
-        outln!("{}", serde_json::to_string(&report)?)?;
+        outln!("{}", serde_json::to_string(&json)?)?;
     } else {
-        outln!(
-            "{:<24} {:<58} {:>14} {:>14} {:>14} result",
-            "case",
-            "quantity",
-            "expected",
-            "tetherdyn",
-            "tolerance"
-        )?;
-        for c in &cases {
-            for k in &c.checks {
-                outln!(
-                    "{:<24} {:<58} {:>14} {:>14} {:>14} {}",
-                    c.name,
-                    k.quantity,
-                    value(k.expected),
-                    value(k.computed),
-                    tol_text(&k.tolerance),
-                    verdict(k)
-                )?;
-            }
+        print_table(&report, &dir)?;
+    }
+    if let Some(line) = report.failure() {
+        errln!("validation failed in: {}", report.failed_cases().join(", "))?;
+        anyhow::bail!("{line}");
+    }
+    Ok(())
+}
+
+/// The text table: one line per check, then the totals.
+fn print_table(report: &Report, dir: &str) -> Result<()> {
+    outln!(
+        "{:<24} {:<58} {:>14} {:>14} {:>14} result",
+        "case",
+        "quantity",
+        "expected",
+        "tetherdyn",
+        "tolerance"
+    )?;
+    for c in &report.cases {
+        for k in &c.checks {
+            outln!(
+                "{:<24} {:<58} {:>14} {:>14} {:>14} {}",
+                c.name,
+                k.quantity,
+                value(k.expected),
+                value(k.computed),
+                tol_text(&k.tolerance),
+                verdict(k)
+            )?;
         }
-        outln!(
-            "{} of {} checks pass, {unsupported} unsupported by the source, {failed} fail; sources, \
-             tolerances, reasons, commands and figures in {dir}/validation.md",
-            total - failed - unsupported,
-            total
-        )?;
     }
-    if failed > 0 {
-        let names: Vec<&str> = cases.iter().filter(|c| !c.pass).map(|c| c.name).collect();
-        errln!("validation failed in: {}", names.join(", "))?;
-        anyhow::bail!("validation: {failed} of {total} checks failed");
-    }
+    outln!(
+        "{} of {} checks pass, {} unsupported by the source, {} fail; sources, \
+         tolerances, reasons, commands and figures in {dir}/validation.md",
+        report.passed(),
+        report.checks,
+        report.unsupported,
+        report.failed
+    )?;
     Ok(())
 }

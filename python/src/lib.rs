@@ -11,12 +11,13 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict};
 use serde::Serialize;
 use tetherdyn_analysis::elevator::{self as el, ElevatorRequest};
+use tetherdyn_analysis::api::{self, Cancel, Control, Observer};
 use tetherdyn_analysis::error::compact_numbers;
 use tetherdyn_analysis::fields::{choices, Dialect, Value};
 use tetherdyn_analysis::flexible::{
     self as flex, refuse_dumbbell_numerics, FlexMission, FlexOutcome, FlexReport,
 };
-use tetherdyn_analysis::long::{run_case, CaseInput, Outcome as LongOutcome, Sample as LongSample};
+use tetherdyn_analysis::long::{CaseInput, Sample as LongSample};
 use tetherdyn_analysis::mission::{constants_line, MissionInput, Resolved};
 use tetherdyn_analysis::short::deploy::deploy as deploy_run;
 use tetherdyn_analysis::short::design::{
@@ -583,22 +584,13 @@ fn elevator<'py>(
         }
         Ok(())
     })?;
-    if !(2..=100_000).contains(&points) {
-        return Err(value_error(format!(
-            "points: must be in [2, 100000] (got {points})"
-        )));
-    }
-    let r = req.resolve().map_err(value_error)?;
-    let inp = &r.input;
-    let sizing = el::size(inp).map_err(value_error)?;
-    let profile = el::taper_profile(
-        &inp.body,
-        &inp.material,
-        inp.safety_factor,
-        inp.top_radius_m,
+    let ereq = api::elevator::Request {
+        elevator: req,
         points,
-    )
-    .map_err(value_error)?;
+        ..api::elevator::Request::default()
+    };
+    let (r, _notes) = run_api(py, |ctl| api::elevator::run(&ereq, ctl))?;
+    let inp = &r.input;
     #[derive(Serialize)]
     struct Out<'a> {
         body: &'a str,
@@ -616,88 +608,117 @@ fn elevator<'py>(
         density_kg_m3: inp.material.density_kg_m3,
         safety_factor: inp.safety_factor,
         top_radius_default: r.top_default,
-        sizing: &sizing,
+        sizing: &r.sizing,
     };
     let cols = PyDict::new(py);
-    let col = |f: &dyn Fn(&el::ProfilePoint) -> f64| -> Vec<f64> { profile.iter().map(f).collect() };
+    let col = |f: &dyn Fn(&el::ProfilePoint) -> f64| -> Vec<f64> { r.profile.iter().map(f).collect() };
     cols.set_item("radius_m", col(&|p| p.radius_m).into_pyarray(py))?;
     cols.set_item("altitude_m", col(&|p| p.altitude_m).into_pyarray(py))?;
     cols.set_item("area_ratio", col(&|p| p.area_ratio).into_pyarray(py))?;
     Ok((json(&out)?, cols))
 }
 
-/// Long-tether deployments (chapter 4), one per model: each run's summary as JSON (the CLI's
-/// `long --json` run fields) and its sampled trajectory as numpy arrays.
+/// The notes of a run through the library's command layer (a case file's deprecation note), in
+/// the order they came.
+#[derive(Default)]
+struct Notes(std::sync::Mutex<Vec<String>>);
+
+impl Observer for Notes {
+    fn note(&self, line: &str) {
+        if let Ok(mut v) = self.0.lock() {
+            v.push(line.to_string());
+        }
+    }
+}
+
+/// Runs one command of the library's command layer ([`api`]) with the GIL released: its report
+/// and its notes, or its error as the exception of its kind.
+fn run_api<R: Send>(
+    py: Python<'_>,
+    f: impl FnOnce(&Control) -> Result<R, tetherdyn_analysis::Error> + Send,
+) -> PyResult<(R, Vec<String>)> {
+    let notes = Notes::default();
+    let r = py.allow_threads(|| f(&Control::new(Cancel::new(), &notes)));
+    let notes = notes.0.into_inner().unwrap_or_default();
+    Ok((r.map_err(lib_error)?, notes))
+}
+
+/// Sets the case field `key` of `c` from a keyword (`false`: not a case field).
+fn case_field(c: &mut CaseInput, key: &str, v: &Bound<'_, PyAny>) -> PyResult<bool> {
+    let q = || quantity(v, key).map(Some);
+    let slot = match key {
+        "mass" => &mut c.mass,
+        "mass_ratio" => &mut c.mass_ratio,
+        "speed" => &mut c.speed,
+        "initial_length" => &mut c.initial_length,
+        "final_length" => &mut c.final_length,
+        "altitude" => &mut c.altitude,
+        "eccentricity" => &mut c.eccentricity,
+        "start" => {
+            c.start = Some(text(v, key)?);
+            return Ok(true);
+        }
+        "theta" => &mut c.theta,
+        "duration" => &mut c.duration,
+        "linear_density" => &mut c.linear_density,
+        "bead_spacing" => &mut c.bead_spacing,
+        "thrust_a" => &mut c.thrust_a,
+        "thrust_b" => &mut c.thrust_b,
+        "escape_radius" => &mut c.escape_radius,
+        "body" => {
+            c.body = Some(text(v, key)?);
+            return Ok(true);
+        }
+        "rtol" => &mut c.rtol,
+        "samples" => &mut c.samples,
+        _ => return Ok(false),
+    };
+    *slot = q()?;
+    Ok(true)
+}
+
+/// Long-tether deployments (chapter 4), one per model (`tetherdyn long`, through
+/// `tetherdyn_analysis::api::long`): each run's summary as JSON (the CLI's `long --json` run
+/// fields) and its sampled trajectory as numpy arrays, and the notes (a case file's deprecation
+/// note). `case`: a TOML case file under the keywords.
 #[pyfunction]
-fn long<'py>(py: Python<'py>, fields: &Bound<'py, PyDict>) -> PyResult<Vec<(String, Bound<'py, PyDict>)>> {
+#[pyo3(signature = (fields, case=None))]
+#[allow(clippy::type_complexity)]
+fn long<'py>(
+    py: Python<'py>,
+    fields: &Bound<'py, PyDict>,
+    case: Option<std::path::PathBuf>,
+) -> PyResult<(Vec<(String, Bound<'py, PyDict>)>, Vec<String>)> {
     let mut c = CaseInput::default();
     each_given(fields, |key, v| {
-        let q = || quantity(v, key);
+        if case_field(&mut c, key, v)? {
+            return Ok(());
+        }
         match key {
-            "mass" => c.mass = Some(q()?),
-            "mass_ratio" => c.mass_ratio = Some(q()?),
-            "speed" => c.speed = Some(q()?),
-            "initial_length" => c.initial_length = Some(q()?),
-            "final_length" => c.final_length = Some(q()?),
-            "altitude" => c.altitude = Some(q()?),
-            "eccentricity" => c.eccentricity = Some(q()?),
-            "start" => c.start = Some(text(v, key)?),
-            "theta" => c.theta = Some(q()?),
-            "duration" => c.duration = Some(q()?),
-            "linear_density" => c.linear_density = Some(q()?),
-            "bead_spacing" => c.bead_spacing = Some(q()?),
-            "thrust_a" => c.thrust_a = Some(q()?),
-            "thrust_b" => c.thrust_b = Some(q()?),
-            "escape_radius" => c.escape_radius = Some(q()?),
-            "body" => c.body = Some(text(v, key)?),
-            "rtol" => c.rtol = Some(q()?),
-            "samples" => c.samples = Some(q()?),
             "model" => c.model = Some(text(v, key)?),
             "material" => c.material = Some(text(v, key)?),
-            "area" => c.area = Some(q()?),
+            "area" => c.area = Some(quantity(v, key)?),
             other => {
                 return Err(value_error(format!(
                     "long: unknown field '{other}' (allowed: mass, mass_ratio, speed, initial_length, \
                      final_length, altitude, eccentricity, start, theta, duration, linear_density, \
                      bead_spacing, thrust_a, thrust_b, escape_radius, body, rtol, samples, model, \
-                     material, area)"
+                     material, area, case)"
                 )))
             }
         }
         Ok(())
     })?;
-    let (cases, _section) = c.cases().map_err(value_error)?;
-    let results = py.allow_threads(|| cases.iter().map(run_case).collect::<Vec<_>>());
+    let req = api::long::Request {
+        case: c,
+        case_file: case,
+    };
+    let (report, notes) = run_api(py, |ctl| api::long::run(&req, ctl))?;
     let mut out = Vec::new();
-    for r in results {
-        let r = r.map_err(|e| value_error(e.0))?;
-        if r.outcome == LongOutcome::IntegrationFailed {
-            return Err(integration_error(format!(
-                "{} model: the integration failed at t = {:.6e} s ({} steps; step-size underflow, \
-                 non-finite state or step limit)",
-                r.model.name(),
-                r.event_time_s,
-                r.steps
-            )));
-        }
-        let cols = PyDict::new(py);
-        let col = |f: &dyn Fn(&LongSample) -> f64| -> Vec<f64> { r.samples.iter().map(f).collect() };
-        cols.set_item("t_s", col(&|x| x.t_s).into_pyarray(py))?;
-        cols.set_item("length_m", col(&|x| x.length_m).into_pyarray(py))?;
-        cols.set_item("r_m", col(&|x| x.r_m).into_pyarray(py))?;
-        cols.set_item("nu_rad", col(&|x| x.nu_rad).into_pyarray(py))?;
-        cols.set_item("theta_rad", col(&|x| x.theta_rad).into_pyarray(py))?;
-        cols.set_item("length_rate_m_s", col(&|x| x.length_rate_m_s).into_pyarray(py))?;
-        cols.set_item("altitude_a_m", col(&|x| x.altitude_a_m).into_pyarray(py))?;
-        cols.set_item("altitude_b_m", col(&|x| x.altitude_b_m).into_pyarray(py))?;
-        cols.set_item(
-            "angular_momentum_kg_m2_s",
-            col(&|x| x.angular_momentum_kg_m2_s).into_pyarray(py),
-        )?;
-        cols.set_item("energy_j", col(&|x| x.energy_j).into_pyarray(py))?;
-        out.push((json(&r)?, cols));
+    for r in &report.runs {
+        out.push((json(&r.result)?, long_series(py, &r.result.samples)?));
     }
-    Ok(out)
+    Ok((out, notes))
 }
 
 /// Mission design (§2.4.1): adjusts a mission's T0, mbar and L'0 inside operating ranges to meet a
@@ -1150,11 +1171,10 @@ fn flexible_map<'py>(
 // `study` and `long_study` run the library calls of the CLI's `study` (crates/tetherdyn/src/
 // commands/study.rs, study/flexible.rs) and `long-study` (commands/long_study.rs). The rules
 // below that still live in those CLI files are repeated here until they move into the library:
-// the --vary-* list rule (`study_list`), the static-friction check, the law-to-friction mapping,
-// the long-study list rule (`long_list`) and the CSV/JSON row formats (`StudyOutRow`,
-// `FlexStudyOutRow`, `LongStudyOutRow`).
+// the --vary-* list rule (`study_list`), the static-friction check, the law-to-friction mapping
+// and the CSV/JSON row formats (`StudyOutRow`, `FlexStudyOutRow`). `long_study` and `validate`
+// call `tetherdyn_analysis::api` (the library's rules and rows, as the CLI).
 
-use tetherdyn_analysis::long::{run_study as long_run_study, ModelKind, Study as LongStudy};
 use tetherdyn_analysis::short::study::{
     one_at_a_time, run_study_braked, table_2_1_missions, DimFriction, Parameter, StudyRow, TABLE_2_1,
 };
@@ -1645,53 +1665,6 @@ fn grid_law_brake(
     Ok(())
 }
 
-/// The CLI's `long-study` list rule: comma-separated text, no empty item, at most 1000 values;
-/// each parsed by `item` (a number, or a quantity of a dimension).
-fn long_list(
-    field: &str,
-    text: &str,
-    item: impl Fn(&str, &Option<String>) -> Result<Option<f64>, tetherdyn_analysis::InputError>,
-) -> PyResult<Vec<f64>> {
-    let texts: Vec<String> = text.split(',').map(|s| s.trim().to_string()).collect();
-    if texts.is_empty() || texts.iter().any(|t| t.is_empty()) {
-        return Err(value_error(format!("{field}: a comma-separated list of values")));
-    }
-    let vals = texts
-        .iter()
-        .map(|t| item(field, &Some(t.clone())).map(|v| v.unwrap_or(f64::NAN)))
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(value_error)?;
-    if vals.len() > 1000 {
-        return Err(value_error(format!("{field}: at most 1000 values")));
-    }
-    Ok(vals)
-}
-
-/// One row of `long-study`'s summary.csv and `--json` `cases`.
-#[derive(Serialize)]
-struct LongStudyOutRow {
-    index: usize,
-    model: &'static str,
-    mass_ratio: f64,
-    speed_m_s: f64,
-    eccentricity: f64,
-    altitude_km: f64,
-    theta0_deg: f64,
-    outcome: &'static str,
-    event_time_s: f64,
-    event_time_days: f64,
-    full_length_time_s: Option<f64>,
-    final_length_km: f64,
-    r_min_km: f64,
-    r_max_km: f64,
-    r_final_km: f64,
-    theta_max_deg: f64,
-    min_end_altitude_km: f64,
-    contact_longitude_deg: Option<f64>,
-    contact_ground_speed_m_s: Option<f64>,
-    steps: usize,
-}
-
 /// The sampled trajectory of a long-tether run as numpy arrays (the columns of `long`).
 fn long_series<'py>(py: Python<'py>, samples: &[LongSample]) -> PyResult<Bound<'py, PyDict>> {
     let cols = PyDict::new(py);
@@ -1712,182 +1685,70 @@ fn long_series<'py>(py: Python<'py>, samples: &[LongSample]) -> PyResult<Bound<'
     Ok(cols)
 }
 
-/// Parametric sweeps of long-tether deployments (`tetherdyn long-study`): the rows of
-/// summary.csv as JSON (the CLI's `--json` `cases`) and, per case, its run as JSON with its
-/// sampled trajectory (at most the study's trace samples).
+/// Parametric sweeps of long-tether deployments (`tetherdyn long-study`, through
+/// `tetherdyn_analysis::api::long_study`): the rows of summary.csv as JSON (the CLI's `--json`
+/// `cases`), per case its run as JSON with its sampled trajectory (at most the study's trace
+/// samples), and the notes (a study file's deprecation note). `case`: a TOML study file under the
+/// keywords.
 #[pyfunction]
+#[pyo3(signature = (fields, lists, case=None))]
 #[allow(clippy::type_complexity)]
 fn long_study<'py>(
     py: Python<'py>,
     fields: &Bound<'py, PyDict>,
     lists: &Bound<'py, PyDict>,
-) -> PyResult<(String, Vec<(String, Bound<'py, PyDict>)>)> {
-    let mut c = CaseInput::default();
+    case: Option<std::path::PathBuf>,
+) -> PyResult<(String, Vec<(String, Bound<'py, PyDict>)>, Vec<String>)> {
+    let mut study = tetherdyn_analysis::long::StudyInput::default();
     each_given(fields, |key, v| {
-        let q = || quantity(v, key);
-        match key {
-            "mass" => c.mass = Some(q()?),
-            "mass_ratio" => c.mass_ratio = Some(q()?),
-            "speed" => c.speed = Some(q()?),
-            "initial_length" => c.initial_length = Some(q()?),
-            "final_length" => c.final_length = Some(q()?),
-            "altitude" => c.altitude = Some(q()?),
-            "eccentricity" => c.eccentricity = Some(q()?),
-            "start" => c.start = Some(text(v, key)?),
-            "theta" => c.theta = Some(q()?),
-            "duration" => c.duration = Some(q()?),
-            "linear_density" => c.linear_density = Some(q()?),
-            "bead_spacing" => c.bead_spacing = Some(q()?),
-            "thrust_a" => c.thrust_a = Some(q()?),
-            "thrust_b" => c.thrust_b = Some(q()?),
-            "escape_radius" => c.escape_radius = Some(q()?),
-            "body" => c.body = Some(text(v, key)?),
-            "rtol" => c.rtol = Some(q()?),
-            "samples" => c.samples = Some(q()?),
-            other => {
-                return Err(value_error(format!(
-                    "long_study: unknown field '{other}' (allowed: mass, mass_ratio, speed, \
-                     initial_length, final_length, altitude, eccentricity, start, theta, duration, \
-                     linear_density, bead_spacing, thrust_a, thrust_b, escape_radius, body, rtol, \
-                     samples, model, mass_ratios, speeds, eccentricities, altitudes, thetas)"
-                )))
-            }
+        if case_field(&mut study.case, key, v)? {
+            return Ok(());
         }
-        Ok(())
+        Err(value_error(format!(
+            "long_study: unknown field '{key}' (allowed: mass, mass_ratio, speed, \
+             initial_length, final_length, altitude, eccentricity, start, theta, duration, \
+             linear_density, bead_spacing, thrust_a, thrust_b, escape_radius, body, rtol, \
+             samples, model, mass_ratios, speeds, eccentricities, altitudes, thetas, case)"
+        )))
     })?;
-    let mut base = c.case().map_err(value_error)?;
-    let mut texts = std::collections::BTreeMap::new();
-    let mut model = None;
     each_given(lists, |key, v| {
-        match key {
-            "model" => model = Some(text(v, key)?),
-            "mass_ratios" | "speeds" | "eccentricities" | "altitudes" | "thetas" => {
-                texts.insert(key.replace('_', "-"), list_text(v, key)?);
+        let slot = match key {
+            "model" => {
+                study.model = Some(text(v, key)?);
+                return Ok(());
             }
+            "mass_ratios" => &mut study.mass_ratios,
+            "speeds" => &mut study.speeds,
+            "eccentricities" => &mut study.eccentricities,
+            "altitudes" => &mut study.altitudes,
+            "thetas" => &mut study.thetas,
             other => return Err(value_error(format!("long_study: unknown field '{other}'"))),
-        }
+        };
+        *slot = Some(list_text(v, key)?);
         Ok(())
     })?;
-    base.model = match model.as_deref().unwrap_or("massless") {
-        "massless" => ModelKind::Massless,
-        "bead" => ModelKind::Bead,
-        other => {
-            return Err(value_error(format!(
-                "model: unknown '{other}' (allowed: massless, bead)"
-            )))
-        }
+    let req = api::long_study::Request {
+        study,
+        case_file: case,
+        threads: None,
     };
-    let mut study = LongStudy {
-        base: base.clone(),
-        ..LongStudy::default()
-    };
-    study.eccentricities = vec![base.eccentricity];
-    study.altitudes_m = vec![base.altitude_m];
-    study.thetas_rad = vec![base.theta0_rad];
-    use tetherdyn_analysis::fields::{number as num_field, quantity as q_field};
-    if let Some(t) = texts.get("mass-ratios") {
-        study.mass_ratios = long_list("mass-ratios", t, num_field)?;
-    }
-    if let Some(t) = texts.get("speeds") {
-        study.speeds_m_s = long_list("speeds", t, |f, t| q_field(f, t, Dim::Speed))?;
-    }
-    if let Some(t) = texts.get("eccentricities") {
-        study.eccentricities = long_list("eccentricities", t, num_field)?;
-    }
-    if let Some(t) = texts.get("altitudes") {
-        study.altitudes_m = long_list("altitudes", t, |f, t| q_field(f, t, Dim::Length))?;
-    }
-    if let Some(t) = texts.get("thetas") {
-        study.thetas_rad = long_list("thetas", t, num_field)?
-            .into_iter()
-            .map(f64::to_radians)
-            .collect();
-    }
-    study.validate().map_err(|e| value_error(e.0))?;
-    let rows = py
-        .allow_threads(|| long_run_study(&study))
-        .map_err(|e| value_error(e.0))?;
-    if let Some(r) = rows
-        .iter()
-        .find(|r| r.result.outcome == LongOutcome::IntegrationFailed)
-    {
-        return Err(IntegrationError::new_err(compact_numbers(&format!(
-            "case {} (m~ = {}, L'0 = {} m/s, e = {}, h0 = {} km, theta0 = {} deg): {} model: the \
-             integration failed at t = {:.6e} s ({} steps; step-size underflow, non-finite state \
-             or step limit); nothing was written",
-            r.index,
-            r.case.mass_ratio,
-            r.case.speed_m_s,
-            r.case.eccentricity,
-            r.case.altitude_m / 1e3,
-            r.case.theta0_rad.to_degrees(),
-            r.result.model.name(),
-            r.result.event_time_s,
-            r.result.steps
-        ))));
-    }
-    let table: Vec<LongStudyOutRow> = rows
-        .iter()
-        .map(|r| {
-            let (c, x) = (&r.case, &r.result);
-            LongStudyOutRow {
-                index: r.index,
-                model: x.model.name(),
-                mass_ratio: c.mass_ratio,
-                speed_m_s: c.speed_m_s,
-                eccentricity: c.eccentricity,
-                altitude_km: c.altitude_m / 1e3,
-                theta0_deg: c.theta0_rad.to_degrees(),
-                outcome: x.outcome.name(),
-                event_time_s: x.event_time_s,
-                event_time_days: x.event_time_s / 86_400.0,
-                full_length_time_s: x.full_length_time_s,
-                final_length_km: x.final_length_m / 1e3,
-                r_min_km: x.r_min_m / 1e3,
-                r_max_km: x.r_max_m / 1e3,
-                r_final_km: x.r_final_m / 1e3,
-                theta_max_deg: x.theta_max_rad.to_degrees(),
-                min_end_altitude_km: x.min_end_altitude_m / 1e3,
-                contact_longitude_deg: x.contact.map(|k| k.longitude_deg),
-                contact_ground_speed_m_s: x.contact.map(|k| k.ground_speed_m_s),
-                steps: x.steps,
-            }
-        })
-        .collect();
-    let mut runs = Vec::with_capacity(rows.len());
-    for r in &rows {
+    let (report, notes) = run_api(py, |ctl| api::long_study::run(&req, ctl))?;
+    let mut runs = Vec::with_capacity(report.rows.len());
+    for r in &report.rows {
         runs.push((json(&r.result)?, long_series(py, &r.result.samples)?));
     }
-    Ok((json(&table)?, runs))
+    Ok((json(&report.table)?, runs, notes))
 }
 
-/// The validation cases (`tetherdyn validate`): the report as JSON, as the CLI's `--json` and
-/// validation.json (checks, failed, unsupported, pass, cases). `cases` empty: every case
-/// (`quick`: the quick ones). The totals repeat the CLI's (commands/validate.rs).
+/// The validation cases (`tetherdyn validate`, through `tetherdyn_analysis::api::validate`): the
+/// report as JSON, as the CLI's `--json` and validation.json (checks, failed, unsupported, pass,
+/// cases). `cases` empty: every case (`quick`: the quick ones).
 #[pyfunction]
 #[pyo3(signature = (cases=Vec::new(), quick=false))]
 fn validate(py: Python<'_>, cases: Vec<String>, quick: bool) -> PyResult<String> {
-    use tetherdyn_analysis::validation::{check_names, run as run_cases};
-    check_names(&cases).map_err(value_error)?;
-    let results = py
-        .allow_threads(|| run_cases(&cases, quick))
-        .map_err(value_error)?;
-    let total: usize = results.iter().map(|c| c.checks.len()).sum();
-    let failed: usize = results
-        .iter()
-        .map(|c| c.checks.iter().filter(|k| k.failed()).count())
-        .sum();
-    let unsupported: usize = results
-        .iter()
-        .map(|c| c.checks.iter().filter(|k| !k.unsupported.is_empty()).count())
-        .sum();
-    json(&serde_json::json!({
-        "checks": total,
-        "failed": failed,
-        "unsupported": unsupported,
-        "pass": failed == 0,
-        "cases": results,
-    }))
+    let req = api::validate::Request { cases, quick };
+    let (report, _notes) = run_api(py, |ctl| api::validate::run(&req, ctl))?;
+    json(&report.json())
 }
 
 /// The extension module.

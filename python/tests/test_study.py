@@ -55,8 +55,26 @@ def test_long_study_rows_and_runs():
     for row, run in zip(r.rows, r.runs):
         assert row["outcome"] == run.outcome
         assert run.t_s[-1] == run.summary["event_time_s"]
-    with pytest.raises(ValueError, match=r"^long_study: unknown field 'case'"):
-        td.long_study(case="x.toml")
+    with pytest.raises(ValueError, match=r"^long_study: unknown field 'cases'"):
+        td.long_study(cases="x.toml")
+
+
+def test_long_and_long_study_read_a_case_file(tmp_path):
+    study = tmp_path / "study.toml"
+    study.write_text('duration = "1d"\nmass-ratios = [0, 0.4]\nspeeds = ["5m/s"]\n')
+    by_file = td.long_study(case=study)
+    assert by_file.rows == td.long_study(mass_ratios=[0, 0.4], speeds="5m/s", duration="1d").rows
+    assert by_file.note is None
+    case = tmp_path / "case.toml"
+    case.write_text('final-length = "3000km"\nspeed = 25\nmodel = "both"\n'
+                    '[body]\nname = "x"\ngm_m3_s2 = 3.986e14\nradius_m = 6.378e6\nrotation_period_s = 86164.0\n')
+    r = td.long(case=str(case), speed="20m/s")
+    assert [x.model for x in r.runs] == ["massless", "bead"]
+    assert r.note.startswith("note: case: ") and "gm-m3-s2" in r.note
+    same = td.long(final_length="3000km", speed="20m/s", model="both", case=None)
+    assert r.runs[0].summary["steps"] != 0 and same.note is None
+    with pytest.raises(ValueError, match=r"^case: cannot read"):
+        td.long(case=tmp_path / "missing.toml")
 
 
 def test_validate():

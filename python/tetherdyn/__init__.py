@@ -664,6 +664,8 @@ class LongResult:
     Attributes not found here are the first run's (``r.outcome``, ``r.t_s``, ...)."""
 
     runs: List[LongRun]
+    #: The deprecation note of an old-style case file, or None.
+    note: Optional[str] = None
 
     def by_model(self, model: str) -> LongRun:
         for r in self.runs:
@@ -684,16 +686,19 @@ class LongResult:
         return "LongResult(" + "; ".join(repr(r) for r in self.runs) + ")"
 
 
-def long(**fields: Any) -> LongResult:  # noqa: A001 - mirrors the CLI's `long`
+def long(*, case: Any = None, **fields: Any) -> LongResult:  # noqa: A001 - mirrors the CLI's `long`
     """Deploys a long tether from high orbit like ``tetherdyn long``: keywords are its flags in
     snake_case (``mass``, ``mass_ratio``, ``speed``, ``initial_length``, ``final_length``,
     ``altitude``, ``eccentricity``, ``start``, ``theta``, ``duration``, ``linear_density``,
     ``bead_spacing``, ``thrust_a``, ``thrust_b``, ``escape_radius``, ``body``, ``rtol``,
     ``samples``, ``model`` = massless | bead | both, ``material``, ``area``); quantities are
-    strings with units or SI numbers. Raises ``ValueError`` for bad input and
-    ``IntegrationError`` when an integration fails."""
-    runs = _core.long({k: v for k, v in fields.items() if v is not None})
-    return LongResult([LongRun(json.loads(summary), dict(series)) for summary, series in runs])
+    strings with units or SI numbers. ``case``: a TOML case file (``tetherdyn long --case``) under
+    the keywords. Raises ``ValueError`` for bad input and ``IntegrationError`` when an
+    integration fails."""
+    runs, notes = _core.long({k: v for k, v in fields.items() if v is not None},
+                             case=None if case is None else str(case))
+    return LongResult([LongRun(json.loads(summary), dict(series)) for summary, series in runs],
+                      note=notes[0] if notes else None)
 
 
 @dataclass
@@ -947,6 +952,8 @@ class LongStudyResult:
     rows: List[Dict[str, Any]]
     columns: Dict[str, np.ndarray]
     runs: List[LongRun]
+    #: The deprecation note of an old-style study file, or None.
+    note: Optional[str] = None
 
     def __getattr__(self, name: str) -> Any:
         cols = self.__dict__.get("columns", {})
@@ -969,21 +976,25 @@ def long_study(
     eccentricities: Any = None,
     altitudes: Any = None,
     thetas: Any = None,
+    case: Any = None,
     **fields: Any,
 ) -> LongStudyResult:
     """Every combination of the lists, like ``tetherdyn long-study``: ``mass_ratios`` (default
     -0.8, -0.4, 0, 0.4, 0.8), ``speeds`` (default 1, 5, 10, 25 m/s), ``eccentricities``,
     ``altitudes`` and ``thetas`` (degrees; default the case's), each "a,b,c" or a list; ``model``
     massless (default) or bead; the other keywords are ``long``'s case fields (``mass``,
-    ``final_length``, ``duration``, ``samples``, ...)."""
+    ``final_length``, ``duration``, ``samples``, ...). ``case``: a TOML study file
+    (``tetherdyn long-study --case``) under the keywords."""
     lists = dict(model=model, mass_ratios=mass_ratios, speeds=speeds,
                  eccentricities=eccentricities, altitudes=altitudes, thetas=thetas)
-    table, runs = _core.long_study(
+    table, runs, notes = _core.long_study(
         {k: v for k, v in fields.items() if v is not None},
         {k: v for k, v in lists.items() if v is not None},
+        case=None if case is None else str(case),
     )
     rows = json.loads(table)
-    return LongStudyResult(rows, _columns(rows), [LongRun(json.loads(s), dict(c)) for s, c in runs])
+    return LongStudyResult(rows, _columns(rows), [LongRun(json.loads(s), dict(c)) for s, c in runs],
+                           note=notes[0] if notes else None)
 
 
 @dataclass

@@ -550,49 +550,7 @@ impl ElevatorRequest {
         }
         validate_body(&body).map_err(|e| input(e.to_string()))?;
 
-        let mut m = match &self.material {
-            Some(n) => crate::fields::material(n)?,
-            None => match (&self.strength, &self.density) {
-                (Some(_), Some(_)) => Material::new("custom", f64::NAN, f64::NAN, "command line"),
-                (Some(_), None) => {
-                    return Err(crate::InputError::field(
-                        "density",
-                        "required with --strength (or give --material)",
-                    ))
-                }
-                (None, Some(_)) => {
-                    return Err(crate::InputError::field(
-                        "strength",
-                        "required with --density (or give --material)",
-                    ))
-                }
-                (None, None) => Material::fullerene(),
-            },
-        };
-        if let Some(t) = &self.strength {
-            m.strength_pa = q("strength", t, Dim::Stress)?;
-            if self.material.is_some() {
-                m.name = format!("{} (modified)", m.name);
-            }
-        }
-        if let Some(t) = &self.density {
-            m.density_kg_m3 = q("density", t, Dim::Density)?;
-            if self.material.is_some() && !m.name.ends_with("(modified)") {
-                m.name = format!("{} (modified)", m.name);
-            }
-        }
-        if !(m.strength_pa.is_finite() && m.strength_pa > 0.0) {
-            return Err(crate::InputError::field(
-                "strength",
-                format!("must be positive (got {} Pa)", m.strength_pa),
-            ));
-        }
-        if !(m.density_kg_m3.is_finite() && m.density_kg_m3 > 0.0) {
-            return Err(crate::InputError::field(
-                "density",
-                format!("must be positive (got {} kg/m3)", m.density_kg_m3),
-            ));
-        }
+        let m = self.material()?;
 
         let sf = self.safety_factor.unwrap_or(1.0);
         if !(sf.is_finite() && sf >= 1.0) {
@@ -656,6 +614,57 @@ impl ElevatorRequest {
             },
             top_default,
         })
+    }
+
+    /// The material: by name, or custom from `strength` and `density` (each overriding the
+    /// named material's, which is then "(modified)").
+    fn material(&self) -> Result<Material, crate::InputError> {
+        use crate::mission::q;
+        use crate::units::Dim;
+        let mut m = match &self.material {
+            Some(n) => crate::fields::material(n)?,
+            None => match (&self.strength, &self.density) {
+                (Some(_), Some(_)) => Material::new("custom", f64::NAN, f64::NAN, "command line"),
+                (Some(_), None) => {
+                    return Err(crate::InputError::field(
+                        "density",
+                        "required with --strength (or give --material)",
+                    ))
+                }
+                (None, Some(_)) => {
+                    return Err(crate::InputError::field(
+                        "strength",
+                        "required with --density (or give --material)",
+                    ))
+                }
+                (None, None) => Material::fullerene(),
+            },
+        };
+        if let Some(t) = &self.strength {
+            m.strength_pa = q("strength", t, Dim::Stress)?;
+            if self.material.is_some() {
+                m.name = format!("{} (modified)", m.name);
+            }
+        }
+        if let Some(t) = &self.density {
+            m.density_kg_m3 = q("density", t, Dim::Density)?;
+            if self.material.is_some() && !m.name.ends_with("(modified)") {
+                m.name = format!("{} (modified)", m.name);
+            }
+        }
+        if !(m.strength_pa.is_finite() && m.strength_pa > 0.0) {
+            return Err(crate::InputError::field(
+                "strength",
+                format!("must be positive (got {} Pa)", m.strength_pa),
+            ));
+        }
+        if !(m.density_kg_m3.is_finite() && m.density_kg_m3 > 0.0) {
+            return Err(crate::InputError::field(
+                "density",
+                format!("must be positive (got {} kg/m3)", m.density_kg_m3),
+            ));
+        }
+        Ok(m)
     }
 }
 

@@ -314,7 +314,7 @@ mod long {
 mod tension {
     use tetherdyn_analysis::fixtures::geo_case;
     use tetherdyn_analysis::long::{resolve_section, run_case, stress_of, Case, ModelKind, Outcome};
-    use tetherdyn_models::long::{Bead, ConstantRate, LongTether, Massless};
+    use tetherdyn_models::long::{Bead, BeadParams, ConstantRate, LengthMotion, LongTether, Massless};
     use tetherdyn_models::material::Material;
 
     /// 3000 km at 25 m/s from GEO.
@@ -423,7 +423,7 @@ mod tension {
         // Bead model: 5 beads (stage 3) of total mass 0.15 between ends that share the rest.
         let d = l / 5.0;
         let lambda = 0.5;
-        let bead = Bead::new(1.0, 1.0, mt, lambda, d, ConstantRate::fixed(l), 0.0, 0.0).unwrap();
+        let bead = Bead::new(BeadParams::new(1.0, 1.0, mt, lambda, d), ConstantRate::fixed(l)).unwrap();
         let seg = bead.segments(1.0)[0];
         let st = bead.stage(seg.stage);
         assert_eq!(st.beads, 5);
@@ -443,7 +443,7 @@ mod tension {
         let (w2, expect) = chain_tensions(&m, &radii);
         let y = [1.0, 0.0, 0.0, 0.0, w2.sqrt(), 0.0];
         let mut got = Vec::new();
-        let own_a = bead.segment_tensions(&st, l, 0.0, 0.0, &y, |k, t| {
+        let own_a = bead.segment_tensions(&st, LengthMotion { l, dl: 0.0, ddl: 0.0 }, &y, |k, t| {
             assert_eq!(k, got.len());
             got.push(t)
         });

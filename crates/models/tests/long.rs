@@ -4,7 +4,7 @@
 //! n0 = sqrt(mu/R0^3) (so mu = 1), mass = total mass.
 
 mod long {
-    use tetherdyn_models::long::{idx, Bead, ConstantRate, LongTether, Massless, Segment, N};
+    use tetherdyn_models::long::{idx, Bead, BeadParams, ConstantRate, LongTether, Massless, Segment, N};
     use tetherdyn_numerics::{solve, Method, OdeSystem, Options, Termination};
 
     /// GEO radius in m, and a length/speed in SI converted to units of R0 = GEO, 1/n0.
@@ -97,7 +97,7 @@ mod long {
             final_length: 1.0,
         };
         let massless = Massless::new(1.0, 1.0, 0.3, law).unwrap();
-        let bead = Bead::new(1.0, 1.0, -0.2, 0.2, 0.013, law, 0.0, 0.0).unwrap();
+        let bead = Bead::new(BeadParams::new(1.0, 1.0, -0.2, 0.2, 0.013), law).unwrap();
         let y = [1.1, 0.4, 0.7, 0.03, 0.9, -0.2];
         for t in [1.0, 10.0, 30.0, 60.0] {
             let seg = massless
@@ -137,7 +137,7 @@ mod long {
         };
         for mt in [-0.8, 0.0, 0.5] {
             let a = Massless::new(1.0, 1.0, mt, law).unwrap();
-            let b = Bead::new(1.0, 1.0, mt, 0.0, 0.01, law, 0.0, 0.0).unwrap();
+            let b = Bead::new(BeadParams::new(1.0, 1.0, mt, 0.0, 0.01), law).unwrap();
             for (t, y) in [
                 (3.0, [1.0, 0.0, 0.0, 0.0, 1.0, 0.0]),
                 (50.0, [1.3, 2.0, -0.4, 0.02, 0.7, 0.1]),
@@ -184,7 +184,7 @@ mod long {
         // the total at full length.
         let law = geo_law(5.0e6, 10.0);
         let lambda = 0.2 / law.final_length;
-        let model = Bead::new(1.0, 1.0, 0.4, lambda, nd_len(1.0e5), law, 0.0, 0.0).unwrap();
+        let model = Bead::new(BeadParams::new(1.0, 1.0, 0.4, lambda, nd_len(1.0e5)), law).unwrap();
         assert_eq!(model.stage_changes().len(), 24);
         assert_eq!(model.final_stage().beads, 49);
         let t_full = (law.final_length - law.initial_length) / law.rate;
@@ -202,7 +202,7 @@ mod long {
         let (_, snaps) = run(&massless, circular(0.3), 20.0, &tight());
         let de = max_rel_drift(&snaps, |s| s.2);
         assert!(de < 1e-11, "massless energy drift {de:e}");
-        let bead = Bead::new(1.0, 1.0, -0.4, 0.5, nd_len(5.0e5), law, 0.0, 0.0).unwrap();
+        let bead = Bead::new(BeadParams::new(1.0, 1.0, -0.4, 0.5, nd_len(5.0e5)), law).unwrap();
         let (_, snaps) = run(&bead, circular(0.3), 20.0, &tight());
         let de = max_rel_drift(&snaps, |s| s.2);
         assert!(de < 1e-11, "bead energy drift {de:e}");
@@ -221,7 +221,7 @@ mod long {
         let (ym, _) = run(&massless, circular(0.05), t_end, &opts);
         let mut errs = Vec::new();
         for lambda in [1e-2, 1e-4, 1e-6] {
-            let bead = Bead::new(1.0, 1.0, 0.2, lambda, nd_len(2.0e5), law, 0.0, 0.0).unwrap();
+            let bead = Bead::new(BeadParams::new(1.0, 1.0, 0.2, lambda, nd_len(2.0e5)), law).unwrap();
             let (yb, _) = run(&bead, circular(0.05), t_end, &opts);
             let err = (0..N).map(|i| (yb[i] - ym[i]).abs()).fold(0.0, f64::max);
             errs.push(err);
@@ -303,7 +303,7 @@ mod long {
             "{y:?}"
         );
         assert!((y[idx::NU] - 2.0 * std::f64::consts::PI).abs() < 1e-9);
-        let bead = Bead::new(1.0, 1.0, mt, 0.0, l / 3.0, ConstantRate::fixed(l), 0.0, 0.0).unwrap();
+        let bead = Bead::new(BeadParams::new(1.0, 1.0, mt, 0.0, l / 3.0), ConstantRate::fixed(l)).unwrap();
         let (yb, _) = run(&bead, y0, 2.0 * std::f64::consts::PI / w, &tight());
         assert!(
             (yb[idx::R] - 1.0).abs() < 1e-10 && yb[idx::THETA].abs() < 1e-10,
@@ -371,14 +371,14 @@ mod long {
         let law = geo_law(1.0e8, 10.0);
         // Tether mass of 100 000 km is 2x the total mass.
         let lambda = 2.0 / law.final_length;
-        let err = Bead::new(1.0, 1.0, 0.0, lambda, nd_len(1.0e6), law, 0.0, 0.0).unwrap_err();
+        let err = Bead::new(BeadParams::new(1.0, 1.0, 0.0, lambda, nd_len(1.0e6)), law).unwrap_err();
         assert!(err.to_string().contains("run out"), "{err}");
         // The smaller end body runs out first.
         let lambda = 0.5 / law.final_length;
-        let err = Bead::new(1.0, 1.0, 0.8, lambda, nd_len(1.0e6), law, 0.0, 0.0).unwrap_err();
+        let err = Bead::new(BeadParams::new(1.0, 1.0, 0.8, lambda, nd_len(1.0e6)), law).unwrap_err();
         assert!(err.to_string().contains("end body B"), "{err}");
-        assert!(Bead::new(1.0, 1.0, 0.0, lambda, nd_len(1.0e6), law, 0.0, 0.0).is_ok());
+        assert!(Bead::new(BeadParams::new(1.0, 1.0, 0.0, lambda, nd_len(1.0e6)), law).is_ok());
         assert!(Massless::new(1.0, 1.0, 1.0, law).is_err());
-        assert!(Bead::new(1.0, 1.0, 0.0, lambda, 0.0, law, 0.0, 0.0).is_err());
+        assert!(Bead::new(BeadParams::new(1.0, 1.0, 0.0, lambda, 0.0), law).is_err());
     }
 }

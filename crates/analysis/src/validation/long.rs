@@ -5,7 +5,7 @@
 //! time = 1/n0, mu = 1, mass = the total mass.
 
 use super::case::{check, curves_figure, figure, CaseInfo, Check, Def, Tolerance};
-use tetherdyn_models::long::{idx, Bead, ConstantRate, LongTether, Massless, N};
+use tetherdyn_models::long::{idx, Bead, BeadParams, ConstantRate, LongTether, Massless, N};
 use tetherdyn_numerics::{solve, Method, OdeSystem, Options, Termination};
 
 pub(super) fn angular_momentum_def() -> Def {
@@ -121,16 +121,7 @@ pub fn long_angular_momentum_checks() -> Vec<Check> {
     let mut out = Vec::new();
     let mut curves = Vec::new();
     let massless = Massless::new(1.0, 1.0, 0.0, law).ok();
-    let bead = Bead::new(
-        1.0,
-        1.0,
-        0.4,
-        0.2 / law.final_length,
-        nd_len(1.0e5),
-        law,
-        0.0,
-        0.0,
-    )
+    let bead = Bead::new(BeadParams::new(1.0, 1.0, 0.4, 0.2 / law.final_length, nd_len(1.0e5)), law)
     .ok();
     let runs: [(&str, Option<ModelRun>); 2] = [
         (

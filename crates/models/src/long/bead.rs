@@ -93,6 +93,53 @@ pub struct Stage {
     pub mass_b: f64,
 }
 
+/// The physical parameters of a bead model (consistent units of the caller's choice):
+/// [`Bead::new`] validates them with a deployment law.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BeadParams {
+    /// Gravitational parameter GM.
+    pub mu: f64,
+    /// Total mass m (end bodies and all tether, constant).
+    pub mass: f64,
+    /// Mass ratio m~ = (ma - mb)/m of what is not deployed at t = 0, in (-1, 1).
+    pub mass_ratio: f64,
+    /// Linear density of the tether (>= 0; 0: massless beads).
+    pub linear_density: f64,
+    /// Bead spacing d (> 0).
+    pub spacing: f64,
+    /// Thruster force on A along the tether, away from B.
+    pub thrust_a: f64,
+    /// Thruster force on B along the tether, away from A.
+    pub thrust_b: f64,
+}
+
+impl BeadParams {
+    /// The parameters without thrusters.
+    pub fn new(mu: f64, mass: f64, mass_ratio: f64, linear_density: f64, spacing: f64) -> Self {
+        BeadParams {
+            mu,
+            mass,
+            mass_ratio,
+            linear_density,
+            spacing,
+            thrust_a: 0.0,
+            thrust_b: 0.0,
+        }
+    }
+}
+
+/// The deployed length L, its rate L' and its acceleration L'' at one instant (a deployment
+/// law's value, [`DeploymentLaw::at`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LengthMotion {
+    /// L.
+    pub l: f64,
+    /// L'.
+    pub dl: f64,
+    /// L''.
+    pub ddl: f64,
+}
+
 impl<D: DeploymentLaw> Bead<D> {
     /// Builds and validates a bead model.
     ///
@@ -100,17 +147,16 @@ impl<D: DeploymentLaw> Bead<D> {
     /// what is not yet deployed at t = 0 between A and B: ma(0) = mbar_a (m - n0 mu_b),
     /// mb(0) = mbar_b (m - n0 mu_b), n0 the initial number of beads. Errors if an end body would
     /// run out of tether mass before the law's final length.
-    #[allow(clippy::too_many_arguments)]
-    pub fn new(
-        mu: f64,
-        mass: f64,
-        mass_ratio: f64,
-        linear_density: f64,
-        spacing: f64,
-        law: D,
-        thrust_a: f64,
-        thrust_b: f64,
-    ) -> Result<Self, LongError> {
+    pub fn new(p: BeadParams, law: D) -> Result<Self, LongError> {
+        let BeadParams {
+            mu,
+            mass,
+            mass_ratio,
+            linear_density,
+            spacing,
+            thrust_a,
+            thrust_b,
+        } = p;
         check_range("mu", mu, mu > 0.0, "must be > 0")?;
         check_range("mass", mass, mass > 0.0, "must be > 0")?;
         check_range(
@@ -288,19 +334,18 @@ impl<D: DeploymentLaw> Bead<D> {
         [ddr, ddnu, ddth]
     }
 
-    /// Tensions of every tether segment of stage `st` at length `l`, rate `dl`, acceleration
-    /// `ddl` in state `y`, calling `f(k, T)` for segment k = 0 (B to the first bead) up to the
+    /// Tensions of every tether segment of stage `st` at length `m.l`, rate `m.dl`, acceleration
+    /// `m.ddl` in state `y`, calling `f(k, T)` for segment k = 0 (B to the first bead) up to the
     /// last (the last bead to A; one segment B to A when the beads are massless). Returns
     /// A's own balance fa - m_A q_A, which equals the last segment's tension (module docs).
     pub fn segment_tensions(
         &self,
         st: &Stage,
-        l: f64,
-        dl: f64,
-        ddl: f64,
+        m: LengthMotion,
         y: &[f64; N],
         mut f: impl FnMut(usize, f64),
     ) -> f64 {
+        let LengthMotion { l, dl, ddl } = m;
         let (r, th, dr, dnu, dth) = (y[idx::R], y[idx::THETA], y[idx::DR], y[idx::DNU], y[idx::DTHETA]);
         let [ddr, ddnu, _] = self.accelerations(st, l, dl, y);
         let (sn, c) = th.sin_cos();
@@ -393,7 +438,7 @@ impl<D: DeploymentLaw> LongTether for Bead<D> {
         let (l, dl, ddl) = self.law.eval(seg.piece, t);
         let (mut first, mut last) = (f64::NAN, f64::NAN);
         let (mut max, mut min) = (f64::NEG_INFINITY, f64::INFINITY);
-        self.segment_tensions(&st, l, dl, ddl, y, |k, tk| {
+        self.segment_tensions(&st, LengthMotion { l, dl, ddl }, y, |k, tk| {
             if k == 0 {
                 first = tk;
             }

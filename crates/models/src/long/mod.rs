@@ -23,7 +23,7 @@ pub mod bead;
 pub mod law;
 pub mod massless;
 
-pub use bead::Bead;
+pub use bead::{Bead, BeadParams, LengthMotion};
 pub use law::{ConstantRate, DeploymentLaw};
 pub use massless::Massless;
 

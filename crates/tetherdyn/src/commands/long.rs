@@ -289,7 +289,7 @@ fn print_run(r: &LongRunReport, base: &Case) -> Result<()> {
     Ok(())
 }
 
-pub(crate) fn title_of(c: &Case) -> String {
+fn title_of(c: &Case) -> String {
     let mut t = format!(
         "m~ = {}, L'0 = {} m/s, Lf = {} km, h0 = {} km",
         short(c.mass_ratio),

@@ -10,8 +10,8 @@ use pyo3::exceptions::{PyKeyboardInterrupt, PyOSError, PyRuntimeError, PyValueEr
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict};
 use serde::Serialize;
-use tetherdyn_analysis::elevator::{self as el, ElevatorRequest};
 use tetherdyn_analysis::api::{self, Cancel, Control, Observer};
+use tetherdyn_analysis::elevator::{self as el, ElevatorRequest};
 use tetherdyn_analysis::error::compact_numbers;
 use tetherdyn_analysis::fields::{choices, Dialect, Value};
 use tetherdyn_analysis::flexible::{

@@ -303,7 +303,11 @@ mod long {
             "{y:?}"
         );
         assert!((y[idx::NU] - 2.0 * std::f64::consts::PI).abs() < 1e-9);
-        let bead = Bead::new(BeadParams::new(1.0, 1.0, mt, 0.0, l / 3.0), ConstantRate::fixed(l)).unwrap();
+        let bead = Bead::new(
+            BeadParams::new(1.0, 1.0, mt, 0.0, l / 3.0),
+            ConstantRate::fixed(l),
+        )
+        .unwrap();
         let (yb, _) = run(&bead, y0, 2.0 * std::f64::consts::PI / w, &tight());
         assert!(
             (yb[idx::R] - 1.0).abs() < 1e-10 && yb[idx::THETA].abs() < 1e-10,

@@ -8,8 +8,7 @@ use std::path::PathBuf;
 
 use super::Control;
 use crate::elevator::{
-    self as el, CompareRow, ElevatorInput, ElevatorRequest, ProfilePoint, ProfileRow, Sizing,
-    TaperCurve,
+    self as el, CompareRow, ElevatorInput, ElevatorRequest, ProfilePoint, ProfileRow, Sizing, TaperCurve,
 };
 use crate::error::input;
 use crate::Error;
@@ -103,7 +102,10 @@ fn with_body_file(req: &Request) -> Result<(ElevatorRequest, Option<String>), Er
 /// figure's curves.
 pub fn run(req: &Request, ctl: &Control) -> Result<Report, Error> {
     let (er, note) = with_body_file(req)?;
-    let el::ResolvedElevator { input: inp, top_default } = er.resolve()?;
+    let el::ResolvedElevator {
+        input: inp,
+        top_default,
+    } = er.resolve()?;
     el::check_points(req.points)?;
     let sizing = el::size(&inp).map_err(|e| input(e.to_string()))?;
     let taper_ratio_sf1 = el::taper_ratio(&inp.body, &inp.material, 1.0).ok();
@@ -118,8 +120,7 @@ pub fn run(req: &Request, ctl: &Control) -> Result<Report, Error> {
         ctl.note(&n);
     }
     let (body, m, sf, top) = (&inp.body, &inp.material, inp.safety_factor, inp.top_radius_m);
-    let profile =
-        el::taper_profile(body, m, sf, top, req.points).map_err(|e| input(e.to_string()))?;
+    let profile = el::taper_profile(body, m, sf, top, req.points).map_err(|e| input(e.to_string()))?;
     let (curves, left_out) = if req.curves {
         el::taper_curves(body, m, sf, top, req.points.min(MAX_CURVE_POINTS))?
     } else {

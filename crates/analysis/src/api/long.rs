@@ -112,7 +112,10 @@ fn check_finite(runs: &[Run]) -> Result<(), Error> {
             && s.tension_min_n.is_finite())
     });
     if bad {
-        return Err(crate::error::input("case: the integration produced non-finite values; check the inputs").into());
+        return Err(crate::error::input(
+            "case: the integration produced non-finite values; check the inputs",
+        )
+        .into());
     }
     Ok(())
 }

@@ -47,9 +47,9 @@ pub struct Report {
 /// Refuses a thread count outside [1, [`MAX_THREADS`]].
 pub fn check_threads(threads: Option<usize>) -> Result<(), InputError> {
     match threads {
-        Some(n) if n == 0 || n > MAX_THREADS => Err(input(format!(
-            "threads: must lie in [1, {MAX_THREADS}]"
-        ))),
+        Some(n) if n == 0 || n > MAX_THREADS => {
+            Err(input(format!("threads: must lie in [1, {MAX_THREADS}]")))
+        }
         _ => Ok(()),
     }
 }

@@ -61,12 +61,7 @@ impl Report {
 
     /// The line of a failed validation (`None` when every check passed).
     pub fn failure(&self) -> Option<String> {
-        (self.failed > 0).then(|| {
-            format!(
-                "validation: {} of {} checks failed",
-                self.failed, self.checks
-            )
-        })
+        (self.failed > 0).then(|| format!("validation: {} of {} checks failed", self.failed, self.checks))
     }
 }
 

@@ -402,7 +402,20 @@ impl Case {
 
     pub(super) fn build_bead(&self, sc: &Scales) -> Result<Bead, CaseError> {
         let lambda = self.linear_density_kg_m * sc.length_m / sc.mass_kg;
-        Bead::new(BeadParams { thrust_a: self.thrust_a_n / sc.force_n(), thrust_b: self.thrust_b_n / sc.force_n(), ..BeadParams::new(1.0, 1.0, self.mass_ratio, lambda, self.bead_spacing_m / sc.length_m) }, self.law(sc))
+        Bead::new(
+            BeadParams {
+                thrust_a: self.thrust_a_n / sc.force_n(),
+                thrust_b: self.thrust_b_n / sc.force_n(),
+                ..BeadParams::new(
+                    1.0,
+                    1.0,
+                    self.mass_ratio,
+                    lambda,
+                    self.bead_spacing_m / sc.length_m,
+                )
+            },
+            self.law(sc),
+        )
         .map_err(|e| match e {
             LongError::Range {
                 field: "bead_spacing",

@@ -305,9 +305,7 @@ pub fn integration_failure(r: &RunResult) -> Option<String> {
 
 /// The failure policy of long-tether runs: a failed integration is an error
 /// ([`crate::ErrorKind::Integration`]), its truncated trajectory would read as a result.
-pub fn check_integration<'a>(
-    results: impl IntoIterator<Item = &'a RunResult>,
-) -> Result<(), crate::Error> {
+pub fn check_integration<'a>(results: impl IntoIterator<Item = &'a RunResult>) -> Result<(), crate::Error> {
     match results.into_iter().find_map(integration_failure) {
         Some(m) => Err(crate::Error::integration(m)),
         None => Ok(()),
@@ -542,9 +540,7 @@ fn run_segment<M: LongTether>(
 fn finish_run<M: LongTether>(case: &Case, sc: &Scales, model: &M, h0: f64, st: RunState) -> RunResult {
     let law = model.law();
     let t_stop = st.t_stop;
-    let full_reached = law
-        .full_length_time()
-        .filter(|&tf| tf <= t_stop * (1.0 + 1e-12));
+    let full_reached = law.full_length_time().filter(|&tf| tf <= t_stop * (1.0 + 1e-12));
     let mut outcome = st.outcome;
     if outcome == Outcome::TimeLimit && case.duration_s.is_none() {
         outcome = Outcome::FullLength;

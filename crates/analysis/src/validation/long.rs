@@ -121,7 +121,10 @@ pub fn long_angular_momentum_checks() -> Vec<Check> {
     let mut out = Vec::new();
     let mut curves = Vec::new();
     let massless = Massless::new(1.0, 1.0, 0.0, law).ok();
-    let bead = Bead::new(BeadParams::new(1.0, 1.0, 0.4, 0.2 / law.final_length, nd_len(1.0e5)), law)
+    let bead = Bead::new(
+        BeadParams::new(1.0, 1.0, 0.4, 0.2 / law.final_length, nd_len(1.0e5)),
+        law,
+    )
     .ok();
     let runs: [(&str, Option<ModelRun>); 2] = [
         (

@@ -127,11 +127,7 @@ pub fn run(args: Args) -> Result<()> {
 fn write_files(args: &Args, report: &Report) -> Result<Vec<PathBuf>> {
     let (body, sf) = (&report.input.body, report.input.safety_factor);
     let profile_csv = csv_bytes(report.profile_rows())?;
-    let compare_csv = report
-        .compare
-        .as_ref()
-        .map(|c| csv_bytes(c.iter()))
-        .transpose()?;
+    let compare_csv = report.compare.as_ref().map(|c| csv_bytes(c.iter())).transpose()?;
     let dir = out_dir(args.out.as_deref(), "elevator")?;
     let title = format!("Constant-stress taper, {}, safety factor {}", body.name, sf);
     let formats: &[(&str, bool)] = if args.svg {

@@ -125,7 +125,12 @@ fn write_files(out: &mut OutputGuard, report: &Report, svg: bool) -> Result<()> 
             .iter()
             .map(|r| Curve {
                 label: format!("{} model", r.result.model.name()),
-                points: r.result.samples.iter().map(|s| (s.t_s / 86_400.0, f(s))).collect(),
+                points: r
+                    .result
+                    .samples
+                    .iter()
+                    .map(|s| (s.t_s / 86_400.0, f(s)))
+                    .collect(),
             })
             .collect()
     };

@@ -139,7 +139,10 @@ pub fn run(args: Args) -> Result<()> {
     // Names are checked before any folder is made.
     api::check(&req)?;
     let mut files = OutputGuard::create(args.out.as_deref(), "validate")?;
-    let report = api::run(&req, &crate::args::case::control(&tetherdyn_analysis::api::Silent))?;
+    let report = api::run(
+        &req,
+        &crate::args::case::control(&tetherdyn_analysis::api::Silent),
+    )?;
     let json = report.json();
     for c in &report.cases {
         for f in &c.figures {
@@ -163,10 +166,7 @@ pub fn run(args: Args) -> Result<()> {
             )?;
         }
     }
-    files.write(
-        "validation.json",
-        serde_json::to_string_pretty(&json)?.as_bytes(),
-    )?;
+    files.write("validation.json", serde_json::to_string_pretty(&json)?.as_bytes())?;
     files.write(
         "validation.md",
         markdown(&report.cases, report.failed, report.unsupported, report.checks).as_bytes(),

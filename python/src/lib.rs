@@ -631,14 +631,49 @@ impl Observer for Notes {
     }
 }
 
-/// Runs one command of the library's command layer ([`api`]) with the GIL released: its report
-/// and its notes, or its error as the exception of its kind.
+/// Runs one command of the library's command layer ([`api`]) on a worker thread, the GIL
+/// released: its report and its notes, or its error as the exception of its kind. Ctrl-C
+/// (Python's `KeyboardInterrupt`, seen by `check_signals` while waiting) sets the run's
+/// [`Cancel`]; the run stops at its next check and the `KeyboardInterrupt` is raised.
 fn run_api<R: Send>(
     py: Python<'_>,
     f: impl FnOnce(&Control) -> Result<R, tetherdyn_analysis::Error> + Send,
 ) -> PyResult<(R, Vec<String>)> {
+    use std::sync::mpsc::{channel, RecvTimeoutError};
     let notes = Notes::default();
-    let r = py.allow_threads(|| f(&Control::new(Cancel::new(), &notes)));
+    let cancel = Cancel::new();
+    let (tx, mut rx) = channel();
+    let mut signal = None;
+    let r = std::thread::scope(|s| {
+        let ctl = Control::new(cancel.clone(), &notes);
+        s.spawn(move || {
+            let _ = tx.send(f(&ctl));
+        });
+        loop {
+            let (got, back) = py.allow_threads(move || {
+                let got = rx.recv_timeout(std::time::Duration::from_millis(50));
+                (got, rx)
+            });
+            rx = back;
+            match got {
+                Ok(r) => break Some(r),
+                // The worker panicked: the scope passes the panic on.
+                Err(RecvTimeoutError::Disconnected) => break None,
+                Err(RecvTimeoutError::Timeout) => {
+                    if signal.is_none() {
+                        if let Err(e) = py.check_signals() {
+                            cancel.cancel();
+                            signal = Some(e);
+                        }
+                    }
+                }
+            }
+        }
+    });
+    if let Some(e) = signal {
+        return Err(e);
+    }
+    let r = r.ok_or_else(|| PyRuntimeError::new_err("the run's worker thread panicked"))?;
     let notes = notes.0.into_inner().unwrap_or_default();
     Ok((r.map_err(lib_error)?, notes))
 }

@@ -97,7 +97,8 @@ def test_deploy_refuses_a_formulation_with_the_prescribed_law():
 
 def test_ctrl_c_stops_a_long_study():
     # KeyboardInterrupt while the library runs: the run's cancellation token stops it at its next
-    # check (between cases and between a run's segments) and the KeyboardInterrupt is raised.
+    # check (between cases and between a run's segments) and the KeyboardInterrupt is raised
+    # (the whole study takes about 3 s in a release build).
     import _thread
     import threading
     import time
@@ -106,7 +107,7 @@ def test_ctrl_c_stops_a_long_study():
     timer.start()
     t0 = time.monotonic()
     with pytest.raises(KeyboardInterrupt):
-        td.long_study(model="bead", bead_spacing="20km", mass_ratios="0,0.1,0.2,0.3,0.4",
+        td.long_study(model="bead", bead_spacing="10km", mass_ratios="0,0.1,0.2,0.3,0.4",
                       speeds="10m/s,20m/s,30m/s,40m/s")
     timer.join()
-    assert time.monotonic() - t0 < 30
+    assert time.monotonic() - t0 < 2.0

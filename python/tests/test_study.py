@@ -55,8 +55,26 @@ def test_long_study_rows_and_runs():
     for row, run in zip(r.rows, r.runs):
         assert row["outcome"] == run.outcome
         assert run.t_s[-1] == run.summary["event_time_s"]
-    with pytest.raises(ValueError, match=r"^long_study: unknown field 'case'"):
-        td.long_study(case="x.toml")
+    with pytest.raises(ValueError, match=r"^long_study: unknown field 'cases'"):
+        td.long_study(cases="x.toml")
+
+
+def test_long_and_long_study_read_a_case_file(tmp_path):
+    study = tmp_path / "study.toml"
+    study.write_text('duration = "1d"\nmass-ratios = [0, 0.4]\nspeeds = ["5m/s"]\n')
+    by_file = td.long_study(case=study)
+    assert by_file.rows == td.long_study(mass_ratios=[0, 0.4], speeds="5m/s", duration="1d").rows
+    assert by_file.note is None
+    case = tmp_path / "case.toml"
+    case.write_text('final-length = "3000km"\nspeed = 25\nmodel = "both"\n'
+                    '[body]\nname = "x"\ngm_m3_s2 = 3.986e14\nradius_m = 6.378e6\nrotation_period_s = 86164.0\n')
+    r = td.long(case=str(case), speed="20m/s")
+    assert [x.model for x in r.runs] == ["massless", "bead"]
+    assert r.note.startswith("note: case: ") and "gm-m3-s2" in r.note
+    same = td.long(final_length="3000km", speed="20m/s", model="both", case=None)
+    assert r.runs[0].summary["steps"] != 0 and same.note is None
+    with pytest.raises(ValueError, match=r"^case: cannot read"):
+        td.long(case=tmp_path / "missing.toml")
 
 
 def test_validate():
@@ -75,3 +93,21 @@ def test_deploy_refuses_a_formulation_with_the_prescribed_law():
     # The formulation's own check comes first, as on the CLI.
     with pytest.raises(ValueError, match=r"^formulation: unknown 'bogus'"):
         td.deploy(m, formulation="bogus")
+
+
+def test_ctrl_c_stops_a_long_study():
+    # KeyboardInterrupt while the library runs: the run's cancellation token stops it at its next
+    # check (between cases and between a run's segments) and the KeyboardInterrupt is raised
+    # (the whole study takes about 3 s in a release build).
+    import _thread
+    import threading
+    import time
+
+    timer = threading.Timer(0.2, _thread.interrupt_main)
+    timer.start()
+    t0 = time.monotonic()
+    with pytest.raises(KeyboardInterrupt):
+        td.long_study(model="bead", bead_spacing="10km", mass_ratios="0,0.1,0.2,0.3,0.4",
+                      speeds="10m/s,20m/s,30m/s,40m/s")
+    timer.join()
+    assert time.monotonic() - t0 < 2.0

@@ -83,7 +83,7 @@ pub enum ElevatorError {
 }
 
 /// What holds the tether down at the anchor.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub enum Anchor {
     /// Anchor tension T0 in N.
     TensionN(f64),
@@ -93,7 +93,7 @@ pub enum Anchor {
 }
 
 /// Inputs of one elevator sizing.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct ElevatorInput {
     /// The central body (GM, equatorial radius, rotation period).
     pub body: Body,
@@ -463,7 +463,8 @@ pub fn integrate(f: impl Fn(f64) -> f64, a: f64, b: f64) -> (f64, bool) {
 /// An elevator sizing as the user gives it (the CLI's flags, the Python keywords): every field
 /// optional, quantities as text with a unit or a bare SI number. [`ElevatorRequest::resolve`]
 /// validates it into an [`ElevatorInput`] with one-line errors naming the field.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct ElevatorRequest {
     /// Body by name (earth, mantri2007, mars, moon) [default: earth].
     pub body: Option<String>,
@@ -549,49 +550,7 @@ impl ElevatorRequest {
         }
         validate_body(&body).map_err(|e| input(e.to_string()))?;
 
-        let mut m = match &self.material {
-            Some(n) => crate::fields::material(n)?,
-            None => match (&self.strength, &self.density) {
-                (Some(_), Some(_)) => Material::new("custom", f64::NAN, f64::NAN, "command line"),
-                (Some(_), None) => {
-                    return Err(crate::InputError::field(
-                        "density",
-                        "required with --strength (or give --material)",
-                    ))
-                }
-                (None, Some(_)) => {
-                    return Err(crate::InputError::field(
-                        "strength",
-                        "required with --density (or give --material)",
-                    ))
-                }
-                (None, None) => Material::fullerene(),
-            },
-        };
-        if let Some(t) = &self.strength {
-            m.strength_pa = q("strength", t, Dim::Stress)?;
-            if self.material.is_some() {
-                m.name = format!("{} (modified)", m.name);
-            }
-        }
-        if let Some(t) = &self.density {
-            m.density_kg_m3 = q("density", t, Dim::Density)?;
-            if self.material.is_some() && !m.name.ends_with("(modified)") {
-                m.name = format!("{} (modified)", m.name);
-            }
-        }
-        if !(m.strength_pa.is_finite() && m.strength_pa > 0.0) {
-            return Err(crate::InputError::field(
-                "strength",
-                format!("must be positive (got {} Pa)", m.strength_pa),
-            ));
-        }
-        if !(m.density_kg_m3.is_finite() && m.density_kg_m3 > 0.0) {
-            return Err(crate::InputError::field(
-                "density",
-                format!("must be positive (got {} kg/m3)", m.density_kg_m3),
-            ));
-        }
+        let m = self.material()?;
 
         let sf = self.safety_factor.unwrap_or(1.0);
         if !(sf.is_finite() && sf >= 1.0) {
@@ -655,6 +614,57 @@ impl ElevatorRequest {
             },
             top_default,
         })
+    }
+
+    /// The material: by name, or custom from `strength` and `density` (each overriding the
+    /// named material's, which is then "(modified)").
+    fn material(&self) -> Result<Material, crate::InputError> {
+        use crate::mission::q;
+        use crate::units::Dim;
+        let mut m = match &self.material {
+            Some(n) => crate::fields::material(n)?,
+            None => match (&self.strength, &self.density) {
+                (Some(_), Some(_)) => Material::new("custom", f64::NAN, f64::NAN, "command line"),
+                (Some(_), None) => {
+                    return Err(crate::InputError::field(
+                        "density",
+                        "required with --strength (or give --material)",
+                    ))
+                }
+                (None, Some(_)) => {
+                    return Err(crate::InputError::field(
+                        "strength",
+                        "required with --density (or give --material)",
+                    ))
+                }
+                (None, None) => Material::fullerene(),
+            },
+        };
+        if let Some(t) = &self.strength {
+            m.strength_pa = q("strength", t, Dim::Stress)?;
+            if self.material.is_some() {
+                m.name = format!("{} (modified)", m.name);
+            }
+        }
+        if let Some(t) = &self.density {
+            m.density_kg_m3 = q("density", t, Dim::Density)?;
+            if self.material.is_some() && !m.name.ends_with("(modified)") {
+                m.name = format!("{} (modified)", m.name);
+            }
+        }
+        if !(m.strength_pa.is_finite() && m.strength_pa > 0.0) {
+            return Err(crate::InputError::field(
+                "strength",
+                format!("must be positive (got {} Pa)", m.strength_pa),
+            ));
+        }
+        if !(m.density_kg_m3.is_finite() && m.density_kg_m3 > 0.0) {
+            return Err(crate::InputError::field(
+                "density",
+                format!("must be positive (got {} kg/m3)", m.density_kg_m3),
+            ));
+        }
+        Ok(m)
     }
 }
 

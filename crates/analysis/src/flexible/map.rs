@@ -5,6 +5,7 @@
 //! deployment when the deployer locked at Lf.
 
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use super::input::{FlexInput, Start};
 use super::run::{run, FlexOutcome, FlexSummary};
@@ -101,25 +102,48 @@ pub fn map(
     omega_rad_s: f64,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<FlexMap, InputError> {
+    Ok(map_with_stop(input, grid, omega_rad_s, progress, None)?.expect("no stop flag"))
+}
+
+/// [`map`] that looks at `stop` before every IP's run: once it is set, the runs not yet started
+/// are skipped and the result is `Ok(None)`. Unstopped, the map is bit for bit [`map`]'s.
+pub fn map_with_stop(
+    input: &FlexInput,
+    grid: &IpGrid,
+    omega_rad_s: f64,
+    progress: &(dyn Fn(usize) + Sync),
+    stop: Option<&AtomicBool>,
+) -> Result<Option<FlexMap>, InputError> {
     grid.validate()?;
     let base = map_base(input)?;
     let points = grid.points();
-    let runs: Vec<Result<FlexIp, InputError>> = points
+    let runs: Vec<Option<Result<FlexIp, InputError>>> = points
         .par_iter()
         .map(|&(theta, phi)| {
+            if stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
+                return None;
+            }
             let r = run_ip(&base, theta, phi);
             progress(1);
-            r.map(|summary| FlexIp {
+            Some(r.map(|summary| FlexIp {
                 theta0_deg: theta,
                 phi0_deg: phi,
                 summary,
-            })
+            }))
         })
         .collect();
+    let Some(runs) = runs.into_iter().collect::<Option<Vec<_>>>() else {
+        return Ok(None);
+    };
     let ips = runs.into_iter().collect::<Result<Vec<_>, _>>()?;
+    Ok(Some(assemble(ips, input.length_m, grid, omega_rad_s)))
+}
+
+/// The map of the runs `ips` (theta-major over `grid`).
+fn assemble(ips: Vec<FlexIp>, length_m: f64, grid: &IpGrid, omega_rad_s: f64) -> FlexMap {
     let ends: Vec<DeployEnd> = ips
         .iter()
-        .map(|ip| deploy_end(&ip.summary, input.length_m, omega_rad_s))
+        .map(|ip| deploy_end(&ip.summary, length_m, omega_rad_s))
         .collect();
     let summary = summarize_on_grid(&ends, grid);
     let sweep = Sweep {
@@ -136,5 +160,5 @@ pub fn map(
         summary,
         trajectories: ips.len(),
     };
-    Ok(FlexMap { ips, sweep })
+    FlexMap { ips, sweep }
 }

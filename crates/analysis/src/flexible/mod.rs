@@ -21,9 +21,9 @@ mod run;
 mod study;
 
 pub use input::{law_from_short, DragInput, FlexInput, FlexIntegrator, Orbit, Start, Stiffness};
-pub use map::{deploy_end, map, map_base, run_ip, FlexIp, FlexMap};
+pub use map::{deploy_end, map, map_base, map_with_stop, run_ip, FlexIp, FlexMap};
 pub use mission::{resolve_mission, FlexMission};
-pub use report::{refuse_dumbbell_numerics, FlexReport};
-pub use run::{run, FlexOutcome, FlexRun, FlexSample, FlexSnapshot, FlexSummary};
+pub use report::{first_non_finite, refuse_dumbbell_numerics, resolve_with_numerics, FlexReport};
+pub use run::{run, run_with_stop, FlexOutcome, FlexRun, FlexSample, FlexSnapshot, FlexSummary};
 pub use study::{one_at_a_time, study, FlexParameter, FlexStudyRow};
 pub use tetherdyn_models::flexible::ExitLaw;

@@ -185,3 +185,64 @@ pub fn refuse_dumbbell_numerics(
     }
     Ok(())
 }
+
+/// The flexible mission of `input` (the fields over the mission file, deploy's theta and phi
+/// among them) with the front end's numerics: the dumbbell's settings refused by name, then the
+/// mission resolved, `rtol`, `atol` and the integrator applied and the whole input validated
+/// (the order every front end reports the first error in).
+pub fn resolve_with_numerics(
+    input: &crate::mission::MissionInput,
+    n: &crate::short::sweep::Numerics,
+) -> Result<FlexMission, InputError> {
+    refuse_dumbbell_numerics(
+        n.formulation.is_some(),
+        n.method.is_some(),
+        n.eps.is_some(),
+        n.time_limit.is_some(),
+    )?;
+    let mut fm = super::mission::resolve_mission(input)?;
+    if let Some(v) = n.rtol {
+        fm.input.rtol = v;
+    }
+    if let Some(v) = n.atol {
+        fm.input.atol = v;
+    }
+    if let Some(name) = &n.integrator {
+        fm.input.integrator = super::input::FlexIntegrator::from_name(name).ok_or_else(|| {
+            crate::fields::choices::unknown("integrator", name, crate::fields::choices::FLEX_INTEGRATOR)
+        })?;
+    }
+    fm.input.validate()?;
+    Ok(fm)
+}
+
+/// The first non-finite value of a flexible run's samples or node snapshots, as the message of
+/// a failed integration (no NaN or infinity reaches an output: the project's rule).
+pub fn first_non_finite(r: &FlexRun) -> Option<String> {
+    let bad_sample = r.samples.iter().find(|s| {
+        ![
+            s.t_s,
+            s.length_deployed_m,
+            s.exit_speed_m_s,
+            s.distance_ab_m,
+            s.theta_deg,
+            s.phi_deg,
+            s.tension_a_n,
+            s.tension_b_n,
+            s.max_strain,
+            s.energy_j,
+        ]
+        .iter()
+        .all(|v| v.is_finite())
+    });
+    if let Some(s) = bad_sample {
+        return Some(format!(
+            "integration: a non-finite value in the sample at t = {} s",
+            s.t_s
+        ));
+    }
+    let bad_node = r.snapshots.iter().find(|s| {
+        !s.positions_m.iter().flatten().all(|v| v.is_finite()) || !s.tensions_n.iter().all(|v| v.is_finite())
+    });
+    bad_node.map(|s| format!("integration: a non-finite node position at t = {} s", s.t_s))
+}

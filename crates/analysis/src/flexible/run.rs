@@ -1,6 +1,7 @@
 //! One run of the flexible model: initial state, the step loop with node releases, the lock at
 //! full length and the stop criteria, samples and the summary.
 
+use std::sync::atomic::{AtomicBool, Ordering};
 use tetherdyn_models::flexible::implicit::FlexJacobian;
 use tetherdyn_models::flexible::FlexTether;
 use tetherdyn_numerics::dynamic::DynStepper;
@@ -546,6 +547,12 @@ fn snapshot_of(model: &FlexTether, y: &[f64], t: f64, tens: &mut [f64]) -> FlexS
 /// allocation in the step loop apart from samples and snapshots); node releases and the lock are
 /// landed on by predicting their time from the payout speed.
 pub fn run(input: &FlexInput) -> Result<FlexRun, InputError> {
+    Ok(run_with_stop(input, None)?.expect("no stop flag"))
+}
+
+/// [`run`] that looks at `stop` before every integration step: `Ok(None)` once it is set (the
+/// run is abandoned). Unstopped, the run is bit for bit [`run`]'s.
+pub fn run_with_stop(input: &FlexInput, stop: Option<&AtomicBool>) -> Result<Option<FlexRun>, InputError> {
     input.validate()?;
     let (mut model, y0) = initial(input)?;
     if input.integrator != FlexIntegrator::Explicit {
@@ -594,6 +601,9 @@ pub fn run(input: &FlexInput) -> Result<FlexRun, InputError> {
     let l_nom = input.length_m / n_seg as f64;
 
     loop {
+        if stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
+            return Ok(None);
+        }
         let t = st.t();
         // Times closer than this to t count as reached (a step that short would underflow).
         let eps_t = 1e3 * f64::EPSILON * t.abs().max(1.0);
@@ -841,9 +851,9 @@ pub fn run(input: &FlexInput) -> Result<FlexRun, InputError> {
         rhs_evals: stats.rhs_evals,
         integrator_switches: st.switches,
     };
-    Ok(FlexRun {
+    Ok(Some(FlexRun {
         samples,
         snapshots,
         summary,
-    })
+    }))
 }

@@ -6,6 +6,7 @@
 
 use crate::short::ip::{classify_batch, DeployEnd, IpGrid, SweepOptions, BLOCK, LANES};
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, Ordering};
 use tetherdyn_models::short::lanes::{CartesianLanes, LaneJob};
 use tetherdyn_models::short::{InitialPosition, TensionLaw};
 use tetherdyn_numerics::batch::{run_batch, BatchOptions, LaneOutcome};
@@ -29,16 +30,36 @@ pub fn run_lane_jobs(
     opts: &SweepOptions,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Vec<DeployEnd> {
+    run_lane_jobs_with_stop(jobs, opts, progress, None).expect("no stop flag")
+}
+
+/// [`run_lane_jobs`] that looks at `stop` before every block: once it is set, the blocks not
+/// yet started are skipped and the result is `None`. Unstopped, the result is bit for bit
+/// [`run_lane_jobs`]'s (every block runs exactly as there).
+pub fn run_lane_jobs_with_stop(
+    jobs: &[LaneJob],
+    opts: &SweepOptions,
+    progress: &(dyn Fn(usize) + Sync),
+    stop: Option<&AtomicBool>,
+) -> Option<Vec<DeployEnd>> {
     let bo = batch_options(opts);
     let mut out = vec![LaneOutcome::<6>::default(); jobs.len()];
+    let skipped = AtomicBool::new(false);
     out.par_chunks_mut(BLOCK)
         .zip(jobs.par_chunks(BLOCK))
         .for_each(|(o, j)| {
+            if stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
+                skipped.store(true, Ordering::Relaxed);
+                return;
+            }
             let mut p = CartesianLanes::<LANES>::default();
             run_batch::<_, 6, LANES, 2>(&mut p, j, &bo, o);
             progress(j.len());
         });
-    out.iter().map(classify_batch).collect()
+    if skipped.load(Ordering::Relaxed) {
+        return None;
+    }
+    Some(out.iter().map(classify_batch).collect())
 }
 
 /// Builds the lane jobs for one mission over a grid; returns the jobs and, per IP, the job index.

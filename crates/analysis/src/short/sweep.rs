@@ -5,7 +5,8 @@
 //! split over threads in fixed blocks whose results are stored by index, so every number is
 //! bitwise independent of the thread count.
 
-use crate::short::lanes::{ip_jobs_for, lane_jobs_for, run_lane_jobs};
+use crate::short::lanes::{ip_jobs_for, lane_jobs_for, run_lane_jobs, run_lane_jobs_with_stop};
+use std::sync::atomic::{AtomicBool, Ordering};
 use rayon::prelude::*;
 use tetherdyn_models::short::cartesian::Cartesian;
 use tetherdyn_models::short::spherical::Spherical;
@@ -139,28 +140,40 @@ pub fn sweep_with_progress(
     opts: &SweepOptions,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Sweep {
+    sweep_with_stop(law, nd_speed, grid, opts, progress, None).expect("no stop flag")
+}
+
+/// [`sweep_with_progress`] that looks at `stop` between blocks of trajectories (the lanes'
+/// blocks, or each scalar IP): once it is set, the work not yet started is skipped and the
+/// result is `None` (a front end reports an interrupted run). Unstopped, the sweep is bit for
+/// bit [`sweep_with_progress`]'s.
+pub fn sweep_with_stop(
+    law: &TensionLaw,
+    nd_speed: f64,
+    grid: &IpGrid,
+    opts: &SweepOptions,
+    progress: &(dyn Fn(usize) + Sync),
+    stop: Option<&AtomicBool>,
+) -> Option<Sweep> {
     let points = grid.points();
-    let batchable = lanes_apply(law, opts);
-    let (ends, trajectories): (Vec<DeployEnd>, usize) = if batchable {
+    let stopped = || stop.is_some_and(|s| s.load(Ordering::Relaxed));
+    let (ends, trajectories): (Vec<DeployEnd>, usize) = if lanes_apply(law, opts) {
         let mut jobs = Vec::new();
         let index = lane_jobs_for(law, nd_speed, grid, opts, &mut jobs);
-        let res = run_lane_jobs(&jobs, opts, progress);
+        let res = run_lane_jobs_with_stop(&jobs, opts, progress, stop)?;
         (index.iter().map(|&i| res[i]).collect(), jobs.len())
     } else {
-        let ends = points
+        let ends: Option<Vec<DeployEnd>> = points
             .par_iter()
             .map(|&(t, p)| {
-                deploy_scalar(
-                    law,
-                    nd_speed,
-                    InitialPosition::from_deg(t, p),
-                    opts,
-                    &mut |_, _| {},
-                )
-                .0
+                if stopped() {
+                    return None;
+                }
+                let ip = InitialPosition::from_deg(t, p);
+                Some(deploy_scalar(law, nd_speed, ip, opts, &mut |_, _| {}).0)
             })
             .collect();
-        (ends, points.len())
+        (ends?, points.len())
     };
     let ips: Vec<IpResult> = points
         .iter()
@@ -172,12 +185,12 @@ pub fn sweep_with_progress(
         })
         .collect();
     let summary = summarize_on_grid(&ends, grid);
-    Sweep {
+    Some(Sweep {
         grid: *grid,
         ips,
         summary,
         trajectories,
-    }
+    })
 }
 
 /// The ends of the IPs `ips` (indices into [`IpGrid::points`], theta-major) of one mission over
@@ -217,6 +230,55 @@ pub fn sweep_ips(
                 end
             })
             .collect()
+    }
+}
+
+/// The numerical settings a front end gives, each optional (the CLI's numerics flags, Python's
+/// options, the server's fields): [`Numerics::sweep_options`] builds the dumbbell's validated
+/// [`SweepOptions`] from them; the flexible model takes `rtol`, `atol` and `integrator` and
+/// refuses the others by name ([`crate::flexible::resolve_with_numerics`]).
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Numerics {
+    /// Equations: `cartesian` or `spherical` (the dumbbell).
+    pub formulation: Option<String>,
+    /// Scalar integrator: `dopri5` or `dop853` (the dumbbell).
+    pub method: Option<String>,
+    /// Relative tolerance.
+    pub rtol: Option<f64>,
+    /// Absolute tolerance.
+    pub atol: Option<f64>,
+    /// Initial length L(0)/Lf (the dumbbell).
+    pub eps: Option<f64>,
+    /// Time limit t~ (the dumbbell).
+    pub time_limit: Option<f64>,
+    /// The flexible model's integrator: `auto`, `implicit` or `explicit`.
+    pub integrator: Option<String>,
+}
+
+impl Numerics {
+    /// The dumbbell's validated sweep options (the defaults where a setting is not given).
+    pub fn sweep_options(&self) -> Result<SweepOptions, crate::Error> {
+        let mut o = SweepOptions::default();
+        if let Some(f) = &self.formulation {
+            o.set_formulation(f)?;
+        }
+        if let Some(m) = &self.method {
+            o.set_method(m)?;
+        }
+        if let Some(v) = self.rtol {
+            o.rtol = v;
+        }
+        if let Some(v) = self.atol {
+            o.atol = v;
+        }
+        if let Some(v) = self.eps {
+            o.eps = v;
+        }
+        if let Some(v) = self.time_limit {
+            o.t_max = v;
+        }
+        o.validate().map_err(|e| crate::error::input(e.to_string()))?;
+        Ok(o)
     }
 }
 

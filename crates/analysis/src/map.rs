@@ -334,6 +334,16 @@ impl Stored for IpEnd {
     }
 }
 
+/// Whether `model` names the flexible model (none: the dumbbell); an unknown name is refused.
+pub fn is_flexible(model: Option<&str>) -> Result<bool, crate::Error> {
+    match model {
+        Some(m) if !crate::fields::choices::SHORT_MODEL.contains(&m) => {
+            Err(crate::fields::choices::unknown("model", m, crate::fields::choices::SHORT_MODEL).into())
+        }
+        m => Ok(m == Some("flexible")),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -10,12 +10,13 @@
 
 use super::Control;
 use crate::error::{check_failures, Error, InputError};
-use crate::fields::{choices, Dialect};
+use crate::fields::Dialect;
 use crate::flexible;
 use crate::formats::{ips_csv_bytes, DumbbellHead, FlexHead, MapHead, ShardSummary};
 use crate::map::{run_map, IpEnd, MapModel, MapResult, MapSpec};
 use crate::mission::{body_constants, MissionInput};
-use crate::resume::{self, map::Manifest, FileCheckpoint, ResumeError, RunDir, CHECKPOINT};
+use crate::resume::map::{resume_error, Manifest};
+use crate::resume::{self, FileCheckpoint, RunDir, CHECKPOINT};
 use crate::short::checkpoint::{GridRun, ResumeOptions};
 use crate::short::grid::Shard;
 use crate::short::sweep::{sweep_with_stop, IpGrid, IpResult, Numerics, Outcome, Summary, Sweep};
@@ -198,7 +199,7 @@ pub fn run(req: &Request, ctl: &Control) -> Result<Report, Error> {
 
 /// Runs the map; a sharded one in the folder `folders` opens.
 pub fn run_in(req: &Request, ctl: &Control, folders: &dyn Folders) -> Result<Report, Error> {
-    let flexible = is_flexible(req.model.as_deref())?;
+    let flexible = crate::map::is_flexible(req.model.as_deref())?;
     if let Some(s) = &req.sharded {
         let (head, spec) = if flexible {
             prepare_flexible(req, ctl)?
@@ -222,36 +223,6 @@ pub fn run_in(req: &Request, ctl: &Control, folders: &dyn Folders) -> Result<Rep
         whole_flexible(req, ctl)
     } else {
         whole_dumbbell(req, ctl)
-    }
-}
-
-/// Whether `model` names the flexible model (none: the dumbbell); an unknown name is refused.
-pub fn is_flexible(model: Option<&str>) -> Result<bool, Error> {
-    match model {
-        Some(m) if !choices::SHORT_MODEL.contains(&m) => {
-            Err(choices::unknown("model", m, choices::SHORT_MODEL).into())
-        }
-        m => Ok(m == Some("flexible")),
-    }
-}
-
-/// A library error of the run folders as a command's error, its causes in its message (as the
-/// CLI prints a chain: `context: cause`).
-pub fn resume_error(e: ResumeError) -> Error {
-    match e {
-        ResumeError::Input(_) | ResumeError::Work(_) => e.into(),
-        e => {
-            let mut text = e.to_string();
-            let mut cause = std::error::Error::source(&e);
-            while let Some(c) = cause {
-                text = format!("{text}: {c}");
-                cause = c.source();
-            }
-            match Error::from(e) {
-                Error::Io(_) => Error::Io(text),
-                _ => Error::Internal(text),
-            }
-        }
     }
 }
 

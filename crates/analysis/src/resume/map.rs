@@ -146,6 +146,26 @@ pub fn refuse_used_out(d: &Path, resume_hint: bool) -> Result<(), ResumeError> {
     })
 }
 
+/// A library error of the run folders as a command's error, its causes in its message (as the
+/// CLI prints a chain: `context: cause`).
+pub fn resume_error(e: ResumeError) -> crate::Error {
+    match e {
+        ResumeError::Input(_) | ResumeError::Work(_) => e.into(),
+        e => {
+            let mut text = e.to_string();
+            let mut cause = std::error::Error::source(&e);
+            while let Some(c) = cause {
+                text = format!("{text}: {c}");
+                cause = c.source();
+            }
+            match crate::Error::from(e) {
+                crate::Error::Io(_) => crate::Error::Io(text),
+                _ => crate::Error::Internal(text),
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::fingerprint_difference;

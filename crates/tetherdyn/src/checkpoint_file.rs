@@ -36,3 +36,18 @@ pub fn stop_flag() -> Arc<AtomicBool> {
     let _ = ctrlc::set_handler(move || s.store(true, Ordering::SeqCst));
     stop
 }
+
+/// A cancellation token that SIGINT and SIGTERM (Ctrl-C, Slurm's time limit, preemption,
+/// requeue) cancel: the run stops after the block or chunk in progress.
+pub fn cancel_on_signal() -> tetherdyn_analysis::api::Cancel {
+    let cancel = tetherdyn_analysis::api::Cancel::new();
+    let c = cancel.clone();
+    // Fails only when a handler is already installed (never in this process).
+    let _ = ctrlc::set_handler(move || c.cancel());
+    cancel
+}
+
+/// The test hook `TETHERDYN_TEST_CHUNK_DELAY_MS`: sleep after every chunk, ms (0 unset).
+pub fn chunk_delay_ms() -> u64 {
+    env_usize("TETHERDYN_TEST_CHUNK_DELAY_MS").unwrap_or(0) as u64
+}

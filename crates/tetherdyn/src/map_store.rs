@@ -11,12 +11,10 @@ use std::path::Path;
 use tetherdyn_analysis::formats::{ips_csv_bytes, map_report as report};
 use tetherdyn_analysis::map::MapResult;
 use tetherdyn_analysis::mission::body_constants;
-use tetherdyn_analysis::short::sweep::{Summary, Sweep, BAND_LABELS};
+use tetherdyn_analysis::short::sweep::{Summary, BAND_LABELS};
 
-pub use tetherdyn_analysis::formats::{DumbbellHead, FlexHead, MapHead, ShardSummary};
-pub use tetherdyn_analysis::resume::map::{read_manifest_for, refuse_used_out, Manifest, MANIFEST};
-/// Name of the checkpoint file (as for grids).
-pub use tetherdyn_analysis::resume::CHECKPOINT;
+pub use tetherdyn_analysis::formats::MapHead;
+pub use tetherdyn_analysis::resume::map::{read_manifest_for, refuse_used_out, MANIFEST};
 
 /// The files a whole map writes into its folder (for an [`crate::output::OutputGuard`]).
 pub fn output_files(svg: bool) -> Vec<String> {
@@ -38,35 +36,13 @@ pub fn write_outputs(dir: &Path, head: &MapHead, r: &MapResult, runtime_s: f64, 
     deployment_maps(dir, "deployment", &r.sweep, head.label(), svg)
 }
 
-/// The warnings of a whole map: IPs that did not finish within the time limit.
+/// The warnings of a whole map: IPs that did not finish within the time limit (the library's
+/// [`tetherdyn_analysis::api::map::did_not_finish_note`]).
 pub fn warn_did_not_finish(head: &MapHead, s: &Summary) -> Result<()> {
-    if s.did_not_finish == 0 {
-        return Ok(());
+    match tetherdyn_analysis::api::map::did_not_finish_note(head, s) {
+        Some(w) => errln!("{w}"),
+        None => Ok(()),
     }
-    match head {
-        MapHead::Dumbbell(h) => errln!(
-            "warning: {} of {} IPs did not finish within the time limit t~ = {}: they are in no band, \
-             count in AD at their length at the limit, and are red in the map; raise --time-limit",
-            s.did_not_finish,
-            s.n_ips,
-            h.options.t_max
-        ),
-        MapHead::Flexible(h) => errln!(
-            "warning: {} of {} IPs did not finish within max-duration {} s: they are in no band and count in AD at their length then; raise --max-duration",
-            s.did_not_finish,
-            s.n_ips,
-            h.max_duration_s
-        ),
-    }
-}
-
-/// The first IP whose integration failed, as the failure message names it.
-pub fn first_failed(sw: &Sweep) -> String {
-    sw.ips
-        .iter()
-        .find(|r| r.end.outcome == tetherdyn_analysis::short::sweep::Outcome::Failed)
-        .map(|r| format!("theta0 = {} deg, phi0 = {} deg", r.theta0_deg, r.phi0_deg))
-        .unwrap_or_default()
 }
 
 /// Prints the AD/PFD report of one sweep.

@@ -2,6 +2,8 @@
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressState, ProgressStyle};
 use std::io::IsTerminal;
+use std::sync::Mutex;
+use tetherdyn_analysis::api::Observer;
 
 /// A bar over `total` items with ETA and the rate in `unit` per second (`1234 trajectories/s`),
 /// hidden when stdout is not a terminal or `quiet` is set. `what` names the run (`map`, `grid`),
@@ -27,6 +29,55 @@ pub fn bar(total: u64, quiet: bool, what: &str, unit: &str) -> ProgressBar {
         .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     pb
+}
+
+/// The CLI's [`Observer`]: a progress bar per phase ([`bar`], hidden with `--json` or off a
+/// terminal) and every note on stderr as it happens.
+pub struct Bars {
+    quiet: bool,
+    bar: Mutex<Option<ProgressBar>>,
+}
+
+impl Bars {
+    /// Bars hidden when `quiet` (`--json`).
+    pub fn new(quiet: bool) -> Self {
+        Bars {
+            quiet,
+            bar: Mutex::new(None),
+        }
+    }
+
+    fn with(&self, f: impl FnOnce(&mut Option<ProgressBar>)) {
+        let mut b = self.bar.lock().unwrap_or_else(|e| e.into_inner());
+        f(&mut b);
+    }
+}
+
+impl Observer for Bars {
+    fn start(&self, what: &str, total: u64, unit: &str) {
+        self.with(|b| *b = Some(bar(total, self.quiet, what, unit)));
+    }
+
+    fn advance(&self, n: u64) {
+        self.with(|b| {
+            if let Some(b) = b {
+                b.inc(n);
+            }
+        });
+    }
+
+    fn finish(&self) {
+        self.with(|b| {
+            if let Some(b) = b.take() {
+                b.finish_and_clear();
+            }
+        });
+    }
+
+    fn note(&self, line: &str) {
+        // Nothing is left to report to when stderr itself fails.
+        let _ = crate::errln!("{line}");
+    }
 }
 
 /// The rate of a bar: `1234 trajectories/s`, `0.50 IPs/s` (two significant digits at least);

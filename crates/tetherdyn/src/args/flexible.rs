@@ -3,13 +3,11 @@
 //! [`MissionInput`] fields (`mass_a`, `mass_b`, [`FlexFields`]) and override the mission file's
 //! keys of the same names (top level, `[tether]`, `[orbit]`); the library checks every value.
 
-use crate::args::mission::MissionArgs;
 use crate::args::num::NumArgs;
-use crate::errln;
 use crate::input_bail;
 use anyhow::Result;
 use tetherdyn_analysis::fields::{values_of, Dialect};
-use tetherdyn_analysis::flexible::{self as flexible_lib, FlexMission};
+use tetherdyn_analysis::flexible as flexible_lib;
 use tetherdyn_analysis::mission::MissionInput;
 
 /// Model choice and the flexible model's flags (serialised by their names onto the library's
@@ -150,45 +148,4 @@ pub(crate) fn refuse_dumbbell_numerics(num: &NumArgs) -> Result<()> {
         num.time_limit.is_some(),
     )?;
     Ok(())
-}
-
-/// Resolves the mission (flags over file) for the flexible model; `theta`, `phi` are deploy's.
-pub fn resolve(
-    mission: &MissionArgs,
-    flex: &FlexArgs,
-    num: &NumArgs,
-    theta: Option<f64>,
-    phi: Option<f64>,
-) -> Result<FlexMission> {
-    refuse_dumbbell_numerics(num)?;
-    let (i, note) = mission.input_with(|m: &mut MissionInput| {
-        flex.fill(m);
-        m.theta = theta;
-        m.phi = phi;
-    })?;
-    let mut fm = flexible_lib::resolve_mission(&i)?;
-    if let Some(v) = num.rtol {
-        fm.input.rtol = v;
-    }
-    if let Some(v) = num.atol {
-        fm.input.atol = v;
-    }
-    if let Some(name) = &flex.integrator {
-        fm.input.integrator = flexible_lib::FlexIntegrator::from_name(name).ok_or_else(|| {
-            tetherdyn_analysis::fields::choices::unknown(
-                "integrator",
-                name,
-                tetherdyn_analysis::fields::choices::FLEX_INTEGRATOR,
-            )
-        })?;
-    }
-    fm.input.validate()?;
-    if let Some(note) = note {
-        errln!("{note}")?;
-    }
-    Ok(fm)
-}
-
-pub fn law_name(fm: &FlexMission) -> String {
-    fm.short.law.name().to_string()
 }

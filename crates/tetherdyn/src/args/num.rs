@@ -3,7 +3,7 @@
 use crate::error::input;
 use crate::input_bail;
 use anyhow::Result;
-use tetherdyn_analysis::short::sweep::{IpGrid, SweepOptions};
+use tetherdyn_analysis::short::sweep::{IpGrid, Numerics, SweepOptions};
 
 /// Integrator flags.
 #[derive(clap::Args, Debug, Clone, Default)]
@@ -170,5 +170,21 @@ impl IpArgs {
         }
         g.validate().map_err(|e| input(e.to_string()))?;
         Ok(g)
+    }
+}
+
+impl NumArgs {
+    /// The flags as the library's [`Numerics`] (with the flexible model's `--integrator`); the
+    /// command layer validates them ([`tetherdyn_analysis::api`]).
+    pub fn numerics(&self, integrator: Option<String>) -> Numerics {
+        Numerics {
+            formulation: self.formulation.clone(),
+            method: self.method.clone(),
+            rtol: self.rtol,
+            atol: self.atol,
+            eps: self.eps,
+            time_limit: self.time_limit,
+            integrator,
+        }
     }
 }

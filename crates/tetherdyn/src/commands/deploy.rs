@@ -9,14 +9,17 @@ mod flexible;
 use crate::args::flexible::FlexArgs;
 use crate::args::mission::{constants_line, MissionArgs};
 use crate::args::num::NumArgs;
-use crate::input_bail;
 use crate::outln;
 use crate::output::OutputArgs;
 use crate::output::{csv_bytes, OutputGuard};
 use crate::output::{num, num_sig, short};
+use crate::progress::Bars;
 use anyhow::Result;
 use serde::Serialize;
-use tetherdyn_analysis::short::deploy::{deploy, DeploySummary};
+use tetherdyn_analysis::api::deploy::{DumbbellDeploy, Report, Request};
+use tetherdyn_analysis::api::{Cancel, Control};
+use tetherdyn_analysis::fields::Dialect;
+use tetherdyn_analysis::short::deploy::DeploySummary;
 use tetherdyn_figures::deploy::Figure;
 use tetherdyn_figures::write_figure_atomic;
 
@@ -55,13 +58,13 @@ pub struct Args {
 
 /// The JSON report: the library's summary and the output folder.
 #[derive(Serialize)]
-struct Report {
+struct CliReport {
     #[serde(flatten)]
     summary: DeploySummary,
     out_dir: String,
 }
 
-impl std::ops::Deref for Report {
+impl std::ops::Deref for CliReport {
     type Target = DeploySummary;
     fn deref(&self) -> &DeploySummary {
         &self.summary
@@ -71,29 +74,30 @@ impl std::ops::Deref for Report {
 /// Runs the subcommand.
 pub fn run(args: Args) -> Result<()> {
     args.flex.check_model()?;
-    if args.flex.flexible() {
-        return flexible::deploy(args);
-    }
-    args.flex.refuse_for_dumbbell()?;
-    crate::output::check_given(args.output.out.as_deref())?;
-    let (i, note) = args.mission.input_with(|m| args.flex.fill(m))?;
-    // The IP: flags over the mission file's theta and phi.
-    let theta = args.theta.or(i.theta).unwrap_or(0.0);
-    let phi = args.phi.or(i.phi).unwrap_or(0.0);
-    let m = MissionArgs::resolve_input_for_deploy(i, note)?;
-    let opts = args.num.options()?;
-    if m.prescribed.is_some() && args.num.formulation.is_some() {
-        input_bail!(
-            "formulation: does not apply to law prescribed (its model has its own state theta, phi and their rates)"
-        );
-    }
-    let d = match deploy(&m, theta, phi, &opts) {
-        Ok(d) => d,
-        // Input exits 2, a failed integration 1 (the library's kind).
-        Err(e) => return Err(anyhow::Error::new(e)),
+    let (mission, mission_note) = args.mission.input_with(|m| args.flex.fill(m))?;
+    let req = Request {
+        mission,
+        mission_note,
+        model: args.flex.model.clone(),
+        theta: args.theta,
+        phi: args.phi,
+        numerics: args.num.numerics(args.flex.integrator.clone()),
+        dialect: Dialect::Cli,
+        out: args.output.out.clone(),
     };
-    let rows = &d.rows;
-    let mut files = OutputGuard::create(args.output.out.as_deref(), "deploy")?;
+    let bars = Bars::new(args.output.json);
+    let ctl = Control::new(Cancel::new(), &bars);
+    match tetherdyn_analysis::api::deploy::run(&req, &ctl)? {
+        Report::Dumbbell(d) => write_dumbbell(&args.output, &d),
+        Report::Flexible(f) => flexible::write(&args.output, &f),
+    }
+}
+
+/// Writes trajectory.csv and the figure of a dumbbell deployment and prints the report.
+fn write_dumbbell(o: &OutputArgs, d: &DumbbellDeploy) -> Result<()> {
+    let (m, theta, phi) = (&d.mission, d.theta, d.phi);
+    let rows = &d.deployment.rows;
+    let mut files = OutputGuard::create(o.out.as_deref(), "deploy")?;
     let dir = files.dir().to_path_buf();
     files.write("trajectory.csv", &csv_bytes(rows)?)?;
     let fig = Figure {
@@ -101,29 +105,29 @@ pub fn run(args: Args) -> Result<()> {
         label: &m.label,
         theta,
         phi,
-        with_tension: d.with_tension,
-        marker: d.marker,
+        with_tension: d.deployment.with_tension,
+        marker: d.deployment.marker,
     };
     write_figure_atomic(&files.track("deploy.png"), |p| fig.draw(p, false))?;
-    if args.output.svg {
+    if o.svg {
         write_figure_atomic(&files.track("deploy.svg"), |p| fig.draw(p, true))?;
     }
     files.commit();
-    let report = Report {
-        summary: d.summary,
+    let report = CliReport {
+        summary: d.deployment.summary.clone(),
         out_dir: dir.display().to_string(),
     };
-    if args.output.json {
+    if o.json {
         outln!("{}", serde_json::to_string(&report)?)?;
     } else {
         let speed_scale = m.dim.as_ref().map_or(1.0, |d| d.orbital_rate() * d.length_m);
-        print_report(&report, &m.label, &constants_line(&m), theta, phi, speed_scale)?;
+        print_report(&report, &m.label, &constants_line(m), theta, phi, speed_scale)?;
     }
     Ok(())
 }
 
 fn print_report(
-    r: &Report,
+    r: &CliReport,
     label: &str,
     constants: &str,
     theta: f64,

@@ -1,23 +1,29 @@
 //! `tetherdyn map`: deploy one mission from every initial position; AD, PFD, bands and figures.
-//! With `--shard K/N` (or `--resume`) the IPs are split into shards, checkpointed and resumable
-//! (`sharded`); `tetherdyn merge` combines the shards into the files of the whole map.
-
-mod flexible;
-mod sharded;
+//! With `--shard K/N` (or `--resume`) the IPs are split into shards, checkpointed and resumable;
+//! `tetherdyn merge` combines the shards into the files of the whole map. The command is the
+//! library's [`tetherdyn_analysis::api::map`]; here are the flags, the progress bars, the run
+//! folder, the figures and the text report.
+//!
+//! A shard of N > 1 writes its IPs' rows of ips.csv and a shard summary.json; `--shard 1/1` (and
+//! `merge`) writes the whole map's files, byte for byte those of a plain `map` (summary.json's
+//! `runtime_s` aside: it is the summed compute time).
 
 use crate::args::flexible::FlexArgs;
 use crate::args::mission::MissionArgs;
 use crate::args::num::{IpArgs, NumArgs};
-use crate::errln;
-use crate::map_store::{
-    first_failed, output_files, print_report, warn_did_not_finish, write_outputs, DumbbellHead, MapHead,
-};
-use crate::output::{OutputArgs, OutputGuard};
-use crate::progress::bar;
+use crate::checkpoint_file::{cancel_on_signal, chunk_delay_ms, chunk_points};
+use crate::grid_store::resume_command;
+use crate::map_store::{output_files, print_report, write_outputs};
+use crate::output::{lock_dir, num, out_dir, OutputArgs, OutputGuard};
+use crate::outln;
+use crate::progress::Bars;
 use anyhow::Result;
-use std::time::Instant;
-use tetherdyn_analysis::map::{MapModel, MapResult, MapSpec};
-use tetherdyn_analysis::short::sweep::sweep_with_progress;
+use std::path::Path;
+use tetherdyn_analysis::api::map::{self as api, Folders, Report, Request, ShardMap, Sharded, WholeMap};
+use tetherdyn_analysis::api::Control;
+use tetherdyn_analysis::fields::Dialect;
+use tetherdyn_analysis::resume::RunDir;
+use tetherdyn_analysis::short::grid::Shard;
 
 /// Flags of `tetherdyn map`.
 #[derive(clap::Args)]
@@ -42,104 +48,117 @@ pub struct Args {
     pub resume: bool,
 }
 
+/// The CLI's run folders: `--out` (locked for `--resume`) or a new folder under ./runs/, and the
+/// command line that continues an interrupted run.
+struct CliFolders;
+
+impl Folders for CliFolders {
+    fn open(&self, out: Option<&Path>, resume: bool) -> Result<RunDir, tetherdyn_analysis::Error> {
+        match (out, resume) {
+            (Some(d), true) => lock_dir(d.to_path_buf(), false),
+            _ => out_dir(out, "map"),
+        }
+        .map_err(to_lib)
+    }
+
+    fn resume_hint(&self, dir: &Path) -> String {
+        resume_command(dir)
+    }
+}
+
+/// A CLI error as the library's, of the same kind and one-line message.
+fn to_lib(e: anyhow::Error) -> tetherdyn_analysis::Error {
+    use tetherdyn_analysis::{Error, ErrorKind};
+    let msg = e.chain().map(|c| c.to_string()).collect::<Vec<_>>().join(": ");
+    match crate::error::kind(&e) {
+        ErrorKind::Input => Error::Input(tetherdyn_analysis::error::input(msg)),
+        ErrorKind::Integration => Error::Integration(msg),
+        ErrorKind::Io => Error::Io(msg),
+        ErrorKind::Interrupted => Error::Interrupted(msg),
+        ErrorKind::Internal => Error::Internal(msg),
+    }
+}
+
 /// Runs the subcommand.
 pub fn run(args: Args) -> Result<()> {
     args.flex.check_model()?;
-    if args.shard.is_some() || args.resume {
-        // Validated before any work: the shard, then the mission.
-        if let Some(t) = &args.shard {
-            crate::args::shard::from_flag(t)?;
-        }
-        let (head, spec) = if args.flex.flexible() {
-            flexible::prepare(&args)?
-        } else {
-            prepare(&args)?.0
+    // Validated before any work: the shard (K from SLURM's environment), then the mission.
+    let sharded = if args.shard.is_some() || args.resume {
+        let shard = match &args.shard {
+            Some(t) => crate::args::shard::from_flag(t)?,
+            None => Shard::default(),
         };
-        return sharded::run(head, spec, &args);
+        Some(Sharded {
+            shard,
+            resume: args.resume,
+            chunk_points: chunk_points(),
+            chunk_delay_ms: chunk_delay_ms(),
+        })
+    } else {
+        None
+    };
+    let (mission, mission_note) = args.mission.input_with(|m| args.flex.fill(m))?;
+    let req = Request {
+        mission,
+        mission_note,
+        model: args.flex.model.clone(),
+        grid: args.ips.grid()?,
+        numerics: args.num.numerics(args.flex.integrator.clone()),
+        threads: args.num.threads,
+        keep_going: args.num.keep_going,
+        dialect: Dialect::Cli,
+        out: args.output.out.clone(),
+        sharded,
+    };
+    let bars = Bars::new(args.output.json);
+    let ctl = Control::new(cancel_on_signal(), &bars);
+    match api::run_in(&req, &ctl, &CliFolders)? {
+        Report::Whole(w) => write_whole(&args.output, &w),
+        Report::Shard(s) => print_shard(&s, args.output.json),
     }
-    if args.flex.flexible() {
-        return flexible::map(args);
-    }
-    args.flex.refuse_for_dumbbell()?;
-    crate::output::check_given(args.output.out.as_deref())?;
-    let ((head, spec), lanes) = prepare(&args)?;
-    let MapHead::Dumbbell(h) = &head else {
-        unreachable!("a dumbbell map")
-    };
-    let MapModel::Dumbbell {
-        law,
-        nd_speed,
-        options,
-    } = &spec.model
-    else {
-        unreachable!("a dumbbell map")
-    };
-    let n = spec.len() as u64;
-    crate::args::num::warn_long_run(n as usize, lanes)?;
-    let pb = bar(n, args.output.json, "map", "IPs");
-    let start = Instant::now();
-    let sw = sweep_with_progress(law, *nd_speed, &h.ip_grid, options, &|k| pb.inc(k as u64));
-    let runtime = start.elapsed().as_secs_f64();
-    pb.finish_and_clear();
-    let result = MapResult {
-        sweep: sw,
-        max_tension_n: None,
-    };
-    finish(&args, &head, &result, runtime)
 }
 
-/// Checks the failures, warns, writes the files of a whole map atomically and prints the report.
-pub(crate) fn finish(args: &Args, head: &MapHead, result: &MapResult, runtime_s: f64) -> Result<()> {
-    let s = &result.sweep.summary;
-    args.num
-        .check_failures(s.failed, s.n_ips, &first_failed(&result.sweep))?;
-    warn_did_not_finish(head, s)?;
-    let mut out = OutputGuard::create(args.output.out.as_deref(), "map")?;
+/// Writes the files of a whole map atomically (into the run folder of a sharded one, else a new
+/// or the given folder) and prints the report.
+fn write_whole(o: &OutputArgs, w: &WholeMap) -> Result<()> {
+    if let Some(dir) = &w.folder {
+        write_outputs(dir.path(), &w.head, &w.result, w.runtime_s, o.svg)?;
+        return print_report(dir.path(), &w.head, &w.result, w.runtime_s, o.json);
+    }
+    let mut out = OutputGuard::create(o.out.as_deref(), "map")?;
     let dir = out.dir().to_path_buf();
-    for f in output_files(args.output.svg) {
+    for f in output_files(o.svg) {
         out.track(&f);
     }
-    write_outputs(&dir, head, result, runtime_s, args.output.svg)?;
+    write_outputs(&dir, &w.head, &w.result, w.runtime_s, o.svg)?;
     out.commit();
-    print_report(&dir, head, result, runtime_s, args.output.json)
+    print_report(&dir, &w.head, &w.result, w.runtime_s, o.json)
 }
 
-/// The dumbbell map's head and spec from the flags (validated; notes on stderr), and whether
-/// it runs in SIMD lanes.
-fn prepare(args: &Args) -> Result<((MapHead, MapSpec), bool)> {
-    let (i, note) = args.mission.input_with(|m| args.flex.fill(m))?;
-    let m = MissionArgs::resolve_input(i, note)?;
-    let grid = args.ips.grid()?;
-    let mut opts = args.num.options()?;
-    opts.brake = m.brake;
-    args.num.install_threads()?;
-    if !grid.ends_on_max() {
-        let (t, p) = (grid.thetas(), grid.phis());
-        errln!(
-            "note: ip-step {} does not divide the ranges: theta0 ends at {}, phi0 at {}",
-            grid.step_deg,
-            t[t.len() - 1],
-            p[p.len() - 1]
-        )?;
+/// The report of shard K of N > 1 (its files are written).
+fn print_shard(s: &ShardMap, json: bool) -> Result<()> {
+    if json {
+        return outln!("{}", serde_json::to_string(&s.summary_json())?);
     }
-    let lanes = opts.formulation == tetherdyn_models::short::Formulation::Cartesian && m.law.is_friction();
-    let head = MapHead::Dumbbell(DumbbellHead {
-        mission: m.dim.clone(),
-        label: m.label.clone(),
-        law: m.law,
-        nd_tension: m.nd.nd_tension,
-        nd_speed: m.nd.nd_speed,
-        brake: opts.brake.name().to_string(),
-        ip_grid: grid,
-        options: opts,
-    });
-    let spec = MapSpec {
-        model: MapModel::Dumbbell {
-            law: m.law,
-            nd_speed: m.nd.nd_speed,
-            options: opts,
-        },
-        grid,
-    };
-    Ok(((head, spec), lanes))
+    let n = &s.summary;
+    outln!("mission   {}", s.label())?;
+    outln!(
+        "shard     {}/{}: {} of {} IPs ({} model)",
+        n.shard.k,
+        n.shard.n,
+        n.ips_in_output,
+        n.ips_total,
+        s.head.model()
+    )?;
+    outln!(
+        "computed  {} IPs in {} s ({} from the checkpoint); {} s in all",
+        n.ips_computed,
+        num(n.runtime_invocation_s, 2),
+        n.ips_resumed,
+        num(n.runtime_s, 2)
+    )?;
+    outln!(
+        "wrote     {}/ips.csv, summary.json (AD, PFD and figures after tetherdyn merge)",
+        s.folder.path().display()
+    )
 }

@@ -2,18 +2,12 @@
 //! flags and file; writes trajectory.csv, nodes.csv (every body's position in the orbital frame at
 //! the sample times), summary.json and two figures.
 
-use crate::args::flexible::resolve;
 use crate::outln;
-use crate::output::{csv_bytes, num, num_sig, short, OutputGuard};
+use crate::output::{csv_bytes, num, num_sig, short, OutputArgs, OutputGuard};
 use anyhow::Result;
 use serde::Serialize;
-use std::time::Instant;
-
-/// A failed integration: the library's kind (exit code 1).
-fn integration(msg: String) -> anyhow::Error {
-    anyhow::Error::new(tetherdyn_analysis::Error::integration(msg))
-}
-use tetherdyn_analysis::flexible::{self, FlexInput, FlexOutcome, FlexReport, FlexRun};
+use tetherdyn_analysis::api::deploy::FlexDeploy;
+use tetherdyn_analysis::flexible::{FlexInput, FlexReport};
 use tetherdyn_figures::flexible::{HistoryFigure, ShapeFigure};
 use tetherdyn_figures::write_figure_atomic;
 
@@ -63,56 +57,10 @@ impl std::ops::Deref for Report {
     }
 }
 
-/// No NaN or infinity reaches an output (the project's rule): refused as an internal error.
-fn check_finite(r: &FlexRun) -> Result<()> {
-    let bad_sample = r.samples.iter().find(|s| {
-        ![
-            s.t_s,
-            s.length_deployed_m,
-            s.exit_speed_m_s,
-            s.distance_ab_m,
-            s.theta_deg,
-            s.phi_deg,
-            s.tension_a_n,
-            s.tension_b_n,
-            s.max_strain,
-            s.energy_j,
-        ]
-        .iter()
-        .all(|v| v.is_finite())
-    });
-    let bad_node = r.snapshots.iter().find(|s| {
-        !s.positions_m.iter().flatten().all(|v| v.is_finite()) || !s.tensions_n.iter().all(|v| v.is_finite())
-    });
-    if let Some(s) = bad_sample {
-        return Err(integration(format!(
-            "integration: a non-finite value in the sample at t = {} s",
-            s.t_s
-        )));
-    }
-    if let Some(s) = bad_node {
-        return Err(integration(format!(
-            "integration: a non-finite node position at t = {} s",
-            s.t_s
-        )));
-    }
-    Ok(())
-}
-
-/// `deploy --model flexible`.
-pub fn deploy(args: super::Args) -> Result<()> {
-    crate::output::check_given(args.output.out.as_deref())?;
-    let mut fm = resolve(&args.mission, &args.flex, &args.num, args.theta, args.phi)?;
-    fm.input.snapshot_every = 1;
-    let start = Instant::now();
-    let r = flexible::run(&fm.input)?;
-    let runtime = start.elapsed().as_secs_f64();
-    if let FlexOutcome::IntegrationFailed(msg) = &r.summary.outcome {
-        return Err(integration(format!(
-            "integration: the flexible run failed ({msg}); check the mission or loosen --rtol/--atol"
-        )));
-    }
-    check_finite(&r)?;
+/// Writes trajectory.csv, nodes.csv, summary.json and the figures of a flexible run and prints
+/// the report.
+pub fn write(o: &OutputArgs, d: &FlexDeploy) -> Result<()> {
+    let (fm, r) = (&d.mission, &d.run);
     let rows = r.samples.iter().map(|s| Row {
         t_s: s.t_s,
         length_deployed_m: s.length_deployed_m,
@@ -137,13 +85,13 @@ pub fn deploy(args: super::Args) -> Result<()> {
             tension_to_b_n: snap.tensions_n.get(k).copied(),
         })
     });
-    let mut files = OutputGuard::create(args.output.out.as_deref(), "deploy")?;
+    let mut files = OutputGuard::create(o.out.as_deref(), "deploy")?;
     let dir = files.dir().to_path_buf();
     files.write("trajectory.csv", &csv_bytes(rows)?)?;
     files.write("nodes.csv", &csv_bytes(nodes)?)?;
     let rep = Report {
-        report: FlexReport::new(&fm, &r),
-        runtime_s: runtime,
+        report: d.report.clone(),
+        runtime_s: d.runtime_s,
         out_dir: dir.display().to_string(),
     };
     files.write("summary.json", serde_json::to_string_pretty(&rep)?.as_bytes())?;
@@ -158,12 +106,12 @@ pub fn deploy(args: super::Args) -> Result<()> {
     };
     write_figure_atomic(&files.track("flexible_shape.png"), |p| shape.draw(p, false))?;
     write_figure_atomic(&files.track("flexible_history.png"), |p| hist.draw(p, false))?;
-    if args.output.svg {
+    if o.svg {
         write_figure_atomic(&files.track("flexible_shape.svg"), |p| shape.draw(p, true))?;
         write_figure_atomic(&files.track("flexible_history.svg"), |p| hist.draw(p, true))?;
     }
     files.commit();
-    if args.output.json {
+    if o.json {
         outln!("{}", serde_json::to_string(&rep)?)?;
     } else {
         print_report(&rep, &fm.input)?;

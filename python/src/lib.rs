@@ -25,6 +25,9 @@ use tetherdyn_analysis::short::design::{
 };
 use tetherdyn_analysis::short::grid::{compute_points, Axis, GridSpec};
 use tetherdyn_analysis::short::sweep::{sweep, IpGrid, Outcome, Summary, SweepOptions};
+use tetherdyn_analysis::api::{self, Control};
+use tetherdyn_analysis::map::MapModel;
+use tetherdyn_analysis::short::sweep::Numerics;
 use tetherdyn_analysis::ErrorKind;
 use tetherdyn_models::short::{DimMission, TensionLaw};
 
@@ -354,17 +357,23 @@ fn deploy<'py>(
     phi: f64,
     opts: &Bound<'py, PyDict>,
 ) -> PyResult<(String, Bound<'py, PyDict>)> {
-    let m = resolved(fields, false)?;
-    let o = options(opts)?;
-    // The CLI's and the server's rule (commands/deploy.rs).
-    if m.prescribed.is_some() && opts.get_item("formulation")?.is_some_and(|v| !v.is_none()) {
-        return Err(value_error(
-            "formulation: does not apply to law prescribed (its model has its own state theta, phi and their rates)",
-        ));
-    }
-    let d = py
-        .allow_threads(|| deploy_run(&m, theta, phi, &o))
+    dumbbell_only(fields, "this function")?;
+    let (mission, _note) = mission_input(fields)?;
+    let req = api::deploy::Request {
+        mission,
+        theta: Some(theta),
+        phi: Some(phi),
+        numerics: numerics(opts)?,
+        dialect: Dialect::Python,
+        ..api::deploy::Request::default()
+    };
+    let r = py
+        .allow_threads(|| api::deploy::run(&req, &Control::quiet()))
         .map_err(lib_error)?;
+    let api::deploy::Report::Dumbbell(d) = r else {
+        unreachable!("a dumbbell request")
+    };
+    let d = d.deployment;
     let cols = PyDict::new(py);
     let rows = &d.rows;
     macro_rules! col {
@@ -458,29 +467,75 @@ fn map<'py>(
     phi_range: Option<&Bound<'py, PyAny>>,
     keep_going: bool,
 ) -> PyResult<(String, Bound<'py, PyDict>)> {
-    let m = resolved(fields, true)?;
-    let mut o = options(opts)?;
-    o.brake = m.brake;
+    dumbbell_only(fields, "this function")?;
+    let (mission, _note) = mission_input(fields)?;
+    let numerics = numerics(opts)?;
     let grid = ip_grid(ip_step, theta_range, phi_range)?;
-    let sw = py.allow_threads(|| sweep(&m.law, m.nd.nd_speed, &grid, &o));
-    let first = sw
-        .ips
-        .iter()
-        .find(|r| r.end.outcome == Outcome::Failed)
-        .map(|r| format!("theta0 = {} deg, phi0 = {} deg", r.theta0_deg, r.phi0_deg))
-        .unwrap_or_default();
-    check_failures(sw.summary.failed, sw.summary.n_ips, &first, keep_going)?;
-    let arrays = sweep_arrays(py, &grid, &sw)?;
+    let w = run_map(py, mission, numerics, grid, keep_going, None)?;
+    let tetherdyn_analysis::formats::MapHead::Dumbbell(h) = &w.head else {
+        unreachable!("a dumbbell map")
+    };
+    let sw = w.sweep();
+    let arrays = sweep_arrays(py, &grid, sw)?;
     let out = MapOut {
-        label: &m.label,
-        nd_tension: m.nd.nd_tension,
-        nd_speed: m.nd.nd_speed,
+        label: &h.label,
+        nd_tension: h.nd_tension,
+        nd_speed: h.nd_speed,
         summary: &sw.summary,
         trajectories_integrated: sw.trajectories,
         ip_grid: grid,
-        options: o,
+        options: h.options,
     };
     Ok((json(&out)?, arrays))
+}
+
+/// Integrator options from keywords (rtol, atol, eps, time_limit, formulation, method) as the
+/// library's [`Numerics`]; the command layer validates them.
+fn numerics(o: &Bound<'_, PyDict>) -> PyResult<Numerics> {
+    let mut n = Numerics::default();
+    each_given(o, |key, v| {
+        match key {
+            "rtol" => n.rtol = Some(number(v, key)?),
+            "atol" => n.atol = Some(number(v, key)?),
+            "eps" => n.eps = Some(number(v, key)?),
+            "time_limit" => n.time_limit = Some(number(v, key)?),
+            "formulation" => n.formulation = Some(text(v, key)?),
+            "method" => n.method = Some(text(v, key)?),
+            other => {
+                return Err(value_error(format!(
+                    "options: unknown option '{other}' (allowed: rtol, atol, eps, time_limit, formulation, method)"
+                )))
+            }
+        }
+        Ok(())
+    })?;
+    Ok(n)
+}
+
+/// The whole map of `mission` (the flexible model when `model` says so) through the command
+/// layer ([`api::map::run`]), with the GIL released.
+fn run_map(
+    py: Python<'_>,
+    mission: MissionInput,
+    numerics: Numerics,
+    grid: IpGrid,
+    keep_going: bool,
+    model: Option<&str>,
+) -> PyResult<api::map::WholeMap> {
+    let req = api::map::Request {
+        mission,
+        model: model.map(str::to_string),
+        grid,
+        numerics,
+        keep_going,
+        dialect: Dialect::Python,
+        ..api::map::Request::default()
+    };
+    match py.allow_threads(|| api::map::run(&req, &Control::quiet())) {
+        Ok(api::map::Report::Whole(w)) => Ok(w),
+        Ok(api::map::Report::Shard(_)) => unreachable!("an unsharded map"),
+        Err(e) => Err(lib_error(e)),
+    }
 }
 
 /// An AD/PFD grid over (T~0, L~'0): the spec as JSON and 2D arrays (T~0 rows, L~'0 columns).
@@ -900,52 +955,6 @@ impl<'a> FlexInfo<'a> {
     }
 }
 
-/// The flexible mission of `fields` (with deploy's theta and phi) and the integrator options:
-/// rtol and atol; the dumbbell's eps, time_limit, formulation and method are refused with the
-/// library's messages (the CLI's).
-fn flexible_mission(
-    fields: &Bound<'_, PyDict>,
-    opts: &Bound<'_, PyDict>,
-    theta: Option<f64>,
-    phi: Option<f64>,
-) -> PyResult<FlexMission> {
-    let given = |k: &str| -> PyResult<bool> { Ok(opts.get_item(k)?.is_some_and(|v| !v.is_none())) };
-    refuse_dumbbell_numerics(
-        given("formulation")?,
-        given("method")?,
-        given("eps")?,
-        given("time_limit")?,
-    )
-    .map_err(value_error)?;
-    let (m, _note) = mission_input_with(fields, |m| {
-        m.theta = theta;
-        m.phi = phi;
-    })?;
-    let mut fm = flex::resolve_mission(&m).map_err(value_error)?;
-    let (mut rtol, mut atol) = (None, None);
-    each_given(opts, |key, v| {
-        match key {
-            "rtol" => rtol = Some(number(v, key)?),
-            "atol" => atol = Some(number(v, key)?),
-            "eps" | "time_limit" | "formulation" | "method" => {}
-            other => {
-                return Err(value_error(format!(
-                    "options: unknown option '{other}' (allowed: rtol, atol, eps, time_limit, formulation, method)"
-                )))
-            }
-        }
-        Ok(())
-    })?;
-    if let Some(v) = rtol {
-        fm.input.rtol = v;
-    }
-    if let Some(v) = atol {
-        fm.input.atol = v;
-    }
-    fm.input.validate().map_err(value_error)?;
-    Ok(fm)
-}
-
 /// One flexible run (`deploy --model flexible`): the report as JSON (the CLI's `--json` without
 /// `runtime_s` and `out_dir`), the samples' columns (trajectory.csv), every body's position at
 /// every sample (nodes.csv: `t_s`, `node` from A = 0 to B, `x_m`, `y_m`, `z_m` in the orbital
@@ -960,34 +969,23 @@ fn flexible_deploy<'py>(
     theta: Option<f64>,
     phi: Option<f64>,
 ) -> PyResult<(String, Bound<'py, PyDict>, Bound<'py, PyDict>, Bound<'py, PyDict>)> {
-    let mut fm = flexible_mission(fields, opts, theta, phi)?;
-    fm.input.snapshot_every = 1;
-    let r = py.allow_threads(|| flex::run(&fm.input)).map_err(value_error)?;
-    if let FlexOutcome::IntegrationFailed(msg) = &r.summary.outcome {
-        return Err(integration_error(format!(
-            "integration: the flexible run failed ({msg}); check the mission or loosen rtol/atol"
-        )));
-    }
-    let finite = r.samples.iter().all(|s| {
-        [
-            s.t_s,
-            s.length_deployed_m,
-            s.exit_speed_m_s,
-            s.distance_ab_m,
-            s.theta_deg,
-            s.phi_deg,
-        ]
-        .iter()
-        .chain(&[s.tension_a_n, s.tension_b_n, s.max_strain, s.energy_j])
-        .all(|v| v.is_finite())
-    }) && r.snapshots.iter().all(|s| {
-        s.positions_m.iter().flatten().all(|v| v.is_finite()) && s.tensions_n.iter().all(|v| v.is_finite())
-    });
-    if !finite {
-        return Err(integration_error(
-            "integration: a non-finite value in the flexible run's samples",
-        ));
-    }
+    let (mission, _note) = mission_input(fields)?;
+    let req = api::deploy::Request {
+        mission,
+        model: Some("flexible".into()),
+        theta,
+        phi,
+        numerics: numerics(opts)?,
+        dialect: Dialect::Python,
+        ..api::deploy::Request::default()
+    };
+    let rep = py
+        .allow_threads(|| api::deploy::run(&req, &Control::quiet()))
+        .map_err(lib_error)?;
+    let api::deploy::Report::Flexible(d) = rep else {
+        unreachable!("a flexible request")
+    };
+    let r = &d.run;
     let cols = PyDict::new(py);
     macro_rules! col {
         ($name:ident) => {
@@ -1049,7 +1047,7 @@ fn flexible_deploy<'py>(
     links.set_item("t_s", lt.into_pyarray(py))?;
     links.set_item("link", link.into_pyarray(py))?;
     links.set_item("tension_n", tension.into_pyarray(py))?;
-    Ok((json(&FlexReport::new(&fm, &r))?, cols, nodes, links))
+    Ok((json(&d.report)?, cols, nodes, links))
 }
 
 /// A flexible map's summary as JSON: the library's [`Summary`] (as the dumbbell's map), the
@@ -1089,25 +1087,15 @@ fn flexible_map<'py>(
     phi_range: Option<&Bound<'py, PyAny>>,
     keep_going: bool,
 ) -> PyResult<(String, Bound<'py, PyDict>)> {
-    let fm = flexible_mission(fields, opts, None, None)?;
+    let (mission, _note) = mission_input(fields)?;
+    let numerics = numerics(opts)?;
     let grid = ip_grid(ip_step, theta_range, phi_range)?;
-    let omega = fm
-        .short
-        .dim
-        .as_ref()
-        .map(|d| d.orbital_rate())
-        .ok_or_else(|| value_error("mission: the flexible model takes a dimensional mission"))?;
-    let m = py
-        .allow_threads(|| flex::map(&fm.input, &grid, omega, &|_| {}))
-        .map_err(value_error)?;
-    let sw = &m.sweep;
-    let first = m
-        .ips
-        .iter()
-        .find(|ip| matches!(ip.summary.outcome, FlexOutcome::IntegrationFailed(_)))
-        .map(|ip| format!("theta0 = {} deg, phi0 = {} deg", ip.theta0_deg, ip.phi0_deg))
-        .unwrap_or_default();
-    check_failures(sw.summary.failed, sw.summary.n_ips, &first, keep_going)?;
+    let w = run_map(py, mission, numerics, grid, keep_going, Some("flexible"))?;
+    let (tetherdyn_analysis::formats::MapHead::Flexible(h), MapModel::Flexible { input, omega_rad_s }) = (&w.head, &w.spec.model) else {
+        unreachable!("a flexible map")
+    };
+    let omega = *omega_rad_s;
+    let sw = w.sweep();
     let arrays = sweep_arrays(py, &grid, sw)?;
     let shape = [grid.thetas().len(), grid.phis().len()];
     let put = |name: &str, v: Vec<f64>| -> PyResult<()> {
@@ -1117,29 +1105,23 @@ fn flexible_map<'py>(
         "stop_time_s",
         sw.ips.iter().map(|r| r.end.stop_time / omega).collect(),
     )?;
-    put(
-        "max_tension_n",
-        m.ips.iter().map(|ip| ip.summary.max_tension_n).collect(),
-    )?;
+    let tensions = w.ip_max_tension_n.clone().unwrap_or_default();
+    put("max_tension_n", tensions)?;
     let out = FlexMapOut {
         model: "flexible",
-        label: &fm.label,
-        nd_tension: fm.short.nd.nd_tension,
-        nd_speed: fm.short.nd.nd_speed,
+        label: &h.label,
+        nd_tension: h.nd_tension,
+        nd_speed: h.nd_speed,
         summary: &sw.summary,
-        segments: fm.input.segments,
-        mass_a_kg: fm.input.mass_a_kg,
-        mass_b_kg: fm.input.mass_b_kg,
-        mbar_kg: fm.mbar_kg,
-        max_tension_n: m
-            .ips
-            .iter()
-            .map(|ip| ip.summary.max_tension_n)
-            .fold(0.0, f64::max),
+        segments: h.segments,
+        mass_a_kg: h.mass_a_kg,
+        mass_b_kg: h.mass_b_kg,
+        mbar_kg: h.mbar_kg,
+        max_tension_n: w.result.max_tension_n.unwrap_or(0.0),
         ip_grid: grid,
         options: FlexTolerances {
-            rtol: fm.input.rtol,
-            atol: fm.input.atol,
+            rtol: input.rtol,
+            atol: input.atol,
         },
     };
     Ok((json(&out)?, arrays))

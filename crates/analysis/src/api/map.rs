@@ -93,6 +93,8 @@ pub enum Report {
 pub struct WholeMap {
     /// The map's mission, model and grid, as summary.json names them.
     pub head: MapHead,
+    /// What was computed: the model (the flexible input with its tolerances) and the grid.
+    pub spec: MapSpec,
     /// Per-IP ends, the summary, the distinct trajectories; the flexible model's largest tension.
     pub result: MapResult,
     /// Compute time, s (a sharded map: the summed compute time of its checkpoint).
@@ -425,7 +427,7 @@ fn whole_dumbbell(req: &Request, ctl: &Control) -> Result<Report, Error> {
         sweep,
         max_tension_n: None,
     };
-    finish_whole(req, ctl, head, result, runtime_s, None)
+    finish_whole(req, ctl, (head, spec), result, runtime_s, None)
 }
 
 /// The unsharded flexible map.
@@ -447,14 +449,14 @@ fn whole_flexible(req: &Request, ctl: &Control) -> Result<Report, Error> {
         max_tension_n: Some(tensions.iter().copied().fold(0.0, f64::max)),
         sweep: m.sweep,
     };
-    finish_whole(req, ctl, head, result, runtime_s, Some(tensions))
+    finish_whole(req, ctl, (head, spec), result, runtime_s, Some(tensions))
 }
 
 /// The failure policy and the warnings of a whole map, and its report.
 fn finish_whole(
     req: &Request,
     ctl: &Control,
-    head: MapHead,
+    (head, spec): (MapHead, MapSpec),
     result: MapResult,
     runtime_s: f64,
     ip_max_tension_n: Option<Vec<f64>>,
@@ -466,6 +468,7 @@ fn finish_whole(
     }
     Ok(Report::Whole(WholeMap {
         head,
+        spec,
         result,
         runtime_s,
         ip_max_tension_n,
@@ -549,6 +552,7 @@ fn finish_shard(job: &Job, s: &Sharded, ctl: &Control, dir: RunDir, run: GridRun
         }
         return Ok(Report::Whole(WholeMap {
             head: head.clone(),
+            spec: spec.clone(),
             result,
             runtime_s,
             ip_max_tension_n: None,

@@ -558,7 +558,6 @@ pub fn run_with_stop(input: &FlexInput, stop: Option<&AtomicBool>) -> Result<Opt
     if input.integrator != FlexIntegrator::Explicit {
         model.set_taut_allowance(1e-6);
     }
-    let deploying = matches!(input.start, Start::Deploying { .. });
     let t_limit = match input.start {
         Start::Deploying { .. } => input.max_duration_s,
         Start::Deployed { duration_s, .. } => duration_s,
@@ -574,240 +573,337 @@ pub fn run_with_stop(input: &FlexInput, stop: Option<&AtomicBool>) -> Result<Opt
     };
     let mut st = Integrator::new(input.integrator, &opts, cap, n_seg);
     st.reset(&model, 0.0, &y0, None);
-    let mut ybuf: Vec<f64> = Vec::with_capacity(cap);
-    let mut tens = vec![0.0; n_seg + 1];
-    let mut slack_prev = vec![false; n_seg + 1];
-
-    let e0 = model.energy(&y0);
-    let h0 = model.angular_momentum(&y0);
-    let m0 = model.total_mass();
-    let dt_s = input.sample_interval_s;
-    let mut samples = vec![sample_of(&model, &y0, 0.0, &mut tens)];
+    let mut r = Runner {
+        input,
+        deploying: matches!(input.start, Start::Deploying { .. }),
+        n_seg,
+        l_nom: input.length_m / n_seg as f64,
+        model,
+        st,
+        ybuf: Vec::with_capacity(cap),
+        tens: vec![0.0; n_seg + 1],
+        slack_prev: vec![false; n_seg + 1],
+        t_stop: t_limit,
+        deployed_at: None,
+        peaks: Peaks::default(),
+        jump: 0.0,
+        holds: 0,
+        catches: 0,
+        was_paying: false,
+        zero_since: None,
+    };
+    let start = Start0 {
+        energy_j: r.model.energy(&y0),
+        momentum: r.model.angular_momentum(&y0),
+        mass_kg: r.model.total_mass(),
+    };
+    let mut samples = vec![sample_of(&r.model, &y0, 0.0, &mut r.tens)];
     let mut snapshots = vec![];
     if input.snapshot_every > 0 {
-        snapshots.push(snapshot_of(&model, &y0, 0.0, &mut tens));
+        snapshots.push(snapshot_of(&r.model, &y0, 0.0, &mut r.tens));
     }
-    let mut k_sample = 1usize;
-    let mut t_stop = t_limit;
-    let mut deployed_at = None;
-    let mut outcome = None;
-    let (mut max_t, mut max_t_time, mut max_link, mut snap_peak) = (0.0f64, 0.0, 0usize, 0.0f64);
-    let (mut slack_events, mut first_slack) = (0usize, None);
-    let mut jump = 0.0f64;
-    let mut holds = 0usize;
-    let mut catches = 0usize;
-    let mut was_paying = false;
-    let mut zero_since: Option<f64> = None;
-    let l_nom = input.length_m / n_seg as f64;
-
-    loop {
-        if stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
-            return Ok(None);
-        }
-        let t = st.t();
-        // Times closer than this to t count as reached (a step that short would underflow).
-        let eps_t = 1e3 * f64::EPSILON * t.abs().max(1.0);
-        if t_stop - t <= eps_t {
-            outcome = Some(if !deploying {
-                FlexOutcome::Completed
-            } else if model.locked() {
-                FlexOutcome::Deployed
-            } else {
-                FlexOutcome::TimeLimit
-            });
-            break;
-        }
-        let t_sample = k_sample as f64 * dt_s;
-        if t_sample - t <= eps_t {
-            samples.push(sample_of(&model, st.y(), t, &mut tens));
-            if input.snapshot_every > 0 && k_sample.is_multiple_of(input.snapshot_every) {
-                snapshots.push(snapshot_of(&model, st.y(), t, &mut tens));
-            }
-            k_sample += 1;
-            continue;
-        }
-        let mut target = t_sample.min(t_stop);
-        // Predict the next release (or the lock) from the payout speed.
-        if deploying && !model.locked() {
-            let sx = st.y()[model.sx_index()];
-            let threshold = if model.nodes() + 1 < n_seg {
-                l_nom
-            } else {
-                input.length_m - model.paid_out_m(st.y()) + sx
-            };
-            let rate = st.f()[model.sx_index()];
-            if rate > 0.0 {
-                let dt = (threshold - sx) / rate;
-                if dt > 0.0 {
-                    target = target.min(t + (dt * (1.0 + 1e-6)).max(16.0 * eps_t));
-                }
-            }
-            // Land inside the stick band rather than overshoot it (massless spool).
-            if input.spool_mass_kg <= 0.0 && !model.held() && rate > V_STICK {
-                let y = st.y();
-                let f = model.chain_body(model.nodes());
-                let (d, v) = (model.rel_position(y, f), model.rel_velocity(y, f));
-                let dist = norm(&d);
-                let acc = &st.f()[6 * f + 3..6 * f + 6];
-                let a_line = (dot(&[acc[0], acc[1], acc[2]], &d) + dot(&v, &v) - rate * rate) / dist;
-                if a_line < 0.0 {
-                    let dt = (rate - 0.5 * V_STICK) / -a_line;
-                    target = target.min(t + dt.max(16.0 * eps_t));
-                }
-            }
-        }
-        if let Err(e) = st.step(&model, target) {
-            outcome = Some(FlexOutcome::IntegrationFailed(format!(
-                "{e:?} at t = {} s",
-                st.t()
-            )));
-            break;
-        }
-        let t = st.t();
-        // Monitoring at the step end.
-        {
-            let y = st.y();
-            let links = model.links();
-            model.tensions(t, y, &mut tens[..links]);
-            for j in 0..links {
-                let tj = tens[j];
-                if tj > max_t {
-                    max_t = tj;
-                    max_t_time = t;
-                    max_link = links - 1 - j;
-                }
-                if model.locked() {
-                    snap_peak = snap_peak.max(tj);
-                }
-                // Slack events count elastic segments; the exit segment's slack shows as a zero
-                // payout speed (and a brief one follows every node release by design).
-                let slack = tj <= 0.0 && j < model.rest_lengths().len();
-                if slack && !slack_prev[j] {
-                    slack_events += 1;
-                    first_slack.get_or_insert(t);
-                }
-                slack_prev[j] = slack;
-            }
-            let dist = norm(&model.rel_position(y, 1));
-            let paid = model.paid_out_m(y);
-            if deploying && paid > 1.0 && dist < 0.02 * paid {
-                outcome = Some(FlexOutcome::Collapsed);
-            }
-            if deploying && !model.locked() {
-                if model.exit_state(t, y).payout_m_s > 0.0 {
-                    zero_since = None;
-                } else {
-                    let since = *zero_since.get_or_insert(t);
-                    if t - since >= input.stop_hold_s {
-                        outcome = Some(FlexOutcome::Stopped);
-                    }
-                }
-            }
-        }
-        if t >= t_sample {
-            let s = sample_of(&model, st.y(), t, &mut tens);
-            samples.push(s);
-            if input.snapshot_every > 0 && k_sample.is_multiple_of(input.snapshot_every) {
-                snapshots.push(snapshot_of(&model, st.y(), t, &mut tens));
-            }
-            k_sample += 1;
-        }
-        if outcome.is_some() {
-            break;
-        }
-        // Spool inertia: the inelastic catch when the line comes taut on a slower spool.
-        if deploying && !model.locked() && input.spool_mass_kg > 0.0 {
-            ybuf.clear();
-            ybuf.extend_from_slice(st.y());
-            if model.spool_catch(&mut ybuf) {
-                let h = st.next_step();
-                st.reset(&model, t, &ybuf, Some(h));
-                catches += 1;
-            }
-        }
-        // Stick (static friction holds the line) or slip; with spool inertia the spool's own
-        // static friction does this inside the equations.
-        if deploying && !model.locked() && input.spool_mass_kg <= 0.0 {
-            let y = st.y();
-            let ex = model.exit_state(t, y);
-            let sx = y[model.sx_index()];
-            let friction = model.static_friction_n(t, y);
-            // Stick (Karnopp's zero-velocity band) when the line is, or was at the last step end,
-            // paying out and F's separation rate has fallen below V_STICK (within a step F may
-            // have come back a little: d within 1e-3 of s_x).
-            let change = if model.held() {
-                ex.tension_n > friction && ex.rate_m_s > 0.0
-            } else {
-                ex.rate_m_s < V_STICK
-                    && (was_paying || ex.taut)
-                    && ex.distance_m > 0.0
-                    && ex.distance_m >= sx * (1.0 - 1e-3)
-                    && friction > 0.0
-            };
-            was_paying = ex.payout_m_s > 0.0;
-            if change {
-                ybuf.clear();
-                ybuf.extend_from_slice(y);
-                let h = st.next_step();
-                if model.held() {
-                    model.slip();
-                } else {
-                    model.hold(&mut ybuf);
-                    holds += 1;
-                }
-                st.reset(&model, t, &ybuf, Some(h));
-            }
-        }
-        // Release or lock.
-        if deploying && !model.locked() {
-            let sx = st.y()[model.sx_index()];
-            let release = model.nodes() + 1 < n_seg;
-            let threshold = if release {
-                l_nom
-            } else {
-                input.length_m - model.paid_out_m(st.y()) + sx
-            };
-            if sx >= threshold * (1.0 - 1e-9) {
-                ybuf.clear();
-                ybuf.extend_from_slice(st.y());
-                let h = st.next_step();
-                if release {
-                    let p0 = model.momentum(&ybuf);
-                    model.release(t, &mut ybuf);
-                    let p1 = model.momentum(&ybuf);
-                    let dp = norm(&[p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]])
-                        / norm(&p0).max(f64::MIN_POSITIVE);
-                    jump = jump.max(dp);
-                } else {
-                    model.lock(&ybuf);
-                    deployed_at = Some(t);
-                    t_stop = t + input.post_deploy_s;
-                }
-                st.reset(&model, t, &ybuf, Some(h));
-                slack_prev.iter_mut().for_each(|s| *s = false);
-                let links = model.links();
-                model.tensions(t, &ybuf, &mut tens[..links]);
-                for j in 0..links {
-                    slack_prev[j] = tens[j] <= 0.0 && j < model.rest_lengths().len();
-                }
-            }
-        }
-    }
-    let t_end = st.t();
-    let y = st.y().to_vec();
+    let Some(outcome) = r.integrate(&mut samples, &mut snapshots, stop) else {
+        return Ok(None);
+    };
+    let t_end = r.st.t();
+    let y = r.st.y().to_vec();
     if samples.last().map(|s| s.t_s) != Some(t_end) {
-        samples.push(sample_of(&model, &y, t_end, &mut tens));
+        samples.push(sample_of(&r.model, &y, t_end, &mut r.tens));
     }
-    snapshots.push(snapshot_of(&model, &y, t_end, &mut tens));
-    let e1 = model.energy(&y);
-    let h1 = model.angular_momentum(&y);
-    let dh = norm(&[h1[0] - h0[0], h1[1] - h0[1], h1[2] - h0[2]]) / norm(&h0);
-    // Arc length from A to the middle of the max-tension link.
-    let links = model.links();
-    let rest = model.rest_lengths();
-    let arc = {
+    snapshots.push(snapshot_of(&r.model, &y, t_end, &mut r.tens));
+    let summary = r.summary(outcome, &start, &y);
+    Ok(Some(FlexRun {
+        samples,
+        snapshots,
+        summary,
+    }))
+}
+
+/// The bookkeeping of a run's start: energy, angular momentum and mass.
+struct Start0 {
+    energy_j: f64,
+    momentum: V3,
+    mass_kg: f64,
+}
+
+/// The largest tension of a run and where, the snap peak after the lock and the slack events.
+#[derive(Default)]
+struct Peaks {
+    max_t: f64,
+    max_t_time: f64,
+    max_link: usize,
+    snap_peak: f64,
+    slack_events: usize,
+    first_slack: Option<f64>,
+}
+
+/// One flexible run in progress: the model, the integrator and what is monitored.
+struct Runner<'a> {
+    input: &'a FlexInput,
+    deploying: bool,
+    n_seg: usize,
+    /// Nominal segment length, m.
+    l_nom: f64,
+    model: FlexTether,
+    st: Integrator,
+    ybuf: Vec<f64>,
+    tens: Vec<f64>,
+    slack_prev: Vec<bool>,
+    t_stop: f64,
+    deployed_at: Option<f64>,
+    peaks: Peaks,
+    jump: f64,
+    holds: usize,
+    catches: usize,
+    was_paying: bool,
+    zero_since: Option<f64>,
+}
+
+impl Runner<'_> {
+    /// Integrates to the end, sampling; `None` when `stop` was set.
+    fn integrate(
+        &mut self,
+        samples: &mut Vec<FlexSample>,
+        snapshots: &mut Vec<FlexSnapshot>,
+        stop: Option<&AtomicBool>,
+    ) -> Option<FlexOutcome> {
+        let input = self.input;
+        let dt_s = input.sample_interval_s;
+        let mut k_sample = 1usize;
+        loop {
+            if stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
+                return None;
+            }
+            let t = self.st.t();
+            // Times closer than this to t count as reached (a step that short would underflow).
+            let eps_t = 1e3 * f64::EPSILON * t.abs().max(1.0);
+            if self.t_stop - t <= eps_t {
+                return Some(if !self.deploying {
+                    FlexOutcome::Completed
+                } else if self.model.locked() {
+                    FlexOutcome::Deployed
+                } else {
+                    FlexOutcome::TimeLimit
+                });
+            }
+            let t_sample = k_sample as f64 * dt_s;
+            if t_sample - t <= eps_t {
+                samples.push(sample_of(&self.model, self.st.y(), t, &mut self.tens));
+                if input.snapshot_every > 0 && k_sample.is_multiple_of(input.snapshot_every) {
+                    snapshots.push(snapshot_of(&self.model, self.st.y(), t, &mut self.tens));
+                }
+                k_sample += 1;
+                continue;
+            }
+            let target = self.target(t, t_sample.min(self.t_stop), eps_t);
+            if let Err(e) = self.st.step(&self.model, target) {
+                return Some(FlexOutcome::IntegrationFailed(format!(
+                    "{e:?} at t = {} s",
+                    self.st.t()
+                )));
+            }
+            let t = self.st.t();
+            let outcome = self.monitor(t);
+            if t >= t_sample {
+                let s = sample_of(&self.model, self.st.y(), t, &mut self.tens);
+                samples.push(s);
+                if input.snapshot_every > 0 && k_sample.is_multiple_of(input.snapshot_every) {
+                    snapshots.push(snapshot_of(&self.model, self.st.y(), t, &mut self.tens));
+                }
+                k_sample += 1;
+            }
+            if outcome.is_some() {
+                return outcome;
+            }
+            self.spool_catch(t);
+            self.stick_or_slip(t);
+            self.release_or_lock(t);
+        }
+    }
+
+    /// The end of the next step: `target` or earlier, to land on the next release (or the
+    /// lock), predicted from the payout speed, and inside the stick band of a massless spool.
+    fn target(&self, t: f64, mut target: f64, eps_t: f64) -> f64 {
+        let (model, st, input) = (&self.model, &self.st, self.input);
+        if !self.deploying || model.locked() {
+            return target;
+        }
+        let sx = st.y()[model.sx_index()];
+        let threshold = if model.nodes() + 1 < self.n_seg {
+            self.l_nom
+        } else {
+            input.length_m - model.paid_out_m(st.y()) + sx
+        };
+        let rate = st.f()[model.sx_index()];
+        if rate > 0.0 {
+            let dt = (threshold - sx) / rate;
+            if dt > 0.0 {
+                target = target.min(t + (dt * (1.0 + 1e-6)).max(16.0 * eps_t));
+            }
+        }
+        // Land inside the stick band rather than overshoot it (massless spool).
+        if input.spool_mass_kg <= 0.0 && !model.held() && rate > V_STICK {
+            let y = st.y();
+            let f = model.chain_body(model.nodes());
+            let (d, v) = (model.rel_position(y, f), model.rel_velocity(y, f));
+            let dist = norm(&d);
+            let acc = &st.f()[6 * f + 3..6 * f + 6];
+            let a_line = (dot(&[acc[0], acc[1], acc[2]], &d) + dot(&v, &v) - rate * rate) / dist;
+            if a_line < 0.0 {
+                let dt = (rate - 0.5 * V_STICK) / -a_line;
+                target = target.min(t + dt.max(16.0 * eps_t));
+            }
+        }
+        target
+    }
+
+    /// Monitoring at a step end: the largest tension, slack events, a collapse or a stop.
+    fn monitor(&mut self, t: f64) -> Option<FlexOutcome> {
+        let mut outcome = None;
+        let (model, input) = (&self.model, self.input);
+        let y = self.st.y();
+        let links = model.links();
+        model.tensions(t, y, &mut self.tens[..links]);
+        let p = &mut self.peaks;
+        for j in 0..links {
+            let tj = self.tens[j];
+            if tj > p.max_t {
+                p.max_t = tj;
+                p.max_t_time = t;
+                p.max_link = links - 1 - j;
+            }
+            if model.locked() {
+                p.snap_peak = p.snap_peak.max(tj);
+            }
+            // Slack events count elastic segments; the exit segment's slack shows as a zero
+            // payout speed (and a brief one follows every node release by design).
+            let slack = tj <= 0.0 && j < model.rest_lengths().len();
+            if slack && !self.slack_prev[j] {
+                p.slack_events += 1;
+                p.first_slack.get_or_insert(t);
+            }
+            self.slack_prev[j] = slack;
+        }
+        let dist = norm(&model.rel_position(y, 1));
+        let paid = model.paid_out_m(y);
+        if self.deploying && paid > 1.0 && dist < 0.02 * paid {
+            outcome = Some(FlexOutcome::Collapsed);
+        }
+        if self.deploying && !model.locked() {
+            if model.exit_state(t, y).payout_m_s > 0.0 {
+                self.zero_since = None;
+            } else {
+                let since = *self.zero_since.get_or_insert(t);
+                if t - since >= input.stop_hold_s {
+                    outcome = Some(FlexOutcome::Stopped);
+                }
+            }
+        }
+        outcome
+    }
+
+    /// Spool inertia: the inelastic catch when the line comes taut on a slower spool.
+    fn spool_catch(&mut self, t: f64) {
+        if self.deploying && !self.model.locked() && self.input.spool_mass_kg > 0.0 {
+            self.ybuf.clear();
+            self.ybuf.extend_from_slice(self.st.y());
+            if self.model.spool_catch(&mut self.ybuf) {
+                let h = self.st.next_step();
+                self.st.reset(&self.model, t, &self.ybuf, Some(h));
+                self.catches += 1;
+            }
+        }
+    }
+
+    /// Stick (static friction holds the line) or slip; with spool inertia the spool's own
+    /// static friction does this inside the equations.
+    fn stick_or_slip(&mut self, t: f64) {
+        if !(self.deploying && !self.model.locked() && self.input.spool_mass_kg <= 0.0) {
+            return;
+        }
+        let model = &mut self.model;
+        let y = self.st.y();
+        let ex = model.exit_state(t, y);
+        let sx = y[model.sx_index()];
+        let friction = model.static_friction_n(t, y);
+        // Stick (Karnopp's zero-velocity band) when the line is, or was at the last step end,
+        // paying out and F's separation rate has fallen below V_STICK (within a step F may
+        // have come back a little: d within 1e-3 of s_x).
+        let change = if model.held() {
+            ex.tension_n > friction && ex.rate_m_s > 0.0
+        } else {
+            ex.rate_m_s < V_STICK
+                && (self.was_paying || ex.taut)
+                && ex.distance_m > 0.0
+                && ex.distance_m >= sx * (1.0 - 1e-3)
+                && friction > 0.0
+        };
+        self.was_paying = ex.payout_m_s > 0.0;
+        if change {
+            self.ybuf.clear();
+            self.ybuf.extend_from_slice(y);
+            let h = self.st.next_step();
+            if model.held() {
+                model.slip();
+            } else {
+                model.hold(&mut self.ybuf);
+                self.holds += 1;
+            }
+            self.st.reset(model, t, &self.ybuf, Some(h));
+        }
+    }
+
+    /// A node's release, or the lock at full length.
+    fn release_or_lock(&mut self, t: f64) {
+        if !self.deploying || self.model.locked() {
+            return;
+        }
+        let (model, input) = (&mut self.model, self.input);
+        let sx = self.st.y()[model.sx_index()];
+        let release = model.nodes() + 1 < self.n_seg;
+        let threshold = if release {
+            self.l_nom
+        } else {
+            input.length_m - model.paid_out_m(self.st.y()) + sx
+        };
+        if sx >= threshold * (1.0 - 1e-9) {
+            self.release_at(t, release);
+        }
+    }
+
+    /// Releases the next node (`release`) or locks the deployer at t.
+    fn release_at(&mut self, t: f64, release: bool) {
+        let (model, input) = (&mut self.model, self.input);
+        let ybuf = &mut self.ybuf;
+        ybuf.clear();
+        ybuf.extend_from_slice(self.st.y());
+        let h = self.st.next_step();
+        if release {
+            let p0 = model.momentum(ybuf);
+            model.release(t, ybuf);
+            let p1 = model.momentum(ybuf);
+            let dp = norm(&[p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]]) / norm(&p0).max(f64::MIN_POSITIVE);
+            self.jump = self.jump.max(dp);
+        } else {
+            model.lock(ybuf);
+            self.deployed_at = Some(t);
+            self.t_stop = t + input.post_deploy_s;
+        }
+        self.st.reset(model, t, ybuf, Some(h));
+        self.slack_prev.iter_mut().for_each(|s| *s = false);
+        let links = model.links();
+        model.tensions(t, ybuf, &mut self.tens[..links]);
+        for j in 0..links {
+            self.slack_prev[j] = self.tens[j] <= 0.0 && j < model.rest_lengths().len();
+        }
+    }
+
+    /// Arc length from A to the middle of the max-tension link, m.
+    fn max_tension_arc(&self, y: &[f64]) -> f64 {
+        let model = &self.model;
+        let links = model.links();
+        let rest = model.rest_lengths();
         let mut s = 0.0;
-        let mut out = 0.0;
         for i in 0..links {
             // Link i from A is chain link links - 1 - i.
             let j = links - 1 - i;
@@ -816,44 +912,48 @@ pub fn run_with_stop(input: &FlexInput, stop: Option<&AtomicBool>) -> Result<Opt
             } else {
                 y[model.sx_index()]
             };
-            if i == max_link {
-                out = s + 0.5 * len;
-                break;
+            if i == self.peaks.max_link {
+                return s + 0.5 * len;
             }
             s += len;
         }
-        out
-    };
-    let stats = st.stats();
-    let summary = FlexSummary {
-        outcome: outcome.unwrap_or(FlexOutcome::TimeLimit),
-        final_length_m: model.paid_out_m(&y),
-        final_time_s: t_end,
-        deployed_at_s: deployed_at,
-        max_tension_n: max_t,
-        max_tension_t_s: max_t_time,
-        max_tension_link: max_link,
-        max_tension_arc_m: arc,
-        snap_peak_n: snap_peak,
-        slack_events,
-        first_slack_t_s: first_slack,
-        releases: model.releases(),
-        energy_initial_j: e0,
-        energy_final_j: e1,
-        energy_drift_rel: (e1 - e0) / e0.abs(),
-        angular_momentum_drift_rel: dh,
-        mass_initial_kg: m0,
-        mass_final_kg: model.total_mass(),
-        release_momentum_jump_rel: jump,
-        holds,
-        spool_catches: catches,
-        steps: stats.accepted,
-        rhs_evals: stats.rhs_evals,
-        integrator_switches: st.switches,
-    };
-    Ok(Some(FlexRun {
-        samples,
-        snapshots,
-        summary,
-    }))
+        0.0
+    }
+
+    /// The run's summary at its end state `y`.
+    fn summary(&self, outcome: FlexOutcome, start: &Start0, y: &[f64]) -> FlexSummary {
+        let model = &self.model;
+        let (e0, h0) = (start.energy_j, start.momentum);
+        let e1 = model.energy(y);
+        let h1 = model.angular_momentum(y);
+        let dh = norm(&[h1[0] - h0[0], h1[1] - h0[1], h1[2] - h0[2]]) / norm(&h0);
+        let stats = self.st.stats();
+        let p = &self.peaks;
+        FlexSummary {
+            outcome,
+            final_length_m: model.paid_out_m(y),
+            final_time_s: self.st.t(),
+            deployed_at_s: self.deployed_at,
+            max_tension_n: p.max_t,
+            max_tension_t_s: p.max_t_time,
+            max_tension_link: p.max_link,
+            max_tension_arc_m: self.max_tension_arc(y),
+            snap_peak_n: p.snap_peak,
+            slack_events: p.slack_events,
+            first_slack_t_s: p.first_slack,
+            releases: model.releases(),
+            energy_initial_j: e0,
+            energy_final_j: e1,
+            energy_drift_rel: (e1 - e0) / e0.abs(),
+            angular_momentum_drift_rel: dh,
+            mass_initial_kg: start.mass_kg,
+            mass_final_kg: model.total_mass(),
+            release_momentum_jump_rel: self.jump,
+            holds: self.holds,
+            spool_catches: self.catches,
+            steps: stats.accepted,
+            rhs_evals: stats.rhs_evals,
+            integrator_switches: self.st.switches,
+        }
+    }
 }

@@ -10,13 +10,13 @@ use pyo3::exceptions::{PyKeyboardInterrupt, PyOSError, PyRuntimeError, PyValueEr
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict};
 use serde::Serialize;
+use tetherdyn_analysis::api::{self, Control};
 use tetherdyn_analysis::elevator::{self as el, ElevatorRequest};
 use tetherdyn_analysis::error::compact_numbers;
 use tetherdyn_analysis::fields::{choices, Dialect, Value};
-use tetherdyn_analysis::flexible::{
-    self as flex, refuse_dumbbell_numerics, FlexMission, FlexOutcome, FlexReport,
-};
+use tetherdyn_analysis::flexible::{self as flex, refuse_dumbbell_numerics, FlexMission};
 use tetherdyn_analysis::long::{run_case, CaseInput, Outcome as LongOutcome, Sample as LongSample};
+use tetherdyn_analysis::map::MapModel;
 use tetherdyn_analysis::mission::{constants_line, MissionInput, Resolved};
 use tetherdyn_analysis::short::deploy::deploy as deploy_run;
 use tetherdyn_analysis::short::design::{
@@ -24,10 +24,8 @@ use tetherdyn_analysis::short::design::{
     IdentifyOptions, IdentifyRequest, RangeRequest,
 };
 use tetherdyn_analysis::short::grid::{compute_points, Axis, GridSpec};
-use tetherdyn_analysis::short::sweep::{sweep, IpGrid, Outcome, Summary, SweepOptions};
-use tetherdyn_analysis::api::{self, Control};
-use tetherdyn_analysis::map::MapModel;
 use tetherdyn_analysis::short::sweep::Numerics;
+use tetherdyn_analysis::short::sweep::{IpGrid, Outcome, Summary, SweepOptions};
 use tetherdyn_analysis::ErrorKind;
 use tetherdyn_models::short::{DimMission, TensionLaw};
 
@@ -1091,7 +1089,9 @@ fn flexible_map<'py>(
     let numerics = numerics(opts)?;
     let grid = ip_grid(ip_step, theta_range, phi_range)?;
     let w = run_map(py, mission, numerics, grid, keep_going, Some("flexible"))?;
-    let (tetherdyn_analysis::formats::MapHead::Flexible(h), MapModel::Flexible { input, omega_rad_s }) = (&w.head, &w.spec.model) else {
+    let (tetherdyn_analysis::formats::MapHead::Flexible(h), MapModel::Flexible { input, omega_rad_s }) =
+        (&w.head, &w.spec.model)
+    else {
         unreachable!("a flexible map")
     };
     let omega = *omega_rad_s;

@@ -238,10 +238,18 @@ pub fn keep_going_remedy(dialect: Dialect) -> &'static str {
 
 /// The library's failure policy over `failed` of `total` IPs (`first`: the first one), with the
 /// warning of `keep_going` as a note.
-fn apply_failure_policy(req: &Request, ctl: &Control, failed: usize, total: usize, first: &str) -> Result<(), Error> {
+fn apply_failure_policy(
+    req: &Request,
+    ctl: &Control,
+    failed: usize,
+    total: usize,
+    first: &str,
+) -> Result<(), Error> {
     let remedy = keep_going_remedy(req.dialect);
     if let Some(w) = check_failures(failed, total, first, req.keep_going, remedy)? {
-        ctl.note(&format!("warning: {w}; written as integration_failed (--keep-going)"));
+        ctl.note(&format!(
+            "warning: {w}; written as integration_failed (--keep-going)"
+        ));
     }
     Ok(())
 }
@@ -369,9 +377,11 @@ fn prepare_flexible(req: &Request, ctl: &Control) -> Result<(MapHead, MapSpec), 
     }
     let grid = checked_grid(&req.grid)?;
     install_threads(req.threads)?;
-    let dim = fm.short.dim.clone().ok_or_else(|| {
-        InputError::field("mission", "the flexible model takes a dimensional mission")
-    })?;
+    let dim = fm
+        .short
+        .dim
+        .clone()
+        .ok_or_else(|| InputError::field("mission", "the flexible model takes a dimensional mission"))?;
     let omega = dim.orbital_rate();
     let head = MapHead::Flexible(FlexHead {
         dim,
@@ -526,7 +536,13 @@ fn sharded(job: &Job, s: &Sharded, ctl: &Control, folders: &dyn Folders) -> Resu
 
 /// The end of a complete shard: the failure policy, then the whole map (shard 1/1) or the
 /// shard's ips.csv and summary.json.
-fn finish_shard(job: &Job, s: &Sharded, ctl: &Control, dir: RunDir, run: GridRun<IpEnd>) -> Result<Report, Error> {
+fn finish_shard(
+    job: &Job,
+    s: &Sharded,
+    ctl: &Control,
+    dir: RunDir,
+    run: GridRun<IpEnd>,
+) -> Result<Report, Error> {
     let Job { req, head, spec } = job;
     let runtime_s = resume::total_runtime(&run.done);
     let points = spec.grid.points();
@@ -544,9 +560,7 @@ fn finish_shard(job: &Job, s: &Sharded, ctl: &Control, dir: RunDir, run: GridRun
         apply_failure_policy(req, ctl, failed, ips.len(), &first_failed(&ips))?;
     }
     if s.shard.n == 1 {
-        let result = spec
-            .assemble(run.points())
-            .map_err(|e| Error::Input(e.into()))?;
+        let result = spec.assemble(run.points()).map_err(|e| Error::Input(e.into()))?;
         if let Some(w) = did_not_finish_note(head, &result.sweep.summary) {
             ctl.note(&w);
         }
@@ -586,7 +600,8 @@ fn finish_shard(job: &Job, s: &Sharded, ctl: &Control, dir: RunDir, run: GridRun
             runtime_invocation_s: run.runtime_s,
         },
     };
-    let json = serde_json::to_string_pretty(&shard.summary_json()).map_err(|e| Error::Internal(e.to_string()))?;
+    let json =
+        serde_json::to_string_pretty(&shard.summary_json()).map_err(|e| Error::Internal(e.to_string()))?;
     resume::write_atomic(&shard.folder.path().join("summary.json"), json.as_bytes()).map_err(resume_error)?;
     Ok(Report::Shard(shard))
 }
@@ -655,12 +670,21 @@ mod tests {
     fn bad_input_names_its_field() {
         let mut req = request();
         req.model = Some("rigid".into());
-        assert_eq!(run(&req, &Control::quiet()).unwrap_err().field_name(), Some("model"));
+        assert_eq!(
+            run(&req, &Control::quiet()).unwrap_err().field_name(),
+            Some("model")
+        );
         let mut req = request();
         req.numerics.integrator = Some("implicit".into());
-        assert_eq!(run(&req, &Control::quiet()).unwrap_err().field_name(), Some("integrator"));
+        assert_eq!(
+            run(&req, &Control::quiet()).unwrap_err().field_name(),
+            Some("integrator")
+        );
         let mut req = request();
         req.threads = Some(0);
-        assert_eq!(run(&req, &Control::quiet()).unwrap_err().field_name(), Some("threads"));
+        assert_eq!(
+            run(&req, &Control::quiet()).unwrap_err().field_name(),
+            Some("threads")
+        );
     }
 }

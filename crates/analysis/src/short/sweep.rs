@@ -6,8 +6,8 @@
 //! bitwise independent of the thread count.
 
 use crate::short::lanes::{ip_jobs_for, lane_jobs_for, run_lane_jobs, run_lane_jobs_with_stop};
-use std::sync::atomic::{AtomicBool, Ordering};
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, Ordering};
 use tetherdyn_models::short::cartesian::Cartesian;
 use tetherdyn_models::short::spherical::Spherical;
 use tetherdyn_models::short::{Formulation, InitialPosition, TensionLaw};

@@ -4,12 +4,12 @@
 //! text report and the warnings.
 
 use crate::output::{num, num_sig, short, write_atomic};
+use tetherdyn_figures::heatmap::grid_figures;
 use crate::{errln, outln};
 use anyhow::Result;
 use std::path::Path;
 use tetherdyn_analysis::short::grid::{Axis, GridResult, GridSpec, Shard};
 use tetherdyn_analysis::short::sweep::Summary;
-use tetherdyn_figures::heatmap::grid_figures;
 
 pub use tetherdyn_analysis::formats::{
     grid_csv_bytes, grid_summary, grid_title as figure_title, with_points, GridSummary, RunInfo,

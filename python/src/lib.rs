@@ -530,7 +530,7 @@ fn run_map(
         ..api::map::Request::default()
     };
     match py.allow_threads(|| api::map::run(&req, &Control::quiet())) {
-        Ok(api::map::Report::Whole(w)) => Ok(w),
+        Ok(api::map::Report::Whole(w)) => Ok(*w),
         Ok(api::map::Report::Shard(_)) => unreachable!("an unsharded map"),
         Err(e) => Err(lib_error(e)),
     }

@@ -59,7 +59,7 @@ impl Default for Request {
 #[derive(Debug, Clone)]
 pub enum Report {
     /// The dumbbell model.
-    Dumbbell(DumbbellDeploy),
+    Dumbbell(Box<DumbbellDeploy>),
     /// The flexible tether.
     Flexible(Box<FlexDeploy>),
 }
@@ -106,7 +106,7 @@ pub fn run(req: &Request, ctl: &Control) -> Result<Report, Error> {
     if flexible {
         run_flexible(req, ctl).map(|d| Report::Flexible(Box::new(d)))
     } else {
-        run_dumbbell(req, ctl).map(Report::Dumbbell)
+        run_dumbbell(req, ctl).map(|d| Report::Dumbbell(Box::new(d)))
     }
 }
 

@@ -83,9 +83,9 @@ pub struct Sharded {
 #[derive(Debug)]
 pub enum Report {
     /// The whole map (unsharded, shard 1/1 or merged): its files are the front end's to write.
-    Whole(WholeMap),
+    Whole(Box<WholeMap>),
     /// Shard K of N > 1: its ips.csv and summary.json are written in its folder.
-    Shard(ShardMap),
+    Shard(Box<ShardMap>),
 }
 
 /// A whole map.
@@ -476,14 +476,14 @@ fn finish_whole(
     if let Some(w) = did_not_finish_note(&head, s) {
         ctl.note(&w);
     }
-    Ok(Report::Whole(WholeMap {
+    Ok(Report::Whole(Box::new(WholeMap {
         head,
         spec,
         result,
         runtime_s,
         ip_max_tension_n,
         folder: None,
-    }))
+    })))
 }
 
 /// A sharded map's request, head and spec.
@@ -564,14 +564,14 @@ fn finish_shard(
         if let Some(w) = did_not_finish_note(head, &result.sweep.summary) {
             ctl.note(&w);
         }
-        return Ok(Report::Whole(WholeMap {
+        return Ok(Report::Whole(Box::new(WholeMap {
             head: head.clone(),
             spec: spec.clone(),
             result,
             runtime_s,
             ip_max_tension_n: None,
             folder: Some(dir),
-        }));
+        })));
     }
     let csv = ips_csv_bytes(&ips, head.dim()).map_err(|e| Error::Internal(e.to_string()))?;
     resume::write_atomic(&dir.path().join("ips.csv"), &csv).map_err(resume_error)?;
@@ -603,7 +603,7 @@ fn finish_shard(
     let json =
         serde_json::to_string_pretty(&shard.summary_json()).map_err(|e| Error::Internal(e.to_string()))?;
     resume::write_atomic(&shard.folder.path().join("summary.json"), json.as_bytes()).map_err(resume_error)?;
-    Ok(Report::Shard(shard))
+    Ok(Report::Shard(Box::new(shard)))
 }
 
 /// The per-IP sweep of a whole map (for the front ends' arrays).

@@ -1090,7 +1090,7 @@ fn flexible_map<'py>(
     let grid = ip_grid(ip_step, theta_range, phi_range)?;
     let w = run_map(py, mission, numerics, grid, keep_going, Some("flexible"))?;
     let (tetherdyn_analysis::formats::MapHead::Flexible(h), MapModel::Flexible { input, omega_rad_s }) =
-        (&w.head, &w.spec.model)
+        (&w.head, &w.spec.as_ref().expect("an unmerged map").model)
     else {
         unreachable!("a flexible map")
     };

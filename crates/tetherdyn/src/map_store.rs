@@ -3,18 +3,58 @@
 //! manifest and the checkpoint are the library's (`tetherdyn_analysis::formats`,
 //! `tetherdyn_analysis::resume::map`); here are the figures, the text report and the warnings.
 
+use crate::grid_store::resume_command;
+use crate::output::{lock_dir, out_dir};
 use crate::output::{num, num_sig, write_atomic};
 use crate::{errln, outln};
 use anyhow::Result;
 use std::path::Path;
+use tetherdyn_analysis::api::map::Folders;
 use tetherdyn_analysis::formats::{ips_csv_bytes, map_report as report};
 use tetherdyn_analysis::map::MapResult;
 use tetherdyn_analysis::mission::body_constants;
+use tetherdyn_analysis::resume::RunDir;
 use tetherdyn_analysis::short::sweep::{Summary, BAND_LABELS};
 use tetherdyn_figures::figures::deployment_maps;
 
 pub use tetherdyn_analysis::formats::MapHead;
-pub use tetherdyn_analysis::resume::map::{read_manifest_for, refuse_used_out, MANIFEST};
+pub use tetherdyn_analysis::resume::map::MANIFEST;
+
+/// The CLI's run folders: `--out` (locked for `--resume`) or a new folder under ./runs/, and the
+/// command line that continues an interrupted run.
+pub struct CliFolders;
+
+impl Folders for CliFolders {
+    fn open(
+        &self,
+        out: Option<&Path>,
+        resume: bool,
+        command: &str,
+    ) -> Result<RunDir, tetherdyn_analysis::Error> {
+        match (out, resume) {
+            (Some(d), true) => lock_dir(d.to_path_buf(), false),
+            _ => out_dir(out, command),
+        }
+        .map_err(to_lib)
+    }
+
+    fn resume_hint(&self, dir: &Path) -> String {
+        resume_command(dir)
+    }
+}
+
+/// A CLI error as the library's, of the same kind and one-line message.
+pub fn to_lib(e: anyhow::Error) -> tetherdyn_analysis::Error {
+    use tetherdyn_analysis::{Error, ErrorKind};
+    let msg = e.chain().map(|c| c.to_string()).collect::<Vec<_>>().join(": ");
+    match crate::error::kind(&e) {
+        ErrorKind::Input => Error::Input(tetherdyn_analysis::error::input(msg)),
+        ErrorKind::Integration => Error::Integration(msg),
+        ErrorKind::Io => Error::Io(msg),
+        ErrorKind::Interrupted => Error::Interrupted(msg),
+        ErrorKind::Internal => Error::Internal(msg),
+    }
+}
 
 /// The files a whole map writes into its folder (for an [`crate::output::OutputGuard`]).
 pub fn output_files(svg: bool) -> Vec<String> {
@@ -34,15 +74,6 @@ pub fn write_outputs(dir: &Path, head: &MapHead, r: &MapResult, runtime_s: f64, 
     let json = serde_json::to_string_pretty(&report(head, r, runtime_s))?;
     write_atomic(&dir.join("summary.json"), json.as_bytes())?;
     deployment_maps(dir, "deployment", &r.sweep, head.label(), svg)
-}
-
-/// The warnings of a whole map: IPs that did not finish within the time limit (the library's
-/// [`tetherdyn_analysis::api::map::did_not_finish_note`]).
-pub fn warn_did_not_finish(head: &MapHead, s: &Summary) -> Result<()> {
-    match tetherdyn_analysis::api::map::did_not_finish_note(head, s) {
-        Some(w) => errln!("{w}"),
-        None => Ok(()),
-    }
 }
 
 /// Prints the AD/PFD report of one sweep.

@@ -93,8 +93,9 @@ pub enum Report {
 pub struct WholeMap {
     /// The map's mission, model and grid, as summary.json names them.
     pub head: MapHead,
-    /// What was computed: the model (the flexible input with its tolerances) and the grid.
-    pub spec: MapSpec,
+    /// What was computed: the model (the flexible input with its tolerances) and the grid
+    /// (`None` for a merge, which has the head only).
+    pub spec: Option<MapSpec>,
     /// Per-IP ends, the summary, the distinct trajectories; the flexible model's largest tension.
     pub result: MapResult,
     /// Compute time, s (a sharded map: the summed compute time of its checkpoint).
@@ -168,8 +169,8 @@ impl ShardMap {
 /// end's (the CLI makes a new folder under ./runs/ when none is given, and names its command line).
 pub trait Folders {
     /// The run folder, locked: `out` (for a resume, the existing folder; else created, empty),
-    /// or a new one when `out` is `None`.
-    fn open(&self, out: Option<&Path>, resume: bool) -> Result<RunDir, Error>;
+    /// or a new one for `command` (`map`, `merge`) when `out` is `None`.
+    fn open(&self, out: Option<&Path>, resume: bool, command: &str) -> Result<RunDir, Error>;
     /// How to continue the run interrupted in `dir`.
     fn resume_hint(&self, dir: &Path) -> String;
 }
@@ -179,7 +180,7 @@ pub trait Folders {
 pub struct GivenFolder;
 
 impl Folders for GivenFolder {
-    fn open(&self, out: Option<&Path>, resume: bool) -> Result<RunDir, Error> {
+    fn open(&self, out: Option<&Path>, resume: bool, _command: &str) -> Result<RunDir, Error> {
         let d = out.ok_or_else(|| InputError::field("out", "a sharded map needs an output folder"))?;
         if !resume {
             resume::check_out(d).map_err(resume_error)?;
@@ -478,7 +479,7 @@ fn finish_whole(
     }
     Ok(Report::Whole(Box::new(WholeMap {
         head,
-        spec,
+        spec: Some(spec),
         result,
         runtime_s,
         ip_max_tension_n,
@@ -500,7 +501,7 @@ fn sharded(job: &Job, s: &Sharded, ctl: &Control, folders: &dyn Folders) -> Resu
     let manifest = Manifest::new(head, spec, s.shard).map_err(resume_error)?;
     let out = req.out.as_deref();
     resume::check_start(&manifest, out, s.resume).map_err(resume_error)?;
-    let mut dir = folders.open(out, s.resume)?;
+    let mut dir = folders.open(out, s.resume, "map")?;
     if let Some(note) = dir.take_note() {
         ctl.note(&note);
     }
@@ -566,7 +567,7 @@ fn finish_shard(
         }
         return Ok(Report::Whole(Box::new(WholeMap {
             head: head.clone(),
-            spec: spec.clone(),
+            spec: Some(spec.clone()),
             result,
             runtime_s,
             ip_max_tension_n: None,
@@ -604,6 +605,94 @@ fn finish_shard(
         serde_json::to_string_pretty(&shard.summary_json()).map_err(|e| Error::Internal(e.to_string()))?;
     resume::write_atomic(&shard.folder.path().join("summary.json"), json.as_bytes()).map_err(resume_error)?;
     Ok(Report::Shard(Box::new(shard)))
+}
+
+/// What to merge: the folders of all N shards of one map (`map --shard K/N`), and the output
+/// folder of the merged map (default: the front end's new folder).
+#[derive(Debug, Clone, Default)]
+pub struct MergeRequest {
+    /// The shards' folders.
+    pub dirs: Vec<PathBuf>,
+    /// The merged map's folder.
+    pub out: Option<PathBuf>,
+}
+
+/// Merges the shards of one map into the whole map ([`merge_in`] with [`GivenFolder`]).
+pub fn merge(req: &MergeRequest, ctl: &Control) -> Result<Box<WholeMap>, Error> {
+    merge_in(req, ctl, &GivenFolder)
+}
+
+/// Merges the shards of one map into the whole map, bit for bit an unsharded map's (the
+/// checkpoints hold every end as bit patterns): refuses mismatched maps and overlapping,
+/// missing or unfinished shards; writes the merged folder's manifest (shard 1/1) and checkpoint,
+/// so that it is itself a complete run. Its ips.csv, summary.json and figures are the front
+/// end's to write into [`WholeMap::folder`].
+pub fn merge_in(req: &MergeRequest, ctl: &Control, folders: &dyn Folders) -> Result<Box<WholeMap>, Error> {
+    use crate::resume::map::{read_manifest_for, refuse_used_out, MANIFEST};
+    use crate::resume::{read_checkpoint, Shards};
+    let first = req
+        .dirs
+        .first()
+        .ok_or_else(|| InputError::field("folders", "no shard folders given"))?;
+    let m0 = read_manifest_for(first, "folders").map_err(resume_error)?;
+    let head = m0.exact_head().map_err(resume_error)?;
+    let total = m0.ips_total;
+    let mut shards = Shards::new(first, m0.shard, req.out.as_deref());
+    let mut points = Vec::new();
+    let mut runtime_s = 0.0;
+    for d in &req.dirs {
+        shards.not_the_output(d).map_err(resume_error)?;
+        let m = read_manifest_for(d, "folders").map_err(resume_error)?;
+        if let Some(diff) = m0.difference(&m).map_err(resume_error)? {
+            return Err(crate::error::input(format!(
+                "{}: a different map from {} ({diff}); shards must come from the same map flags",
+                d.display(),
+                first.display()
+            ))
+            .into());
+        }
+        shards
+            .claim(d, m.shard, m.ips_total == total)
+            .map_err(resume_error)?;
+        let (recs, _) = read_checkpoint::<IpEnd>(&d.join(CHECKPOINT)).map_err(resume_error)?;
+        Shards::complete(d, m.shard, recs.iter().map(|f| f.index), total, "IP", "map")
+            .map_err(resume_error)?;
+        runtime_s += resume::total_runtime(&recs);
+        points.extend(recs);
+    }
+    shards.all_given().map_err(resume_error)?;
+    if let Some(o) = &req.out {
+        refuse_used_out(o, false).map_err(resume_error)?;
+    }
+    points.sort_by_key(|f| f.index);
+    let result = crate::map::assemble_map(
+        head.ip_grid(),
+        m0.trajectories,
+        points.iter().map(|f| (f.index, f.summary)),
+    )
+    .map_err(|e| crate::error::input(format!("folders: {e}")))?;
+    let mut dir = folders.open(req.out.as_deref(), false, "merge")?;
+    if let Some(note) = dir.take_note() {
+        ctl.note(&note);
+    }
+    let mut manifest = m0.clone();
+    manifest.shard = Shard::default();
+    manifest.ips_in_shard = total;
+    let json = serde_json::to_string_pretty(&manifest).map_err(|e| Error::Internal(e.to_string()))?;
+    resume::write_atomic(&dir.path().join(MANIFEST), json.as_bytes()).map_err(resume_error)?;
+    let ckpt: String = points.iter().map(|f| f.to_line()).collect();
+    resume::write_atomic(&dir.path().join(CHECKPOINT), ckpt.as_bytes()).map_err(resume_error)?;
+    if let Some(w) = did_not_finish_note(&head, &result.sweep.summary) {
+        ctl.note(&w);
+    }
+    Ok(Box::new(WholeMap {
+        head,
+        spec: None,
+        result,
+        runtime_s,
+        ip_max_tension_n: None,
+        folder: Some(dir),
+    }))
 }
 
 /// The per-IP sweep of a whole map (for the front ends' arrays).

@@ -12,17 +12,14 @@ use crate::args::flexible::FlexArgs;
 use crate::args::mission::MissionArgs;
 use crate::args::num::{IpArgs, NumArgs};
 use crate::checkpoint_file::{cancel_on_signal, chunk_delay_ms, chunk_points};
-use crate::grid_store::resume_command;
-use crate::map_store::{output_files, print_report, write_outputs};
+use crate::map_store::{output_files, print_report, write_outputs, CliFolders};
 use crate::outln;
-use crate::output::{lock_dir, num, out_dir, OutputArgs, OutputGuard};
+use crate::output::{num, OutputArgs, OutputGuard};
 use crate::progress::Bars;
 use anyhow::Result;
-use std::path::Path;
-use tetherdyn_analysis::api::map::{self as api, Folders, Report, Request, ShardMap, Sharded, WholeMap};
+use tetherdyn_analysis::api::map::{self as api, Report, Request, ShardMap, Sharded, WholeMap};
 use tetherdyn_analysis::api::Control;
 use tetherdyn_analysis::fields::Dialect;
-use tetherdyn_analysis::resume::RunDir;
 use tetherdyn_analysis::short::grid::Shard;
 
 /// Flags of `tetherdyn map`.
@@ -46,37 +43,6 @@ pub struct Args {
     /// Continue the interrupted sharded map in --out DIR (the map's flags must be the same).
     #[arg(long, help_heading = "Output")]
     pub resume: bool,
-}
-
-/// The CLI's run folders: `--out` (locked for `--resume`) or a new folder under ./runs/, and the
-/// command line that continues an interrupted run.
-struct CliFolders;
-
-impl Folders for CliFolders {
-    fn open(&self, out: Option<&Path>, resume: bool) -> Result<RunDir, tetherdyn_analysis::Error> {
-        match (out, resume) {
-            (Some(d), true) => lock_dir(d.to_path_buf(), false),
-            _ => out_dir(out, "map"),
-        }
-        .map_err(to_lib)
-    }
-
-    fn resume_hint(&self, dir: &Path) -> String {
-        resume_command(dir)
-    }
-}
-
-/// A CLI error as the library's, of the same kind and one-line message.
-fn to_lib(e: anyhow::Error) -> tetherdyn_analysis::Error {
-    use tetherdyn_analysis::{Error, ErrorKind};
-    let msg = e.chain().map(|c| c.to_string()).collect::<Vec<_>>().join(": ");
-    match crate::error::kind(&e) {
-        ErrorKind::Input => Error::Input(tetherdyn_analysis::error::input(msg)),
-        ErrorKind::Integration => Error::Integration(msg),
-        ErrorKind::Io => Error::Io(msg),
-        ErrorKind::Interrupted => Error::Interrupted(msg),
-        ErrorKind::Internal => Error::Internal(msg),
-    }
 }
 
 /// Runs the subcommand.

@@ -13,9 +13,11 @@ use crate::input_bail;
 use crate::map_store;
 use crate::outln;
 use crate::output::{out_dir, write_atomic, Cli};
+use crate::progress::Bars;
 use anyhow::Result;
 use std::path::PathBuf;
-use tetherdyn_analysis::map::IpEnd;
+use tetherdyn_analysis::api::map::{merge_in, MergeRequest};
+use tetherdyn_analysis::api::{Cancel, Control};
 use tetherdyn_analysis::resume::{read_checkpoint, Shards};
 use tetherdyn_analysis::short::checkpoint::Finished;
 use tetherdyn_analysis::short::grid::Shard;
@@ -112,54 +114,17 @@ pub fn run(args: Args) -> Result<()> {
     Ok(())
 }
 
-/// Merges the shards of one map (`tetherdyn map --shard K/N`) into the files of the whole map.
+/// Merges the shards of one map (`tetherdyn map --shard K/N`) into the files of the whole map
+/// (the library's [`tetherdyn_analysis::api::map::merge_in`]; the figures and the report here).
 fn merge_maps(args: &Args) -> Result<()> {
-    let first = &args.dirs[0];
-    let m0 = map_store::read_manifest_for(first, "folders").cli()?;
-    let head = m0.exact_head().cli()?;
-    let total = m0.ips_total;
-    let mut shards = Shards::new(first, m0.shard, args.out.as_deref());
-    let mut points = Vec::new();
-    let mut runtime = 0.0;
-    for d in &args.dirs {
-        shards.not_the_output(d).cli()?;
-        let m = map_store::read_manifest_for(d, "folders").cli()?;
-        if let Some(diff) = m0.difference(&m).cli()? {
-            input_bail!(
-                "{}: a different map from {} ({diff}); shards must come from the same map flags",
-                d.display(),
-                first.display()
-            );
-        }
-        shards.claim(d, m.shard, m.ips_total == total).cli()?;
-        let (recs, _) = read_checkpoint::<IpEnd>(&d.join(CHECKPOINT)).cli()?;
-        Shards::complete(d, m.shard, recs.iter().map(|f| f.index), total, "IP", "map").cli()?;
-        runtime += total_runtime(&recs);
-        points.extend(recs);
-    }
-    shards.all_given().cli()?;
-    if let Some(o) = &args.out {
-        map_store::refuse_used_out(o, false).cli()?;
-    }
-    points.sort_by_key(|f| f.index);
-    let result = tetherdyn_analysis::map::assemble_map(
-        head.ip_grid(),
-        m0.trajectories,
-        points.iter().map(|f| (f.index, f.summary)),
-    )
-    .map_err(|e| crate::error::input(format!("folders: {e}")))?;
-
-    let dir = out_dir(args.out.as_deref(), "merge")?;
-    let mut manifest = m0.clone();
-    manifest.shard = Shard::default();
-    manifest.ips_in_shard = total;
-    write_atomic(
-        &dir.join(map_store::MANIFEST),
-        serde_json::to_string_pretty(&manifest)?.as_bytes(),
-    )?;
-    let ckpt: String = points.iter().map(|f| f.to_line()).collect();
-    write_atomic(&dir.join(CHECKPOINT), ckpt.as_bytes())?;
-    map_store::warn_did_not_finish(&head, &result.sweep.summary)?;
-    map_store::write_outputs(&dir, &head, &result, runtime, args.svg)?;
-    map_store::print_report(&dir, &head, &result, runtime, args.json)
+    let req = MergeRequest {
+        dirs: args.dirs.clone(),
+        out: args.out.clone(),
+    };
+    let bars = Bars::new(args.json);
+    let ctl = Control::new(Cancel::new(), &bars);
+    let w = merge_in(&req, &ctl, &map_store::CliFolders)?;
+    let dir = w.folder.as_ref().expect("a merge writes into its folder").path();
+    map_store::write_outputs(dir, &w.head, &w.result, w.runtime_s, args.svg)?;
+    map_store::print_report(dir, &w.head, &w.result, w.runtime_s, args.json)
 }

@@ -6,7 +6,7 @@
 use crate::grid_store::resume_command;
 use crate::output::{lock_dir, out_dir};
 use crate::output::{num, num_sig, write_atomic};
-use crate::{errln, outln};
+use crate::outln;
 use anyhow::Result;
 use std::path::Path;
 use tetherdyn_analysis::api::map::Folders;

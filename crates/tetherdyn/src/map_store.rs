@@ -4,9 +4,9 @@
 //! `tetherdyn_analysis::resume::map`); here are the figures, the text report and the warnings.
 
 use crate::grid_store::resume_command;
+use crate::outln;
 use crate::output::{lock_dir, out_dir};
 use crate::output::{num, num_sig, write_atomic};
-use crate::outln;
 use anyhow::Result;
 use std::path::Path;
 use tetherdyn_analysis::api::map::Folders;

@@ -7,7 +7,7 @@ use anyhow::Result;
 use std::path::PathBuf;
 use tetherdyn_analysis::fields::{values_of, Dialect};
 pub use tetherdyn_analysis::mission::{
-    body_constants, constants_body, constants_line, exponential_note, fmt_num, MissionInput, Resolved,
+    body_constants, constants_body, constants_line, fmt_num, MissionInput, Resolved,
 };
 
 /// Mission flags (serialised by their names onto the library's field table).
@@ -191,20 +191,6 @@ impl MissionArgs {
         let r = i.resolve_sweepable()?;
         // The deprecation note only once the mission is accepted (never before an error line).
         if let Some(note) = note {
-            errln!("{note}")?;
-        }
-        Ok(r)
-    }
-
-    /// [`MissionArgs::resolve_input`] that also accepts the prescribed law (`Resolved::prescribed`).
-    /// An exponential law with c > 3/4 is accepted (its tumbling is a valid result) with a note on
-    /// stderr that it has no in-plane equilibrium ([`exponential_note`]).
-    pub fn resolve_input_for_deploy(i: MissionInput, note: Option<String>) -> Result<Resolved> {
-        let r = i.resolve()?;
-        if let Some(note) = note {
-            errln!("{note}")?;
-        }
-        if let Some(note) = r.prescribed.as_ref().and_then(exponential_note) {
             errln!("{note}")?;
         }
         Ok(r)

@@ -4,7 +4,7 @@
 
 use anyhow::Result;
 use tetherdyn_analysis::fields::{self, values_of, Dialect, OptionInput};
-use tetherdyn_analysis::short::sweep::{IpGrid, SweepOptions};
+use tetherdyn_analysis::short::sweep::{IpGrid, Numerics, SweepOptions};
 
 /// Integrator flags (serialised by their names onto the library's option fields).
 #[derive(clap::Args, Debug, Clone, Default, serde::Serialize)]
@@ -111,6 +111,22 @@ impl IpArgs {
     /// Builds a validated IP grid (the library's conversion of the IP fields).
     pub fn grid(&self) -> Result<IpGrid> {
         Ok(fields::ip_grid_from(values_of(self)?, Dialect::Cli)?)
+    }
+}
+
+impl NumArgs {
+    /// The flags as the library's [`Numerics`] (with the flexible model's `--integrator`); the
+    /// command layer validates them ([`tetherdyn_analysis::api`]).
+    pub fn numerics(&self, integrator: Option<String>) -> Numerics {
+        Numerics {
+            formulation: self.formulation.clone(),
+            method: self.method.clone(),
+            rtol: self.rtol,
+            atol: self.atol,
+            eps: self.eps,
+            time_limit: self.time_limit,
+            integrator,
+        }
     }
 }
 

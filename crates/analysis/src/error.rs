@@ -317,6 +317,31 @@ pub fn check_failures(
     }
 }
 
+/// A front end's failure policy for the commands of [`crate::api`]: whether to keep going past
+/// failed integrations, and how the front end says it ([`check_failures`]).
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Failures {
+    /// Keep the results that hold failed integrations (with a warning) instead of refusing them.
+    pub keep_going: bool,
+    /// How this front end asks to keep going (`pass --keep-going to write the results anyway`).
+    pub remedy: String,
+    /// What the kept-going warning ends with (`written as integration_failed (--keep-going)`);
+    /// `None`: no warning is shown.
+    pub kept: Option<String>,
+}
+
+impl Failures {
+    /// [`check_failures`] under this policy: `Ok(Some(line))` is the warning to show
+    /// (`warning: integration: ...; <kept>`).
+    pub fn check(&self, failed: usize, total: usize, first: &str) -> Result<Option<String>, Error> {
+        let w = check_failures(failed, total, first, self.keep_going, &self.remedy)?;
+        Ok(match (w, &self.kept) {
+            (Some(w), Some(kept)) => Some(format!("warning: {w}; {kept}")),
+            _ => None,
+        })
+    }
+}
+
 /// Rewrites every decimal number of more than 16 digits in `msg` (how Rust prints 1e308 or 1e-300
 /// with `{}`) in scientific notation, so that a message stays one short line.
 pub fn compact_numbers(msg: &str) -> String {

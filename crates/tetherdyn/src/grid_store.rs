@@ -1,43 +1,107 @@
 //! The grid run's files as the CLI writes and prints them, shared by `grid` and `merge`: the
 //! manifest, the checkpoint and the rows of grid.csv and summary.json are the library's
-//! (`tetherdyn_analysis::resume::grid`, `tetherdyn_analysis::formats`); here are the figures, the
-//! text report and the warnings.
+//! (`tetherdyn_analysis::resume::grid`, `tetherdyn_analysis::formats`), written by
+//! `tetherdyn_analysis::api::grid`; here are the figures, the text report and how the CLI shows a
+//! run of the command layer.
 
-use crate::output::{num, num_sig, short, write_atomic};
-use tetherdyn_figures::heatmap::grid_figures;
+use crate::output::{num, num_sig, short};
 use crate::{errln, outln};
 use anyhow::Result;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use tetherdyn_analysis::api::Observer;
+use tetherdyn_analysis::error::Failures;
 use tetherdyn_analysis::short::grid::{Axis, GridResult, GridSpec, Shard};
 use tetherdyn_analysis::short::sweep::Summary;
+use tetherdyn_figures::heatmap::grid_figures;
 
-pub use tetherdyn_analysis::formats::{
-    grid_csv_bytes, grid_summary, grid_title as figure_title, with_points, GridSummary, RunInfo,
-};
-pub use tetherdyn_analysis::resume::grid::{read_manifest_for, refuse_used_out, Manifest, MANIFEST};
-pub use tetherdyn_analysis::resume::{spec_difference, total_runtime, CHECKPOINT};
+pub use tetherdyn_analysis::formats::{grid_title as figure_title, GridSummary};
+pub use tetherdyn_analysis::resume::total_runtime;
 
-/// Writes grid.csv, summary.json and (for a complete grid) the figures; `points` sorted by index.
-/// Returns the summary with the points attached.
-pub fn write_outputs(
-    dir: &Path,
-    spec: &GridSpec,
-    shard: Shard,
-    points: &[(usize, Summary)],
-    info: RunInfo,
-    svg: bool,
-) -> Result<GridSummary> {
-    write_atomic(&dir.join("grid.csv"), &grid_csv_bytes(spec, points)?)?;
-    let summary = grid_summary(spec, shard, points, info);
-    write_atomic(
-        &dir.join("summary.json"),
-        serde_json::to_string_pretty(&summary)?.as_bytes(),
-    )?;
+/// How the CLI shows a run of the command layer (`tetherdyn_analysis::api`): a progress bar per
+/// phase (hidden with `--json` or off a terminal), notes on stderr as they come, and, where
+/// `long_run` says whether the lanes run, the long-run estimate before a phase starts.
+pub struct Shown {
+    quiet: bool,
+    long_run: Option<bool>,
+    bar: Mutex<Option<indicatif::ProgressBar>>,
+}
+
+impl Shown {
+    /// Bars unless `quiet`; `long_run`: `Some(lanes)` to note a long run before each phase.
+    pub fn new(quiet: bool, long_run: Option<bool>) -> Self {
+        Shown {
+            quiet,
+            long_run,
+            bar: Mutex::new(None),
+        }
+    }
+}
+
+impl Observer for Shown {
+    fn start(&self, what: &str, total: u64, unit: &str) {
+        if let Some(lanes) = self.long_run {
+            let _ = crate::args::num::warn_long_run(total as usize, lanes);
+        }
+        let pb = crate::progress::bar(total, self.quiet, what, unit);
+        if let Ok(mut b) = self.bar.lock() {
+            *b = Some(pb);
+        }
+    }
+
+    fn advance(&self, n: u64) {
+        if let Ok(b) = self.bar.lock() {
+            if let Some(pb) = b.as_ref() {
+                pb.inc(n);
+            }
+        }
+    }
+
+    fn finish(&self) {
+        if let Some(pb) = self.bar.lock().ok().and_then(|mut b| b.take()) {
+            pb.finish_and_clear();
+        }
+    }
+
+    fn note(&self, line: &str) {
+        let _ = errln!("{line}");
+    }
+}
+
+/// The CLI's failure policy: `--keep-going` keeps the results with a warning.
+pub fn failures(keep_going: bool) -> Failures {
+    Failures {
+        keep_going,
+        remedy: "pass --keep-going to write the results anyway".into(),
+        kept: Some("written as integration_failed (--keep-going)".into()),
+    }
+}
+
+/// A new folder under ./runs/ for `command` (made only after the run's checks), unlocked: the
+/// command layer locks it.
+pub fn new_folder(command: &str) -> Result<PathBuf> {
+    let d = crate::output::out_dir(None, command)?;
+    Ok(d.path().to_path_buf())
+}
+
+/// A cancellation token that SIGINT and SIGTERM (Ctrl-C, Slurm's time limit, preemption,
+/// requeue) set: a resumable run stops after the chunk in progress.
+pub fn cancel_on_signal() -> tetherdyn_analysis::api::Cancel {
+    let cancel = tetherdyn_analysis::api::Cancel::new();
+    let c = cancel.clone();
+    // Fails only when a handler is already installed (never in this process).
+    let _ = ctrlc::set_handler(move || c.cancel());
+    cancel
+}
+
+/// Writes the figures of a complete grid (grid.csv and summary.json are the library's,
+/// `tetherdyn_analysis::api::grid`); `points` sorted by index.
+pub fn write_figures(dir: &Path, spec: &GridSpec, shard: Shard, points: &[(usize, Summary)], svg: bool) -> Result<()> {
     if shard.n == 1 {
         let g = GridResult::from_points(*spec, points.iter().copied()).map_err(|e| anyhow::anyhow!("{e}"))?;
         grid_figures(dir, "grid", &g, &figure_title(spec), svg)?;
     }
-    Ok(with_points(summary, spec, points))
+    Ok(())
 }
 
 /// Prints the text report.
@@ -108,24 +172,6 @@ pub fn print_report(dir: &Path, spec: &GridSpec, s: &GridSummary, from_checkpoin
         " (figures after tetherdyn merge)"
     };
     outln!("wrote     {}/grid.csv, summary.json{figs}", dir.display())?;
-    Ok(())
-}
-
-/// Warns on stderr when IPs of the output did not finish within the time limit.
-pub fn warn_did_not_finish(spec: &GridSpec, s: &GridSummary, points: &[(usize, Summary)]) -> Result<()> {
-    if s.did_not_finish == 0 {
-        return Ok(());
-    }
-    let at = points.iter().filter(|(_, p)| p.did_not_finish > 0).count();
-    errln!(
-        "warning: {} of {} IP runs (at {} of {} grid points) did not finish within the time limit \
-         t~ = {}: they are in no band and count in AD at their length at the limit; raise --time-limit",
-        s.did_not_finish,
-        s.trajectories,
-        at,
-        s.points_in_output,
-        spec.options.t_max
-    )?;
     Ok(())
 }
 

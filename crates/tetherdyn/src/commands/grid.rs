@@ -9,22 +9,19 @@
 //!   also holds the point's share of its chunk's compute time (`t`), so that the runtime in
 //!   summary.json is the total over every invocation (resumes) and every shard (merge).
 //!
-//! The folder's files and their checks: `tetherdyn_analysis::resume`; the checkpoint file's test
-//! hooks: `crate::checkpoint_file`.
+//! The run itself, its folder's files and their checks: `tetherdyn_analysis::api::grid` and
+//! `tetherdyn_analysis::resume`; the checkpoint file's test hooks: `crate::checkpoint_file`.
 
 use crate::args::grid::GridArgs;
 use crate::args::num::{IpArgs, NumArgs};
 #[allow(clippy::wildcard_imports)]
 use crate::grid_store::*;
-use crate::output::{lock_dir, out_dir, Cli};
-use crate::progress::bar;
-use crate::{errln, outln};
+use crate::outln;
 use anyhow::Result;
 use std::path::PathBuf;
-use tetherdyn_analysis::resume;
-use tetherdyn_analysis::short::checkpoint::{run_resumable, ResumeOptions};
+use tetherdyn_analysis::api::{self, grid::Request, Control};
 use tetherdyn_analysis::short::grid::{GridSpec, Shard};
-use tetherdyn_analysis::short::sweep::Summary;
+use tetherdyn_analysis::ErrorKind;
 
 /// Flags of `tetherdyn grid`.
 #[derive(clap::Args)]
@@ -68,78 +65,45 @@ impl Args {
     }
 }
 
-/// Runs the subcommand.
+/// Runs the subcommand: the grid flags to the command layer's request
+/// ([`tetherdyn_analysis::api::grid`]), then the figures and the report.
 pub fn run(args: Args) -> Result<()> {
     // Everything is validated before any folder or file is created.
     let spec = args.spec()?;
     let shard = args.shard()?;
     args.num.install_threads()?;
-    let manifest = Manifest::new(&spec, shard).cli()?;
-    resume::check_start(&manifest, args.out.as_deref(), args.resume).cli()?;
-    let dir = match (&args.out, args.resume) {
-        (Some(d), true) => lock_dir(d.clone(), false)?,
-        _ => out_dir(args.out.as_deref(), "grid")?,
+    let mut req = Request {
+        spec,
+        shard,
+        out: args.out.clone(),
+        resume: args.resume,
+        failures: failures(args.num.keep_going),
+        chunk_points: crate::checkpoint_file::chunk_points(),
+        checkpoint_delay_ms: env_usize("TETHERDYN_TEST_CHUNK_DELAY_MS").unwrap_or(0) as u64,
     };
-    let total = spec.len();
-    let begun = resume::begin::<_, Summary>(&dir, &manifest, total, args.resume).cli()?;
-    if let Some(note) = resume::dropped_note(begun.dropped, "points") {
-        errln!("{note}")?;
+    api::grid::check(&req)?;
+    if req.out.is_none() && !req.resume {
+        req.out = Some(new_folder("grid")?);
     }
-    let resumed = begun.resumed;
-    let from_checkpoint = resumed.len();
-    let todo = shard.indices(total).len() - from_checkpoint;
-
-    let stop = crate::checkpoint_file::stop_flag();
-    let chunk = Some(crate::checkpoint_file::chunk_points())
-        .filter(|&c| c > 0)
-        .unwrap_or_else(|| spec.default_chunk_points());
-    let per = spec.trajectories_per_point();
-    crate::args::num::warn_long_run(
-        todo * per,
-        spec.options.formulation == tetherdyn_models::short::Formulation::Cartesian,
-    )?;
-    let pb = bar((todo * per) as u64, args.json, "grid", "trajectories");
-    let mut store = crate::checkpoint_file::open(&dir.join(CHECKPOINT))?;
-    let opts = ResumeOptions {
-        chunk_points: chunk,
-        stop: Some(&stop),
+    let lanes = spec.options.formulation == tetherdyn_models::short::Formulation::Cartesian;
+    let shown = Shown::new(args.json, Some(lanes));
+    let ctl = Control::new(cancel_on_signal(), &shown);
+    let rep = match api::grid::run(&req, &ctl) {
+        Err(e) if e.kind() == ErrorKind::Interrupted => {
+            let dir = req.out.as_deref().unwrap_or(std::path::Path::new("."));
+            return Err(crate::error::interrupted(format!(
+                "{e}; continue with:\n  {}",
+                resume_command(dir)
+            )));
+        }
+        r => r?,
     };
-    let run = run_resumable(&spec, shard, resumed, &opts, &mut store, &|k| pb.inc(k as u64)).cli()?;
-    pb.finish_and_clear();
-    if !run.is_complete() {
-        return Err(crate::error::interrupted(format!(
-            "interrupted: {} of {} points are checkpointed in {}; continue with:\n  {}",
-            run.done.len(),
-            shard.indices(total).len(),
-            dir.display(),
-            resume_command(&dir)
-        )));
-    }
-    let (computed, runtime, done) = (run.computed, run.runtime_s, run.done);
-    let info = RunInfo {
-        command: "grid",
-        points_computed: computed,
-        runtime_s: total_runtime(&done),
-        runtime_invocation_s: runtime,
-        merged_from: None,
-    };
-    let points: Vec<(usize, Summary)> = done.iter().map(|f| (f.index, f.summary)).collect();
-    let failed: usize = points.iter().map(|(_, s)| s.failed).sum();
-    if failed > 0 {
-        let ts = spec.nd_tension.values();
-        let vs = spec.nd_speed.values();
-        let (i, _) = points.iter().find(|(_, s)| s.failed > 0).expect("a failed point");
-        let (t, v) = (ts[i / vs.len()], vs[i % vs.len()]);
-        let first = format!("at the grid point T~0 = {t}, L~'0 = {v}");
-        let total = points.len() * spec.ips_per_point();
-        args.num.check_failures(failed, total, &first)?;
-    }
-    let summary = write_outputs(&dir, &spec, shard, &points, info, args.svg)?;
-    warn_did_not_finish(&spec, &summary, &points)?;
+    let dir = rep.dir.clone().unwrap_or_default();
+    write_figures(&dir, &spec, shard, &rep.points, args.svg)?;
     if args.json {
-        outln!("{}", serde_json::to_string(&summary)?)?;
+        outln!("{}", serde_json::to_string(&rep.summary)?)?;
     } else {
-        print_report(&dir, &spec, &summary, from_checkpoint)?;
+        print_report(&dir, &spec, &rep.summary, rep.from_checkpoint)?;
     }
     Ok(())
 }

@@ -5,10 +5,7 @@
 //! manifest says. Refuses mismatched grids or maps, overlapping, missing or unfinished shards.
 //! The merged folder is itself a complete run (manifest of shard 1/1 and checkpoint).
 
-use crate::grid_store::{
-    print_report, refuse_used_out, spec_difference, total_runtime, warn_did_not_finish, write_outputs,
-    RunInfo, CHECKPOINT, MANIFEST,
-};
+use crate::grid_store::{new_folder, print_report, total_runtime, write_figures, Shown};
 use crate::input_bail;
 use crate::map_store;
 use crate::outln;
@@ -16,10 +13,9 @@ use crate::output::{out_dir, write_atomic, Cli};
 use anyhow::Result;
 use std::path::PathBuf;
 use tetherdyn_analysis::map::IpEnd;
-use tetherdyn_analysis::resume::{read_checkpoint, Shards};
-use tetherdyn_analysis::short::checkpoint::Finished;
+use tetherdyn_analysis::api::{self, grid::MergeRequest, Cancel, Control};
+use tetherdyn_analysis::resume::{read_checkpoint, Shards, CHECKPOINT};
 use tetherdyn_analysis::short::grid::Shard;
-use tetherdyn_analysis::short::sweep::Summary;
 
 /// Flags of `tetherdyn merge`.
 #[derive(clap::Args)]
@@ -44,70 +40,23 @@ pub fn run(args: Args) -> Result<()> {
     if args.dirs[0].join(map_store::MANIFEST).exists() {
         return merge_maps(&args);
     }
-    let first = &args.dirs[0];
-    let m0 = crate::grid_store::read_manifest_for(first, "folders").cli()?;
-    let spec = m0.exact_spec().cli()?;
-    let mut shards = Shards::new(first, m0.shard, args.out.as_deref());
-    let mut points = Vec::new();
-    let mut runtime = 0.0;
-    for d in &args.dirs {
-        shards.not_the_output(d).cli()?;
-        let m = crate::grid_store::read_manifest_for(d, "folders").cli()?;
-        if let Some(diff) = spec_difference(&m0.normalized_exact().cli()?, &m.normalized_exact().cli()?) {
-            input_bail!(
-                "{}: a different grid from {} ({diff}); shards must come from the same grid flags",
-                d.display(),
-                first.display()
-            );
-        }
-        shards.claim(d, m.shard, true).cli()?;
-        let (recs, _) = read_checkpoint::<Summary>(&d.join(CHECKPOINT)).cli()?;
-        let indices = recs.iter().map(|f| f.index);
-        Shards::complete(d, m.shard, indices, spec.len(), "grid point", "grid").cli()?;
-        // The shard's total compute time, from its checkpoint (older checkpoints without
-        // per-point times: from its summary.json).
-        let t = total_runtime(&recs);
-        runtime += if t > 0.0 {
-            t
-        } else {
-            std::fs::read_to_string(d.join("summary.json"))
-                .ok()
-                .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-                .and_then(|v| v["runtime_s"].as_f64())
-                .unwrap_or(0.0)
-        };
-        points.extend(recs);
-    }
-    shards.all_given().cli()?;
-    if let Some(o) = &args.out {
-        refuse_used_out(o, false).cli()?;
-    }
-    points.sort_by_key(|f| f.index);
-
-    let dir = out_dir(args.out.as_deref(), "merge")?;
-    let whole = Shard::default();
-    let manifest = crate::grid_store::Manifest::new(&spec, whole).cli()?;
-    write_atomic(
-        &dir.join(MANIFEST),
-        serde_json::to_string_pretty(&manifest)?.as_bytes(),
-    )?;
-    let ckpt: String = points.iter().map(Finished::to_line).collect();
-    write_atomic(&dir.join(CHECKPOINT), ckpt.as_bytes())?;
-    let info = RunInfo {
-        command: "merge",
-        // Every point, over the shards' summed computing time.
-        points_computed: points.len(),
-        runtime_s: runtime,
-        runtime_invocation_s: 0.0,
-        merged_from: Some(args.dirs.iter().map(|d| d.display().to_string()).collect()),
+    // The grid's shards: `tetherdyn_analysis::api::grid::merge`, checked before any folder is made.
+    let mut req = MergeRequest {
+        dirs: args.dirs.clone(),
+        out: args.out.clone(),
     };
-    let points: Vec<(usize, Summary)> = points.iter().map(|f| (f.index, f.summary)).collect();
-    let summary = write_outputs(&dir, &spec, whole, &points, info, args.svg)?;
-    warn_did_not_finish(&spec, &summary, &points)?;
+    api::grid::merge_check(&req)?;
+    if req.out.is_none() {
+        req.out = Some(new_folder("merge")?);
+    }
+    let shown = Shown::new(args.json, None);
+    let rep = api::grid::merge(&req, &Control::new(Cancel::new(), &shown))?;
+    let dir = rep.dir.clone().unwrap_or_default();
+    write_figures(&dir, &rep.spec, rep.shard, &rep.points, args.svg)?;
     if args.json {
-        outln!("{}", serde_json::to_string(&summary)?)?;
+        outln!("{}", serde_json::to_string(&rep.summary)?)?;
     } else {
-        print_report(&dir, &spec, &summary, 0)?;
+        print_report(&dir, &rep.spec, &rep.summary, 0)?;
     }
     Ok(())
 }

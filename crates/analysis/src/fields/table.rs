@@ -269,7 +269,7 @@ macro_rules! mission_fields {
         /// fields of [`FIELDS`] in snake_case (`friction_k` is `--friction-k` and `[deployer]
         /// k`); errors name them in kebab-case. Set them by name with
         /// [`MissionInput::from_fields`].
-        #[derive(Debug, Clone, Default, PartialEq)]
+        #[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
         pub struct MissionInput {
             $( #[doc = $th] pub $tid: Option<$tty>, )*
             $( #[doc = $lh] pub $lid: Option<$lty>, )*
@@ -281,7 +281,7 @@ macro_rules! mission_fields {
         /// [`Group::FlexibleTether`], [`Group::FlexibleOrbit`], [`Group::FlexibleRun`] and
         /// [`Group::FlexibleLimit`] of [`FIELDS`]. Meaning and defaults: docs/flexible.md,
         /// "Command line and mission file".
-        #[derive(Debug, Clone, Default, PartialEq)]
+        #[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
         pub struct FlexFields {
             $( #[doc = $fh] pub $fid: Option<$fty>, )*
         }

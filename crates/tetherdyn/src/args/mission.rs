@@ -7,7 +7,7 @@ use anyhow::Result;
 use std::path::PathBuf;
 use tetherdyn_analysis::fields::{values_of, Dialect};
 pub use tetherdyn_analysis::mission::{
-    body_constants, constants_body, constants_line, exponential_note, fmt_num, MissionInput, Resolved,
+    body_constants, constants_line, exponential_note, fmt_num, MissionInput, Resolved,
 };
 
 /// Mission flags (serialised by their names onto the library's field table).
@@ -146,7 +146,7 @@ pub struct DeployerArgs {
 impl MissionArgs {
     /// The flags as a library mission input (without the file): each flag is the table's field
     /// of its name ([`tetherdyn_analysis::fields::FIELDS`]).
-    fn flags(&self) -> Result<MissionInput> {
+    pub fn flags(&self) -> Result<MissionInput> {
         let mut m = MissionInput::default();
         m.set_fields(values_of(self)?, Dialect::Cli)?;
         m.set_fields(values_of(&self.deployer)?, Dialect::Cli)?;

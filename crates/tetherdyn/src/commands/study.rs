@@ -4,22 +4,18 @@
 mod flexible;
 
 use crate::args::flexible::FlexArgs;
-use crate::args::mission::{constants_body, constants_line, MissionArgs};
+use crate::args::mission::MissionArgs;
 use crate::args::num::{IpArgs, NumArgs};
-use crate::error::input;
-use crate::input_bail;
+use crate::grid_store::{failures, Shown};
 use crate::outln;
 use crate::output::{csv_bytes, OutputGuard};
 use crate::output::{num, num_sig, short, signed};
-use crate::units::Dim;
 use anyhow::Result;
 use std::path::PathBuf;
-use tetherdyn_analysis::formats::{study_row, StudyCsvRow};
-use tetherdyn_analysis::short::study::{
-    check_cases, check_static_friction, one_at_a_time, run_study_braked, table_2_1_missions, vary_list,
-    DimFriction, Parameter, TABLE_2_1,
-};
-use tetherdyn_models::short::TensionLaw;
+use tetherdyn_analysis::api::study::{Report, Request, Rows, VaryLists};
+use tetherdyn_analysis::api::{self, Cancel, Control};
+use tetherdyn_analysis::formats::StudyCsvRow;
+use tetherdyn_analysis::short::sweep::SweepOptions;
 
 /// Flags of `tetherdyn study`.
 #[derive(clap::Args)]
@@ -65,9 +61,44 @@ pub struct Args {
     pub json: bool,
 }
 
-/// A `--vary-*` list: the library's rule ([`vary_list`]).
-fn list(field: &str, text: &str, dim: Dim) -> Result<Vec<f64>> {
-    Ok(vary_list(field, text, dim)?)
+impl Args {
+    /// The lists as given.
+    fn lists(&self) -> VaryLists {
+        VaryLists {
+            tension: self.vary_tension.clone(),
+            mass: self.vary_mass.clone(),
+            mass_a: self.vary_mass_a.clone(),
+            mass_b: self.vary_mass_b.clone(),
+            speed: self.vary_speed.clone(),
+            altitude: self.vary_altitude.clone(),
+            length: self.vary_length.clone(),
+        }
+    }
+
+    /// The command layer's request ([`tetherdyn_analysis::api::study`]): the mission flags (the
+    /// flexible model's included), the lists, the IPs and the numerics.
+    fn request(&self, flexible: bool) -> Result<Request> {
+        let ip_grid = self.ips.grid()?;
+        let options = if flexible {
+            SweepOptions::default()
+        } else {
+            self.num.options()?
+        };
+        let mut mission = self.mission.flags()?;
+        self.flex.fill(&mut mission);
+        Ok(Request {
+            mission,
+            file: self.mission.mission.clone(),
+            flexible,
+            table_2_1: self.table_2_1,
+            vary: self.lists(),
+            ip_grid,
+            options,
+            rtol: self.num.rtol,
+            atol: self.num.atol,
+            failures: failures(self.num.keep_going),
+        })
+    }
 }
 
 /// Runs the subcommand.
@@ -77,123 +108,51 @@ pub fn run(args: Args) -> Result<()> {
         return flexible::study(args);
     }
     args.flex.refuse_for_dumbbell()?;
-    for (flag, given) in [
-        ("vary-mass-a", args.vary_mass_a.is_some()),
-        ("vary-mass-b", args.vary_mass_b.is_some()),
-    ] {
-        if given {
-            input_bail!(
-                "{flag}: only used by the flexible model (--model flexible); the dumbbell varies mbar with --vary-mass"
-            );
-        }
-    }
     crate::output::check_given(args.out.as_deref())?;
-    let grid = args.ips.grid()?;
-    let mut opts = args.num.options()?;
+    let req = args.request(false)?;
     args.num.install_threads()?;
-    let mut margs = args.mission.clone();
-    if args.table_2_1 && margs.constants.is_none() {
-        margs.constants = Some("mantri2007".into());
-    }
-    // The flexible model's flags go in too: the library refuses them for the dumbbell by name
-    // (it takes --mass-a and --mass-b as mbar).
-    let (i, note) = margs.input_with(|m| args.flex.fill(m))?;
-    let m = MissionArgs::resolve_input(i, note)?;
-    opts.brake = m.brake;
-    let base = m
-        .dim
-        .clone()
-        .ok_or_else(|| input("study: needs a dimensional mission (not nd-tension/nd-speed)"))?;
-    let friction = match m.law {
-        TensionLaw::Constant { .. } => DimFriction::Constant,
-        TensionLaw::Quadratic { nd_k, .. } => DimFriction::Quadratic {
-            k_n_s2_m2: nd_k * base.mass_kg / base.length_m,
-        },
-        TensionLaw::Feedback { .. } | TensionLaw::Reference { .. } => {
-            input_bail!("law: study supports the constant, quadratic and barberpole laws")
-        }
+    let shown = Shown::new(args.json, None);
+    let rep = api::study::run(&req, &Control::new(Cancel::new(), &shown))?;
+    let Rows::Dumbbell(rows) = &rep.rows else {
+        unreachable!("the dumbbell's study has the dumbbell's rows")
     };
-
-    let mut vary = Vec::new();
-    for (flag, p, dim, field) in [
-        (&args.vary_tension, Parameter::Tension, Dim::Force, "vary-tension"),
-        (&args.vary_mass, Parameter::Mass, Dim::Mass, "vary-mass"),
-        (&args.vary_speed, Parameter::Speed, Dim::Speed, "vary-speed"),
-        (
-            &args.vary_altitude,
-            Parameter::Altitude,
-            Dim::Length,
-            "vary-altitude",
-        ),
-        (&args.vary_length, Parameter::Length, Dim::Length, "vary-length"),
-    ] {
-        if let Some(t) = flag {
-            vary.push((p, list(field, t, dim)?));
-        }
-    }
-    if args.table_2_1 && !vary.is_empty() {
-        input_bail!("table-2-1: cannot be combined with --vary-* flags");
-    }
-
-    let rows: Vec<StudyCsvRow> = if args.table_2_1 {
-        let body = constants_body(args.mission.constants.as_deref().unwrap_or("mantri2007"))?;
-        let missions = table_2_1_missions(&body);
-        check_static_friction(m.static_friction_n, missions.iter())?;
-        let res = run_study_braked(&missions, friction, m.static_friction_n, &grid, &opts);
-        res.iter()
-            .zip(TABLE_2_1.iter())
-            .map(|(r, p)| study_row(r, None, Some((p.ad, p.pfd))))
-            .collect()
-    } else {
-        if vary.is_empty() {
-            input_bail!(
-                "study: give --table-2-1 or at least one --vary-tension/-mass/-speed/-altitude/-length list"
-            );
-        }
-        let cases = one_at_a_time(&base, &vary);
-        check_cases(&cases)?;
-        check_static_friction(m.static_friction_n, cases.iter().map(|(_, c)| c))?;
-        let missions: Vec<_> = cases.iter().map(|(_, c)| c.clone()).collect();
-        let res = run_study_braked(&missions, friction, m.static_friction_n, &grid, &opts);
-        res.iter()
-            .zip(&cases)
-            .map(|(r, (p, _))| study_row(r, Some(*p), None))
-            .collect()
-    };
-
-    // A failed integration is an error before anything is written (unless --keep-going).
-    let failed: usize = rows.iter().map(|r| r.failed).sum();
-    let first = rows
-        .iter()
-        .find(|r| r.failed > 0)
-        .map(|r| {
-            format!(
-                "the mission T0 = {} mN, mbar = {} kg, L'0 = {} m/s",
-                r.tension_mn, r.mass_kg, r.speed_ms
-            )
-        })
-        .unwrap_or_default();
-    args.num
-        .check_failures(failed, rows.len() * grid.points().len(), &first)?;
-    let mut out = OutputGuard::create(args.out.as_deref(), "study")?;
-    let dir = out.dir().to_path_buf();
-    out.write("study.csv", &csv_bytes(&rows)?)?;
-    out.commit();
+    let dir = write_rows(&args, &rep.rows)?;
     if args.json {
         outln!("{}", serde_json::to_string(&rows)?)?;
         return Ok(());
     }
-    outln!("constants {}", constants_line(&m))?;
-    if args.table_2_1 {
+    print_table(&rep, rows)?;
+    outln!("wrote {}/study.csv", dir.display())?;
+    Ok(())
+}
+
+/// Writes study.csv; returns the folder.
+fn write_rows(args: &Args, rows: &Rows) -> Result<PathBuf> {
+    let mut out = OutputGuard::create(args.out.as_deref(), "study")?;
+    let dir = out.dir().to_path_buf();
+    let bytes = match rows {
+        Rows::Dumbbell(r) => csv_bytes(r)?,
+        Rows::Flexible(r) => csv_bytes(r)?,
+    };
+    out.write("study.csv", &bytes)?;
+    out.commit();
+    Ok(dir)
+}
+
+/// Prints the dumbbell's table.
+fn print_table(rep: &Report, rows: &[StudyCsvRow]) -> Result<()> {
+    let opts = &rep.options;
+    outln!("constants {}", rep.constants)?;
+    if rep.table_2_1 {
         outln!(
             "Table 2.1 (h = 1200 km, Lf = 2.85 km, {} IPs, eps = {:e}, rtol = {:e}, atol = {:e})",
-            grid.points().len(),
+            rep.ips,
             opts.eps,
             opts.rtol,
             opts.atol
         )?;
         outln!("T0 mN  mbar kg  L'0 m/s |   AD %  publ.   diff |  PFD %  publ.   diff | AD sa %  PFD sa %")?;
-        for r in &rows {
+        for r in rows {
             outln!(
                 "{:>5} {:>8} {:>8} | {:>6} {:>6} {:>6} | {:>6} {:>6} {:>6} | {:>7} {:>8}",
                 short(r.tension_mn),
@@ -214,7 +173,7 @@ pub fn run(args: Args) -> Result<()> {
         outln!(
             "varied    T0 mN  mbar kg  L'0 m/s   h km  Lf km |    T~0   L~'0 |   AD %  PFD % | AD sa %  PFD sa %  DNF"
         )?;
-        for r in &rows {
+        for r in rows {
             outln!(
                 "{:<8} {:>6} {:>8} {:>8} {:>6} {:>6} | {:>6} {:>6} | {:>6} {:>6} | {:>7} {:>8} {:>4}",
                 r.varied
@@ -236,6 +195,5 @@ pub fn run(args: Args) -> Result<()> {
         }
         outln!("AD sa, PFD sa: each IP weighted by the solid angle of its initial directions")?;
     }
-    outln!("wrote {}/study.csv", dir.display())?;
     Ok(())
 }

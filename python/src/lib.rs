@@ -10,6 +10,7 @@ use pyo3::exceptions::{PyKeyboardInterrupt, PyOSError, PyRuntimeError, PyValueEr
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict};
 use serde::Serialize;
+use tetherdyn_analysis::api::{self, Control};
 use tetherdyn_analysis::elevator::{self as el, ElevatorRequest};
 use tetherdyn_analysis::error::compact_numbers;
 use tetherdyn_analysis::fields::{choices, Dialect, Value};
@@ -293,6 +294,32 @@ fn check_failures(failed: usize, total: usize, first: &str, keep_going: bool) ->
         .map_err(lib_error)
 }
 
+/// Python's failure policy for the command layer (`tetherdyn_analysis::api`): failed
+/// integrations are an `IntegrationError` unless `keep_going`, which keeps them silently.
+fn failures(keep_going: bool) -> tetherdyn_analysis::error::Failures {
+    tetherdyn_analysis::error::Failures {
+        keep_going,
+        remedy: "pass keep_going=True".into(),
+        kept: None,
+    }
+}
+
+/// The mission's keyword fields (None = not given) and the mission file (`file`), not yet read:
+/// the command layer reads it under the fields (`tetherdyn_analysis::api`).
+fn mission_fields(fields: &Bound<'_, PyDict>) -> PyResult<(MissionInput, Option<std::path::PathBuf>)> {
+    let mut m = MissionInput::default();
+    let mut file = None;
+    each_given(fields, |key, v| {
+        if key == "file" {
+            file = Some(std::path::PathBuf::from(text(v, "mission")?));
+            return Ok(());
+        }
+        m.set_fields([(key, py_value(v))], Dialect::Python)
+            .map_err(value_error)
+    })?;
+    Ok((m, file))
+}
+
 fn json<T: Serialize>(v: &T) -> PyResult<String> {
     serde_json::to_string(v).map_err(|e| PyRuntimeError::new_err(e.to_string()))
 }
@@ -522,17 +549,21 @@ fn grid<'py>(
         options: options(opts)?,
         nd_k: friction_k_nd,
     };
-    grid_law_brake(&mut spec, law.as_deref(), brake.as_deref(), nd_static_friction)?;
+    // The library's law and brake rules (those of the CLI's grid flags).
+    spec.check_law(law.as_deref()).map_err(value_error)?;
+    spec.set_brake(brake.as_deref(), nd_static_friction)
+        .map_err(value_error)?;
     spec.validate().map_err(value_error)?;
-    let indices: Vec<usize> = (0..spec.len()).collect();
-    let sums = py.allow_threads(|| compute_points(&spec, &indices, &|_| {}));
-    let failed: usize = sums.iter().map(|s| s.failed).sum();
-    check_failures(
-        failed,
-        sums.iter().map(|s| s.n_ips).sum(),
-        "at a grid point",
-        keep_going,
-    )?;
+    // No output folder: the command layer computes the grid in memory.
+    let req = api::grid::Request {
+        spec,
+        failures: failures(keep_going),
+        ..api::grid::Request::default()
+    };
+    let rep = py
+        .allow_threads(|| api::grid::run(&req, &Control::quiet()))
+        .map_err(lib_error)?;
+    let sums: Vec<Summary> = rep.points.iter().map(|(_, s)| *s).collect();
     let shape = [spec.nd_tension.points, spec.nd_speed.points];
     let arrays = PyDict::new(py);
     arrays.set_item("nd_tension", spec.nd_tension.values().into_pyarray(py))?;
@@ -716,7 +747,7 @@ fn design<'py>(
     keep_going: bool,
 ) -> PyResult<String> {
     dumbbell_only(fields, "design")?;
-    let m = resolved(fields, true)?;
+    let (mission, file) = mission_fields(fields)?;
     let mut req = RangeRequest::default();
     each_given(ranges, |key, v| {
         if !range_field(&mut req, key, v)? {
@@ -724,20 +755,19 @@ fn design<'py>(
         }
         Ok(())
     })?;
-    let (dim, deployer, ranges, target) = design_inputs(&m, &req).map_err(value_error)?;
-    let mut sweep = options(opts)?;
-    sweep.brake = m.brake;
-    let o = DesignOptions {
-        grid: ip_grid(ip_step, theta_range, phi_range)?,
-        sweep,
-        static_friction_n: m.static_friction_n,
-        ..DesignOptions::default()
+    let req = api::design::Request {
+        mission,
+        file,
+        ranges: req,
+        ip_grid: ip_grid(ip_step, theta_range, phi_range)?,
+        options: options(opts)?,
+        failures: failures(keep_going),
+        ..api::design::Request::default()
     };
     let rep = py
-        .allow_threads(|| design_run(&dim, &deployer, &ranges, &target, &o))
-        .map_err(value_error)?;
-    check_failures(rep.failed_runs(), 0, "in the design's direct runs", keep_going)?;
-    json(&rep)
+        .allow_threads(|| api::design::run(&req, &Control::quiet()))
+        .map_err(lib_error)?;
+    json(&rep.design)
 }
 
 /// Mission identification (§2.4.2): designs for a new mission from operating ranges at h and Lf;
@@ -757,12 +787,12 @@ fn identify<'py>(
     keep_going: bool,
 ) -> PyResult<String> {
     dumbbell_only(fields, "identify")?;
-    let from_file = fields.get_item("file")?.is_some_and(|f| !f.is_none());
-    let (mission, _note) = mission_input(fields)?;
-    let mut req = IdentifyRequest {
+    let (mission, file) = mission_fields(fields)?;
+    let mut req = api::identify::Request {
         mission,
-        from_file,
-        ..IdentifyRequest::default()
+        file,
+        failures: failures(keep_going),
+        ..api::identify::Request::default()
     };
     each_given(request, |key, v| {
         match key {
@@ -779,44 +809,21 @@ fn identify<'py>(
         }
         Ok(())
     })?;
-    let plan = req.plan().map_err(value_error)?;
-    let mut sweep = options(opts)?;
-    sweep.brake = plan.brake;
-    let o = IdentifyOptions {
-        n_tension: plan.points,
-        n_speed: plan.points,
-        max_designs: plan.designs,
-        grid: ip_grid(ip_step, theta_range, phi_range)?,
-        sweep,
-    };
+    req.ip_grid = ip_grid(ip_step, theta_range, phi_range)?;
+    req.options = options(opts)?;
     let rep = py
-        .allow_threads(|| identify_run(&plan.input, &o))
-        .map_err(value_error)?;
-    check_failures(
-        rep.failed_runs(),
-        0,
-        "in the sub-grid or the direct runs",
-        keep_going,
-    )?;
-    let dopts = DesignOptions {
-        grid: o.grid,
-        sweep: o.sweep,
-        ..DesignOptions::default()
-    };
-    let file_design = plan
-        .file_design
-        .as_ref()
-        .map(|m| py.allow_threads(|| evaluate_sweep(m, &plan.input.deployer, &plan.input.target, &dopts).0));
+        .allow_threads(|| api::identify::run(&req, &Control::quiet()))
+        .map_err(lib_error)?;
     #[derive(Serialize)]
     struct Out<'a> {
         constants: &'a str,
         report: &'a tetherdyn_analysis::short::design::IdentifyReport,
-        file_design: Option<tetherdyn_analysis::short::design::Evaluation>,
+        file_design: &'a Option<tetherdyn_analysis::short::design::Evaluation>,
     }
     json(&Out {
-        constants: &plan.constants,
-        report: &rep,
-        file_design,
+        constants: &rep.constants,
+        report: &rep.identify,
+        file_design: &rep.file_design,
     })
 }
 
@@ -1147,19 +1154,15 @@ fn flexible_map<'py>(
 
 // --- study, long_study (parity helper) ---
 //
-// `study` and `long_study` run the library calls of the CLI's `study` (crates/tetherdyn/src/
-// commands/study.rs, study/flexible.rs) and `long-study` (commands/long_study.rs). The rules
-// below that still live in those CLI files are repeated here until they move into the library:
-// the --vary-* list rule (`study_list`), the static-friction check, the law-to-friction mapping,
-// the long-study list rule (`long_list`) and the CSV/JSON row formats (`StudyOutRow`,
-// `FlexStudyOutRow`, `LongStudyOutRow`).
+// `study` calls the command layer, as the CLI's `study` does (`tetherdyn_analysis::api::study`:
+// the lists, the rules and the rows are the library's). `long_study` runs the library calls of
+// the CLI's `long-study` (commands/long_study.rs). The rules below that still live in that CLI
+// file are repeated here until they move into the library: the long-study list rule
+// (`long_list`) and its CSV/JSON row format (`LongStudyOutRow`).
 
+use tetherdyn_analysis::api::study::VaryLists;
 use tetherdyn_analysis::long::{run_study as long_run_study, ModelKind, Study as LongStudy};
-use tetherdyn_analysis::short::study::{
-    one_at_a_time, run_study_braked, table_2_1_missions, DimFriction, Parameter, StudyRow, TABLE_2_1,
-};
 use tetherdyn_analysis::units::{parse as parse_unit, Dim};
-use tetherdyn_models::short::Brake;
 
 /// A list keyword (`vary_tension`, `speeds`, ...) as the CLI's comma-separated text: a string as
 /// given, a sequence of strings with units or SI numbers, or one number (a list of one).
@@ -1186,29 +1189,8 @@ fn list_text(v: &Bound<'_, PyAny>, field: &str) -> PyResult<String> {
     )))
 }
 
-/// The CLI's `study` list rule: 1 to 1000 comma-separated quantities, each > 0 (T0 >= 0).
-fn study_list(field: &str, text: &str, dim: Dim) -> PyResult<Vec<f64>> {
-    let v: Vec<f64> = text
-        .split(',')
-        .map(|s| parse_unit(s, dim).map_err(|e| value_error(format!("{field}: {e}"))))
-        .collect::<PyResult<_>>()?;
-    if v.is_empty() || v.len() > 1000 {
-        return Err(value_error(format!(
-            "{field}: give 1 to 1000 comma-separated values"
-        )));
-    }
-    let tension = field == "vary-tension";
-    for &x in &v {
-        if !(x.is_finite() && (x > 0.0 || (tension && x >= 0.0))) {
-            let rule = if tension { ">= 0" } else { "> 0" };
-            return Err(value_error(format!("{field}: values must be {rule}, got {x}")));
-        }
-    }
-    Ok(v)
-}
-
-/// The `vary_*` keywords given, by flag name (`vary-tension`), as text.
-fn study_lists(vary: &Bound<'_, PyDict>) -> PyResult<std::collections::BTreeMap<String, String>> {
+/// The `vary_*` keywords given, as the lists' text.
+fn study_lists(vary: &Bound<'_, PyDict>) -> PyResult<VaryLists> {
     const KEYS: [&str; 7] = [
         "vary_tension",
         "vary_mass",
@@ -1218,120 +1200,32 @@ fn study_lists(vary: &Bound<'_, PyDict>) -> PyResult<std::collections::BTreeMap<
         "vary_altitude",
         "vary_length",
     ];
-    let mut out = std::collections::BTreeMap::new();
+    let mut out = VaryLists::default();
     each_given(vary, |key, v| {
-        if !KEYS.contains(&key) {
-            return Err(value_error(format!(
-                "study: unknown field '{key}' (allowed: {})",
-                KEYS.join(", ")
-            )));
-        }
-        out.insert(flag(key), list_text(v, key)?);
+        let slot = match key {
+            "vary_tension" => &mut out.tension,
+            "vary_mass" => &mut out.mass,
+            "vary_mass_a" => &mut out.mass_a,
+            "vary_mass_b" => &mut out.mass_b,
+            "vary_speed" => &mut out.speed,
+            "vary_altitude" => &mut out.altitude,
+            "vary_length" => &mut out.length,
+            _ => {
+                return Err(value_error(format!(
+                    "study: unknown field '{key}' (allowed: {})",
+                    KEYS.join(", ")
+                )))
+            }
+        };
+        *slot = Some(list_text(v, key)?);
         Ok(())
     })?;
     Ok(out)
 }
 
-/// A fixed static friction must be at least every mission's sliding friction T0.
-fn check_static_friction<'a>(
-    static_friction_n: Option<f64>,
-    missions: impl Iterator<Item = &'a DimMission>,
-) -> PyResult<()> {
-    if let Some(f) = static_friction_n {
-        for c in missions {
-            if c.tension_n > f {
-                return Err(value_error(format!(
-                    "static-friction: must be >= every mission's T0 ({} mN), got {} mN",
-                    c.tension_n * 1e3,
-                    f * 1e3
-                )));
-            }
-        }
-    }
-    Ok(())
-}
-
-/// One row of `study`'s study.csv and `--json` (the dumbbell).
-#[derive(Serialize)]
-struct StudyOutRow {
-    varied: Option<Parameter>,
-    tension_mn: f64,
-    mass_kg: f64,
-    speed_ms: f64,
-    altitude_km: f64,
-    length_km: f64,
-    nd_tension: f64,
-    nd_speed: f64,
-    ad: f64,
-    pfd: f64,
-    ad_solid_angle: f64,
-    pfd_solid_angle: f64,
-    did_not_finish: usize,
-    held: usize,
-    #[serde(skip)]
-    failed: usize,
-    published_ad: Option<f64>,
-    published_pfd: Option<f64>,
-    ad_diff: Option<f64>,
-    pfd_diff: Option<f64>,
-}
-
-fn study_row(r: &StudyRow, varied: Option<Parameter>, published: Option<(f64, f64)>) -> StudyOutRow {
-    StudyOutRow {
-        varied,
-        tension_mn: r.tension_mn,
-        mass_kg: r.mass_kg,
-        speed_ms: r.speed_ms,
-        altitude_km: r.altitude_km,
-        length_km: r.length_km,
-        nd_tension: r.nd_tension,
-        nd_speed: r.nd_speed,
-        ad: r.ad,
-        pfd: r.pfd,
-        ad_solid_angle: r.ad_solid_angle,
-        pfd_solid_angle: r.pfd_solid_angle,
-        did_not_finish: r.did_not_finish,
-        held: r.summary.held,
-        failed: r.summary.failed,
-        published_ad: published.map(|p| p.0),
-        published_pfd: published.map(|p| p.1),
-        ad_diff: published.map(|p| r.ad - p.0),
-        pfd_diff: published.map(|p| r.pfd - p.1),
-    }
-}
-
-/// One row of `study --model flexible`'s study.csv and `--json`.
-#[derive(Serialize)]
-struct FlexStudyOutRow {
-    varied: &'static str,
-    tension_mn: f64,
-    mass_kg: f64,
-    speed_ms: f64,
-    altitude_km: f64,
-    length_km: f64,
-    nd_tension: f64,
-    nd_speed: f64,
-    ad: f64,
-    pfd: f64,
-    ad_solid_angle: f64,
-    pfd_solid_angle: f64,
-    did_not_finish: usize,
-    held: usize,
-    mass_a_kg: f64,
-    mass_b_kg: f64,
-    segments: usize,
-    max_tension_n: f64,
-    dumbbell_ad: f64,
-    dumbbell_pfd: f64,
-    dumbbell_ad_solid_angle: f64,
-    dumbbell_pfd_solid_angle: f64,
-    dumbbell_did_not_finish: usize,
-    #[serde(skip)]
-    failed: usize,
-}
-
 /// One-at-a-time parameter studies and Table 2.1 (`tetherdyn study`; a flexible mission runs
-/// `study --model flexible`): the rows of study.csv as JSON (the CLI's `--json`).
+/// `study --model flexible`): the rows of study.csv as JSON (the CLI's `--json`), from the
+/// command layer (`tetherdyn_analysis::api::study`).
 #[pyfunction]
 #[pyo3(signature = (fields, opts, vary, table_2_1=false, ip_step=None, theta_range=None, phi_range=None, keep_going=false))]
 #[allow(clippy::too_many_arguments)]
@@ -1346,303 +1240,50 @@ fn study<'py>(
     phi_range: Option<&Bound<'py, PyAny>>,
     keep_going: bool,
 ) -> PyResult<String> {
-    let lists = study_lists(vary)?;
-    if is_flexible(fields)? {
-        return flexible_study(
-            py,
-            fields,
-            opts,
-            &lists,
-            table_2_1,
-            (ip_step, theta_range, phi_range),
-            keep_going,
-        );
-    }
-    for f in ["vary-mass-a", "vary-mass-b"] {
-        if lists.contains_key(f) {
-            return Err(value_error(format!(
-                "{f}: only used by the flexible model (--model flexible); the dumbbell varies mbar with --vary-mass"
-            )));
-        }
-    }
-    let grid = ip_grid(ip_step, theta_range, phi_range)?;
-    let mut o = options(opts)?;
-    let (i, _note) = mission_input_with(fields, |m| {
-        if table_2_1 && m.constants.is_none() {
-            m.constants = Some("mantri2007".into());
-        }
-    })?;
-    let m = i.resolve_sweepable().map_err(value_error)?;
-    o.brake = m.brake;
-    let base = m
-        .dim
-        .clone()
-        .ok_or_else(|| value_error("study: needs a dimensional mission (not nd-tension/nd-speed)"))?;
-    let friction = match m.law {
-        TensionLaw::Constant { .. } => DimFriction::Constant,
-        TensionLaw::Quadratic { nd_k, .. } => DimFriction::Quadratic {
-            k_n_s2_m2: nd_k * base.mass_kg / base.length_m,
-        },
-        _ => {
-            return Err(value_error(
-                "law: study supports the constant, quadratic and barberpole laws",
-            ))
-        }
-    };
-    let mut vary = Vec::new();
-    for (p, dim, field) in [
-        (Parameter::Tension, Dim::Force, "vary-tension"),
-        (Parameter::Mass, Dim::Mass, "vary-mass"),
-        (Parameter::Speed, Dim::Speed, "vary-speed"),
-        (Parameter::Altitude, Dim::Length, "vary-altitude"),
-        (Parameter::Length, Dim::Length, "vary-length"),
-    ] {
-        if let Some(t) = lists.get(field) {
-            vary.push((p, study_list(field, t, dim)?));
-        }
-    }
-    if table_2_1 && !vary.is_empty() {
-        return Err(value_error("table-2-1: cannot be combined with --vary-* flags"));
-    }
-    let rows: Vec<StudyOutRow> = if table_2_1 {
-        let name = match fields.get_item("constants")? {
-            Some(v) if !v.is_none() => text(&v, "constants")?,
-            _ => "mantri2007".into(),
-        };
-        let body = tetherdyn_analysis::mission::constants_body(&name).map_err(value_error)?;
-        let missions = table_2_1_missions(&body);
-        check_static_friction(m.static_friction_n, missions.iter())?;
-        let res = py.allow_threads(|| run_study_braked(&missions, friction, m.static_friction_n, &grid, &o));
-        res.iter()
-            .zip(TABLE_2_1.iter())
-            .map(|(r, p)| study_row(r, None, Some((p.ad, p.pfd))))
-            .collect()
-    } else {
-        if vary.is_empty() {
-            return Err(value_error(
-                "study: give --table-2-1 or at least one --vary-tension/-mass/-speed/-altitude/-length list",
-            ));
-        }
-        let cases = one_at_a_time(&base, &vary);
-        for (p, c) in &cases {
-            c.validate().map_err(|e| {
-                let (flag, value) = match p {
-                    Parameter::Tension => ("vary-tension", format!("{} N", c.tension_n)),
-                    Parameter::Mass => ("vary-mass", format!("{} kg", c.mass_kg)),
-                    Parameter::Speed => ("vary-speed", format!("{} m/s", c.speed_m_s)),
-                    Parameter::Altitude => ("vary-altitude", format!("{} m", c.altitude_m)),
-                    Parameter::Length => ("vary-length", format!("{} m", c.length_m)),
-                };
-                value_error(format!("{flag}: the value {value} gives an invalid mission: {e}"))
-            })?;
-        }
-        check_static_friction(m.static_friction_n, cases.iter().map(|(_, c)| c))?;
-        let missions: Vec<_> = cases.iter().map(|(_, c)| c.clone()).collect();
-        let res = py.allow_threads(|| run_study_braked(&missions, friction, m.static_friction_n, &grid, &o));
-        res.iter()
-            .zip(&cases)
-            .map(|(r, (p, _))| study_row(r, Some(*p), None))
-            .collect()
-    };
-    let failed: usize = rows.iter().map(|r| r.failed).sum();
-    let first = rows
-        .iter()
-        .find(|r| r.failed > 0)
-        .map(|r| {
-            format!(
-                "the mission T0 = {} mN, mbar = {} kg, L'0 = {} m/s",
-                r.tension_mn, r.mass_kg, r.speed_ms
-            )
-        })
-        .unwrap_or_default();
-    check_failures(failed, rows.len() * grid.points().len(), &first, keep_going)?;
-    json(&rows)
-}
-
-/// `study --model flexible`.
-#[allow(clippy::type_complexity)]
-fn flexible_study<'py>(
-    py: Python<'py>,
-    fields: &Bound<'py, PyDict>,
-    opts: &Bound<'py, PyDict>,
-    lists: &std::collections::BTreeMap<String, String>,
-    table_2_1: bool,
-    ips: (
-        Option<f64>,
-        Option<&Bound<'py, PyAny>>,
-        Option<&Bound<'py, PyAny>>,
-    ),
-    keep_going: bool,
-) -> PyResult<String> {
-    let given = |k: &str| -> PyResult<bool> { Ok(opts.get_item(k)?.is_some_and(|v| !v.is_none())) };
-    refuse_dumbbell_numerics(
-        given("formulation")?,
-        given("method")?,
-        given("eps")?,
-        given("time_limit")?,
-    )
-    .map_err(value_error)?;
-    if table_2_1 {
-        return Err(value_error(
-            "table-2-1: the dumbbell's published table (mbar only); with --model flexible give --vary-* lists around a mission with mass-a and mass-b",
-        ));
-    }
-    if lists.contains_key("vary-mass") {
-        return Err(value_error(
-            "vary-mass: the flexible model varies an end mass: give --vary-mass-a or --vary-mass-b (mbar = ma mb/(ma+mb) follows)",
-        ));
-    }
-    let grid = ip_grid(ips.0, ips.1, ips.2)?;
-    let (base, _note) = mission_input(fields)?;
-    if base.law.as_deref() == Some("feedback") {
-        return Err(value_error("law: study supports the constant and quadratic laws"));
-    }
-    flex::resolve_mission(&base).map_err(value_error)?;
-    let mut vary = Vec::new();
-    for (p, dim) in [
-        (flex::FlexParameter::Tension, Dim::Force),
-        (flex::FlexParameter::MassA, Dim::Mass),
-        (flex::FlexParameter::MassB, Dim::Mass),
-        (flex::FlexParameter::Speed, Dim::Speed),
-        (flex::FlexParameter::Altitude, Dim::Length),
-        (flex::FlexParameter::Length, Dim::Length),
-    ] {
-        if let Some(t) = lists.get(&p.flag()) {
-            vary.push((p, study_list(&p.flag(), t, dim)?));
-        }
-    }
-    if vary.is_empty() {
-        return Err(value_error(
-            "study: give at least one --vary-tension/-mass-a/-mass-b/-speed/-altitude/-length list (--model flexible)",
-        ));
-    }
-    let mut cases = flex::one_at_a_time(&base, &vary).map_err(value_error)?;
+    let vary = study_lists(vary)?;
+    let flexible = is_flexible(fields)?;
     let (mut rtol, mut atol) = (None, None);
-    each_given(opts, |key, v| {
-        match key {
-            "rtol" => rtol = Some(number(v, key)?),
-            "atol" => atol = Some(number(v, key)?),
-            _ => {}
-        }
-        Ok(())
-    })?;
-    for (_, fm) in &mut cases {
-        if let Some(v) = rtol {
-            fm.input.rtol = v;
-        }
-        if let Some(v) = atol {
-            fm.input.atol = v;
-        }
-        fm.input.validate().map_err(value_error)?;
-    }
-    let res = py
-        .allow_threads(|| flex::study(&cases, &grid, &SweepOptions::default(), &|_| {}))
+    if flexible {
+        let given = |k: &str| -> PyResult<bool> { Ok(opts.get_item(k)?.is_some_and(|v| !v.is_none())) };
+        refuse_dumbbell_numerics(
+            given("formulation")?,
+            given("method")?,
+            given("eps")?,
+            given("time_limit")?,
+        )
         .map_err(value_error)?;
-    let rows: Vec<FlexStudyOutRow> = res
-        .iter()
-        .map(|r| {
-            let s = &r.row;
-            FlexStudyOutRow {
-                varied: r.varied.name(),
-                tension_mn: s.tension_mn,
-                mass_kg: s.mass_kg,
-                speed_ms: s.speed_ms,
-                altitude_km: s.altitude_km,
-                length_km: s.length_km,
-                nd_tension: s.nd_tension,
-                nd_speed: s.nd_speed,
-                ad: s.ad,
-                pfd: s.pfd,
-                ad_solid_angle: s.ad_solid_angle,
-                pfd_solid_angle: s.pfd_solid_angle,
-                did_not_finish: s.did_not_finish,
-                held: s.summary.held,
-                mass_a_kg: r.mass_a_kg,
-                mass_b_kg: r.mass_b_kg,
-                segments: r.segments,
-                max_tension_n: r.max_tension_n,
-                dumbbell_ad: r.dumbbell.ad,
-                dumbbell_pfd: r.dumbbell.pfd,
-                dumbbell_ad_solid_angle: r.dumbbell.ad_solid_angle,
-                dumbbell_pfd_solid_angle: r.dumbbell.pfd_solid_angle,
-                dumbbell_did_not_finish: r.dumbbell.did_not_finish,
-                failed: s.summary.failed,
+        each_given(opts, |key, v| {
+            match key {
+                "rtol" => rtol = Some(number(v, key)?),
+                "atol" => atol = Some(number(v, key)?),
+                _ => {}
             }
-        })
-        .collect();
-    let failed: usize = rows.iter().map(|r| r.failed).sum();
-    let first = rows
-        .iter()
-        .find(|r| r.failed > 0)
-        .map(|r| {
-            format!(
-                "the mission T0 = {} mN, ma = {} kg, mb = {} kg, L'0 = {} m/s",
-                r.tension_mn, r.mass_a_kg, r.mass_b_kg, r.speed_ms
-            )
-        })
-        .unwrap_or_default();
-    check_failures(failed, rows.len() * grid.points().len(), &first, keep_going)?;
-    json(&rows)
-}
-
-/// The grid's deployer law and brake (`grid --friction-k-nd`, `--brake`,
-/// `--nd-static-friction`): the CLI's rule (crates/tetherdyn/src/args/grid.rs) on `spec`, whose
-/// axes are set. `law` is Python's own keyword: "constant" or "quadratic" (which needs
-/// `friction_k_nd`); not given, `friction_k_nd` chooses, as on the CLI.
-fn grid_law_brake(
-    spec: &mut GridSpec,
-    law: Option<&str>,
-    brake: Option<&str>,
-    nd_static_friction: Option<f64>,
-) -> PyResult<()> {
-    match (law, spec.nd_k) {
-        (None, _) | (Some("constant"), None) | (Some("quadratic"), Some(_)) => {}
-        (Some("constant"), Some(_)) => {
-            return Err(value_error(
-                "friction-k-nd: only used by the quadratic law (the law is constant)",
-            ))
-        }
-        (Some("quadratic"), None) => {
-            return Err(value_error(
-                "friction-k-nd: the quadratic law needs k~ = k Lf/mbar (friction_k_nd)",
-            ))
-        }
-        (Some(other), _) => {
-            return Err(value_error(choices::unknown(
-                "law",
-                other,
-                &["constant", "quadratic"],
-            )))
-        }
+            Ok(())
+        })?;
     }
-    spec.options.brake = match brake.unwrap_or("locking") {
-        "locking" => {
-            if nd_static_friction.is_some() {
-                return Err(value_error(
-                    "nd-static-friction: only used by brake stick-slip (the brake is locking)",
-                ));
-            }
-            Brake::Locking
-        }
-        "stick-slip" => {
-            if let Some(v) = nd_static_friction {
-                if !(v.is_finite() && v >= spec.nd_tension.max && v <= 1e6) {
-                    return Err(value_error(format!(
-                        "nd-static-friction: must be in [the largest T~0 = {}, 1e6] (static friction is at least the sliding friction), got {v}",
-                        spec.nd_tension.max
-                    )));
-                }
-            }
-            Brake::StickSlip { nd_static_friction }
-        }
-        other => {
-            return Err(value_error(format!(
-                "brake: unknown brake '{other}' (allowed: {})",
-                choices::BRAKE.join(", ")
-            )))
-        }
+    let ip_grid = ip_grid(ip_step, theta_range, phi_range)?;
+    let options = if flexible {
+        SweepOptions::default()
+    } else {
+        options(opts)?
     };
-    Ok(())
+    let (mission, file) = mission_fields(fields)?;
+    let req = api::study::Request {
+        mission,
+        file,
+        flexible,
+        table_2_1,
+        vary,
+        ip_grid,
+        options,
+        rtol,
+        atol,
+        failures: failures(keep_going),
+    };
+    let rep = py
+        .allow_threads(|| api::study::run(&req, &Control::quiet()))
+        .map_err(lib_error)?;
+    json(&rep.rows)
 }
 
 /// The CLI's `long-study` list rule: comma-separated text, no empty item, at most 1000 values;

@@ -96,7 +96,13 @@ pub fn cancel_on_signal() -> tetherdyn_analysis::api::Cancel {
 
 /// Writes the figures of a complete grid (grid.csv and summary.json are the library's,
 /// `tetherdyn_analysis::api::grid`); `points` sorted by index.
-pub fn write_figures(dir: &Path, spec: &GridSpec, shard: Shard, points: &[(usize, Summary)], svg: bool) -> Result<()> {
+pub fn write_figures(
+    dir: &Path,
+    spec: &GridSpec,
+    shard: Shard,
+    points: &[(usize, Summary)],
+    svg: bool,
+) -> Result<()> {
     if shard.n == 1 {
         let g = GridResult::from_points(*spec, points.iter().copied()).map_err(|e| anyhow::anyhow!("{e}"))?;
         grid_figures(dir, "grid", &g, &figure_title(spec), svg)?;

@@ -198,8 +198,7 @@ where
 fn run_in_memory(req: &Request, ctl: &Control) -> Result<Report, Error> {
     let spec = &req.spec;
     let mut store = MemoryCheckpoint::default();
-    let run = compute(req, Vec::new(), &mut store, ctl)
-        .map_err(|e| crate::error::input(e.to_string()))?;
+    let run = compute(req, Vec::new(), &mut store, ctl).map_err(|e| crate::error::input(e.to_string()))?;
     if !run.is_complete() {
         return Err(Error::interrupted(format!(
             "interrupted: {} of {} points computed",
@@ -229,7 +228,12 @@ fn run_in_memory(req: &Request, ctl: &Control) -> Result<Report, Error> {
 }
 
 /// The failure policy over the grid's points, naming the first failed point.
-fn check_failures(spec: &GridSpec, points: &[(usize, Summary)], f: &Failures, ctl: &Control) -> Result<(), Error> {
+fn check_failures(
+    spec: &GridSpec,
+    points: &[(usize, Summary)],
+    f: &Failures,
+    ctl: &Control,
+) -> Result<(), Error> {
     let failed: usize = points.iter().map(|(_, s)| s.failed).sum();
     let Some((i, _)) = points.iter().find(|(_, s)| s.failed > 0) else {
         return Ok(());

@@ -128,10 +128,9 @@ fn friction(m: &Resolved, base: &DimMission) -> Result<DimFriction, Error> {
         TensionLaw::Quadratic { nd_k, .. } => Ok(DimFriction::Quadratic {
             k_n_s2_m2: nd_k * base.mass_kg / base.length_m,
         }),
-        TensionLaw::Feedback { .. } | TensionLaw::Reference { .. } => Err(input(
-            "law: study supports the constant, quadratic and barberpole laws",
-        )
-        .into()),
+        TensionLaw::Feedback { .. } | TensionLaw::Reference { .. } => {
+            Err(input("law: study supports the constant, quadratic and barberpole laws").into())
+        }
     }
 }
 
@@ -230,7 +229,10 @@ fn dumbbell(req: &Request, ctl: &Control) -> Result<Report, Error> {
             )
         })
         .unwrap_or_default();
-    if let Some(w) = req.failures.check(failed, rows.len() * grid.points().len(), &first)? {
+    if let Some(w) = req
+        .failures
+        .check(failed, rows.len() * grid.points().len(), &first)?
+    {
         ctl.note(&w);
     }
     Ok(Report {
@@ -312,7 +314,9 @@ fn flexible(req: &Request, ctl: &Control) -> Result<Report, Error> {
     let n_ips = grid.points().len();
     ctl.cancel.check("interrupted: the study did not run")?;
     ctl.observer.start("study", (n_ips * cases.len()) as u64, "IPs");
-    let res = flex::study(&cases, grid, &SweepOptions::default(), &|k| ctl.observer.advance(k as u64));
+    let res = flex::study(&cases, grid, &SweepOptions::default(), &|k| {
+        ctl.observer.advance(k as u64)
+    });
     ctl.observer.finish();
     let rows: Vec<FlexStudyCsvRow> = res?.iter().map(flex_study_row).collect();
     let failed: usize = rows.iter().map(|r| r.failed).sum();

@@ -238,6 +238,65 @@ impl GridSpec {
         Ok(())
     }
 
+    /// Checks the deployer law by name against `nd_k`: `constant` (no `nd_k`) or `quadratic`
+    /// (which needs `nd_k`); `None` lets `nd_k` choose, as the CLI's `--friction-k-nd` does.
+    pub fn check_law(&self, law: Option<&str>) -> Result<(), crate::InputError> {
+        use crate::error::input;
+        match (law, self.nd_k) {
+            (None, _) | (Some("constant"), None) | (Some("quadratic"), Some(_)) => Ok(()),
+            (Some("constant"), Some(_)) => Err(input(
+                "friction-k-nd: only used by the quadratic law (the law is constant)",
+            )),
+            (Some("quadratic"), None) => Err(input(
+                "friction-k-nd: the quadratic law needs k~ = k Lf/mbar (friction_k_nd)",
+            )),
+            (Some(other), _) => Err(crate::fields::choices::unknown(
+                "law",
+                other,
+                &["constant", "quadratic"],
+            )),
+        }
+    }
+
+    /// Sets the brake at L' = 0 by name: `locking` (the default) or `stick-slip`, whose static
+    /// friction T~s, the same at every point, must lie in [the largest T~0, 1e6] (`None`: T~s =
+    /// T~0 at each point). The axes must be set first.
+    pub fn set_brake(
+        &mut self,
+        brake: Option<&str>,
+        nd_static_friction: Option<f64>,
+    ) -> Result<(), crate::InputError> {
+        use crate::error::input;
+        self.options.brake = match brake.unwrap_or("locking") {
+            "locking" => {
+                if nd_static_friction.is_some() {
+                    return Err(input(
+                        "nd-static-friction: only used by brake stick-slip (the brake is locking)",
+                    ));
+                }
+                tetherdyn_models::short::Brake::Locking
+            }
+            "stick-slip" => {
+                if let Some(v) = nd_static_friction {
+                    if !(v.is_finite() && v >= self.nd_tension.max && v <= 1e6) {
+                        return Err(input(format!(
+                            "nd-static-friction: must be in [the largest T~0 = {}, 1e6] (static friction is at least the sliding friction), got {v}",
+                            self.nd_tension.max
+                        )));
+                    }
+                }
+                tetherdyn_models::short::Brake::StickSlip { nd_static_friction }
+            }
+            other => {
+                return Err(input(format!(
+                    "brake: unknown brake '{other}' (allowed: {})",
+                    crate::fields::choices::BRAKE.join(", ")
+                )))
+            }
+        };
+        Ok(())
+    }
+
     /// Number of grid points.
     pub fn len(&self) -> usize {
         self.nd_tension.points * self.nd_speed.points

@@ -154,6 +154,7 @@ impl MissionArgs {
     }
 
     /// The flags over the mission file, and the file's deprecation note.
+    #[allow(dead_code)] // no command left on this path (the merger removes it once none is)
     pub fn input(&self) -> Result<(MissionInput, Option<String>)> {
         self.input_with(|_| {})
     }
@@ -186,6 +187,7 @@ impl MissionArgs {
 
     /// Resolves flags (and file) into a mission; missing everything gives the default mission.
     /// Refuses the prescribed law, which only `deploy` runs (see [`MissionArgs::resolve_input_for_deploy`]).
+    #[allow(dead_code)] // no command left on this path (the merger removes it once none is)
     pub fn resolve(&self) -> Result<Resolved> {
         let (i, note) = self.input()?;
         let r = i.resolve_sweepable()?;

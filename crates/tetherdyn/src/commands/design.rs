@@ -7,27 +7,21 @@
 //! [`tetherdyn_analysis::short::design`] for the definitions). Writes the sub-grid figures and the
 //! deployment maps before and after each change (Figs. 2.20–2.22).
 
-use crate::args::mission::{constants_line, fmt_num, MissionArgs};
+use crate::args::mission::{fmt_num, MissionArgs};
 use crate::args::num::{IpArgs, NumArgs};
 use crate::args::ranges::RangeArgs;
 use crate::design_tables::{print_subgrid, shown, subgrid_csv, RangesOut};
-use crate::error::input;
-use crate::input_bail;
+use crate::grid_store::{failures, Shown};
 use crate::outln;
 use crate::output::OutputArgs;
 use crate::output::{num, num_sig, out_dir, short, write_atomic};
 use anyhow::Result;
 use serde::Serialize;
-use tetherdyn_analysis::short::design::{
-    design, design_inputs, evaluate_sweep, linspace, nd_ranges, subgrid, zoom_axis, DesignOptions,
-    Evaluation, IdentifyInput, Parameter, Recommendation, SubGrid, Target,
-};
-use tetherdyn_analysis::short::sweep::SweepOptions;
+use tetherdyn_analysis::api::design::{Report, Request};
+use tetherdyn_analysis::api::{self, Cancel, Control};
+use tetherdyn_analysis::short::design::{Evaluation, Parameter, Recommendation, SubGrid, Target};
 use tetherdyn_figures::figures::deployment_maps;
 use tetherdyn_figures::heatmap::{subgrid_figures, Mark};
-
-/// Points per axis of the operating-box grid.
-const SPACE_POINTS: usize = 13;
 use tetherdyn_models::short::{DimMission, TensionLaw};
 
 /// What `design --help` says about the search (the assumption behind the bisection).
@@ -177,122 +171,133 @@ fn describe(e: &Evaluation) -> String {
     )
 }
 
-/// Runs the subcommand.
+/// Runs the subcommand: the flags to the command layer's request
+/// ([`tetherdyn_analysis::api::design`]), then the files and the report.
 pub fn run(args: Args) -> Result<()> {
     crate::output::check_given(args.output.out.as_deref())?;
-    let start_time = std::time::Instant::now();
-    let m = args.mission.resolve()?;
-    let (dim, deployer, ranges, target) = design_inputs(&m, &args.ranges.request())?;
-    let zoom = args.zoom.unwrap_or(1.25);
-    if !(zoom.is_finite() && zoom > 1.0 && zoom <= 100.0) {
-        input_bail!("zoom: must be in (1, 100], got {zoom}");
-    }
-    let n_sub = args.subgrid_points.unwrap_or(9);
-    if !(1..=41).contains(&n_sub) {
-        input_bail!("subgrid-points: must be in [1, 41], got {n_sub}");
-    }
-    let opts = DesignOptions {
-        grid: args.ips.grid()?,
-        sweep: SweepOptions {
-            brake: m.brake,
-            ..args.num.options()?
-        },
-        static_friction_n: m.static_friction_n,
-        ..DesignOptions::default()
+    let req = Request {
+        mission: args.mission.flags()?,
+        file: args.mission.mission.clone(),
+        ranges: args.ranges.request(),
+        zoom: args.zoom,
+        subgrid_points: args.subgrid_points,
+        ip_grid: args.ips.grid()?,
+        options: args.num.options()?,
+        failures: failures(args.num.keep_going),
+        subgrids: true,
+        maps: true,
     };
     args.num.install_threads()?;
-
-    let rep = design(&dim, &deployer, &ranges, &target, &opts).map_err(|e| input(e.to_string()))?;
-    args.num
-        .check_failures(rep.failed_runs(), 0, "in the design's direct runs")?;
-    let s = &rep.start;
-    let ts = zoom_axis(s.nd_tension, zoom, n_sub);
-    let vs = zoom_axis(s.nd_speed, zoom, n_sub);
-    let law = m.law;
-    let law_at = move |t: f64, _v: f64| match law {
-        TensionLaw::Quadratic { nd_k, .. } => TensionLaw::Quadratic { nd_tension: t, nd_k },
-        _ => TensionLaw::Constant { nd_tension: t },
+    let shown = Shown::new(args.output.json, None);
+    let rep = api::design::run(&req, &Control::new(Cancel::new(), &shown))?;
+    let (sg, space) = match (&rep.subgrid, &rep.space) {
+        (Some(a), Some(b)) => (a, b),
+        _ => unreachable!("the CLI asks for the sub-grids"),
     };
-    let sg = subgrid(&ts, &vs, &law_at, &target, &opts.grid, &opts.sweep);
-    // The whole operating box (and the mission) at this h and Lf, where the changes lead.
-    let box_nd = nd_ranges(&IdentifyInput {
-        altitude_m: dim.altitude_m,
-        length_m: dim.length_m,
-        body: dim.body.clone(),
-        deployer,
-        ranges,
-        target,
-    });
-    let space = subgrid(
-        &linspace(
-            box_nd.nd_tension.min.min(s.nd_tension),
-            box_nd.nd_tension.max.max(s.nd_tension),
-            SPACE_POINTS,
-        ),
-        &linspace(
-            box_nd.nd_speed.min.min(s.nd_speed),
-            box_nd.nd_speed.max.max(s.nd_speed),
-            SPACE_POINTS,
-        ),
-        &law_at,
-        &target,
-        &opts.grid,
-        &opts.sweep,
-    );
-    let recs: Vec<RecommendationOut> = rep.recommendations.iter().map(RecommendationOut::from).collect();
-    let runtime = start_time.elapsed().as_secs_f64();
-
     let dir = out_dir(args.output.out.as_deref(), "design")?;
-    write_atomic(&dir.join("subgrid.csv"), &subgrid_csv(&sg)?)?;
+    let written = write_figures(&dir, &rep, args.output.svg)?;
+    let s = &rep.design.start;
+    let out = DesignOut {
+        label: &rep.label,
+        mission: &rep.mission,
+        law: rep.law,
+        nd_speed: s.nd_speed,
+        nd_tension: s.nd_tension,
+        ad: s.ad,
+        pfd: s.pfd,
+        did_not_finish: s.did_not_finish,
+        target: rep.target,
+        meets_target: s.meets,
+        ranges: RangesOut::from(&rep.ranges),
+        subgrid: sg,
+        space_subgrid: space,
+        recommendations: rep
+            .design
+            .recommendations
+            .iter()
+            .map(RecommendationOut::from)
+            .collect(),
+        runtime_s: rep.runtime_s,
+    };
+    write_atomic(
+        &dir.join("design.json"),
+        serde_json::to_string_pretty(&out)?.as_bytes(),
+    )?;
+    if args.output.json {
+        outln!("{}", serde_json::to_string(&out)?)?;
+        return Ok(());
+    }
+    print_head(&rep)?;
+    outln!()?;
+    print_subgrid(sg, &rep.target)?;
+    outln!()?;
+    print_recommendations(&rep, &out.recommendations)?;
+    outln!()?;
+    outln!("runtime   {} s", num(rep.runtime_s, 2))?;
+    outln!(
+        "wrote     {}/design.json, subgrid.csv, subgrid_ad.png, subgrid_pfd.png, space_ad.png, space_pfd.png, {}",
+        dir.display(),
+        written.join(", ")
+    )?;
+    Ok(())
+}
+
+/// Writes subgrid.csv, the sub-grid and operating-box figures and the deployment maps; returns
+/// the maps' file names.
+fn write_figures(dir: &std::path::Path, rep: &Report, svg: bool) -> Result<Vec<String>> {
+    let (Some(sg), Some(space)) = (&rep.subgrid, &rep.space) else {
+        return Ok(Vec::new());
+    };
+    let s = &rep.design.start;
+    write_atomic(&dir.join("subgrid.csv"), &subgrid_csv(sg)?)?;
     let mut marks = vec![Mark {
         nd_speed: s.nd_speed,
         nd_tension: s.nd_tension,
         label: "mission".into(),
     }];
-    for r in rep.recommendations.iter().filter(|r| r.reachable) {
+    for r in rep.design.recommendations.iter().filter(|r| r.reachable) {
         marks.push(Mark {
             nd_speed: r.result.nd_speed,
             nd_tension: r.result.nd_tension,
             label: r.parameter.as_str().into(),
         });
     }
+    let zoom = rep.zoom;
     let title = format!(
         "Sub-grid around (L~'0 = {:.3}, T~0 = {:.3}), x/{zoom}..x*{zoom}",
         s.nd_speed, s.nd_tension
     );
-    subgrid_figures(&dir, "subgrid", &sg, &title, &marks, args.output.svg)?;
+    subgrid_figures(dir, "subgrid", sg, &title, &marks, svg)?;
     subgrid_figures(
-        &dir,
+        dir,
         "space",
-        &space,
+        space,
         &format!(
             "Operating box at h={} km, Lf={} km, with the mission and the reachable changes",
-            fmt_num(dim.altitude_m / 1e3),
-            fmt_num(dim.length_m / 1e3)
+            fmt_num(rep.mission.altitude_m / 1e3),
+            fmt_num(rep.mission.length_m / 1e3)
         ),
         &marks,
-        args.output.svg,
+        svg,
     )?;
-    let (_, before) = evaluate_sweep(&dim, &deployer, &target, &opts);
-    deployment_maps(
-        &dir,
-        "before",
-        &before,
-        &format!(
-            "Before: {} (L~'0={:.3}, T~0={:.3})",
-            describe(s),
-            s.nd_speed,
-            s.nd_tension
-        ),
-        args.output.svg,
-    )?;
-    let mut written = vec!["before_map.png".to_string()];
-    for r in &rep.recommendations {
-        let moved = r.changes.iter().any(|c| c.to_si != c.from_si);
-        if !moved {
-            continue;
-        }
-        let (_, sw) = evaluate_sweep(&r.result.mission, &deployer, &target, &opts);
+    let mut written = Vec::new();
+    if let Some(before) = &rep.before {
+        deployment_maps(
+            dir,
+            "before",
+            before,
+            &format!(
+                "Before: {} (L~'0={:.3}, T~0={:.3})",
+                describe(s),
+                s.nd_speed,
+                s.nd_tension
+            ),
+            svg,
+        )?;
+        written.push("before_map.png".to_string());
+    }
+    for (k, sw) in &rep.after {
+        let r = &rep.design.recommendations[*k];
         let what = if r.reachable {
             "After"
         } else {
@@ -300,9 +305,9 @@ pub fn run(args: Args) -> Result<()> {
         };
         let base = format!("after_{}", r.parameter.as_str());
         deployment_maps(
-            &dir,
+            dir,
             &base,
-            &sw,
+            sw,
             &format!(
                 "{what}, {}: {} (L~'0={:.3}, T~0={:.3})",
                 r.parameter.as_str(),
@@ -310,38 +315,19 @@ pub fn run(args: Args) -> Result<()> {
                 r.result.nd_speed,
                 r.result.nd_tension
             ),
-            args.output.svg,
+            svg,
         )?;
         written.push(format!("{base}_map.png"));
     }
-    let out = DesignOut {
-        label: &m.label,
-        mission: &dim,
-        law: m.law,
-        nd_speed: s.nd_speed,
-        nd_tension: s.nd_tension,
-        ad: s.ad,
-        pfd: s.pfd,
-        did_not_finish: s.did_not_finish,
-        target,
-        meets_target: s.meets,
-        ranges: RangesOut::from(&ranges),
-        subgrid: &sg,
-        space_subgrid: &space,
-        recommendations: recs,
-        runtime_s: runtime,
-    };
-    write_atomic(
-        &dir.join("design.json"),
-        serde_json::to_string_pretty(&out)?.as_bytes(),
-    )?;
+    Ok(written)
+}
 
-    if args.output.json {
-        outln!("{}", serde_json::to_string(&out)?)?;
-        return Ok(());
-    }
-    outln!("mission   {}", m.label)?;
-    outln!("constants {}", constants_line(&m))?;
+/// Prints the mission, its point, its AD and PFD, the target and the ranges.
+fn print_head(rep: &Report) -> Result<()> {
+    let s = &rep.design.start;
+    let (target, ranges) = (&rep.target, &rep.ranges);
+    outln!("mission   {}", rep.label)?;
+    outln!("constants {}", rep.constants)?;
     outln!(
         "point     (L~'0 = {}, T~0 = {})",
         num_sig(s.nd_speed, 4, 3),
@@ -364,11 +350,15 @@ pub fn run(args: Args) -> Result<()> {
         fmt_num(ranges.speed_m_s.min),
         fmt_num(ranges.speed_m_s.max)
     )?;
-    outln!()?;
-    print_subgrid(&sg, &target)?;
-    outln!()?;
+    Ok(())
+}
+
+/// Prints the recommendations, each verified by a direct run.
+fn print_recommendations(rep: &Report, outs: &[RecommendationOut]) -> Result<()> {
+    let s = &rep.design.start;
+    let ranges = &rep.ranges;
     outln!("recommendations (each verified by a direct run):")?;
-    for (r, o) in rep.recommendations.iter().zip(&out.recommendations) {
+    for (r, o) in rep.design.recommendations.iter().zip(outs) {
         let what = match r.parameter {
             Parameter::Speed => "raise L'0",
             Parameter::Tension => "lower T0",
@@ -450,12 +440,5 @@ pub fn run(args: Args) -> Result<()> {
             )?;
         }
     }
-    outln!()?;
-    outln!("runtime   {} s", num(runtime, 2))?;
-    outln!(
-        "wrote     {}/design.json, subgrid.csv, subgrid_ad.png, subgrid_pfd.png, space_ad.png, space_pfd.png, {}",
-        dir.display(),
-        written.join(", ")
-    )?;
     Ok(())
 }

@@ -3,11 +3,11 @@
 //! them (Fig. 2.23), the region meeting the target and concrete dimensional designs ranked by
 //! margin, each verified by a direct run (definitions in [`tetherdyn_analysis::short::design`]).
 
-use crate::args::mission::{body_constants, fmt_num, DeployerArgs, MissionArgs};
+use crate::args::mission::{fmt_num, DeployerArgs, MissionArgs};
 use crate::args::num::{IpArgs, NumArgs};
 use crate::args::ranges::RangeArgs;
 use crate::design_tables::{print_subgrid, subgrid_csv, RangesOut};
-use crate::error::input;
+use crate::grid_store::{failures, Shown};
 use crate::outln;
 use crate::output::OutputArgs;
 use crate::output::{num, num_sig, short};
@@ -15,10 +15,9 @@ use crate::output::{out_dir, write_atomic};
 use anyhow::Result;
 use serde::Serialize;
 use std::path::PathBuf;
-use tetherdyn_analysis::short::design::{
-    evaluate_sweep, identify, Deployer, DesignOptions, IdentifyOptions, IdentifyRequest, SubGrid, Target,
-};
-use tetherdyn_analysis::short::sweep::SweepOptions;
+use tetherdyn_analysis::api::identify::{Report, Request};
+use tetherdyn_analysis::api::{self, Cancel, Control};
+use tetherdyn_analysis::short::design::{Deployer, SubGrid, Target};
 use tetherdyn_figures::figures::deployment_maps;
 use tetherdyn_figures::heatmap::{subgrid_figures, Mark};
 
@@ -142,71 +141,70 @@ fn fmt_k(k: f64) -> String {
     crate::output::sig_trimmed(k, 6)
 }
 
-/// Runs the subcommand.
+/// Runs the subcommand: the flags to the command layer's request
+/// ([`tetherdyn_analysis::api::identify`]), then the files and the report.
 pub fn run(args: Args) -> Result<()> {
     crate::output::check_given(args.output.out.as_deref())?;
-    let start_time = std::time::Instant::now();
     // The mission file (if any) supplies h, Lf, constants, the law and its own design; the law
     // flags are resolved exactly as for `design` (flags over the file).
-    let (mission, note) = MissionArgs {
+    let margs = MissionArgs {
         mission: args.mission.clone(),
         deployer: args.deployer.clone(),
         ..MissionArgs::default()
-    }
-    .input()?;
-    let plan = IdentifyRequest {
-        mission,
-        from_file: args.mission.is_some(),
+    };
+    let req = Request {
+        mission: margs.flags()?,
+        file: args.mission.clone(),
         altitude: args.altitude.clone(),
         length: args.length.clone(),
         constants: args.constants.clone(),
         ranges: args.ranges.request(),
         subgrid_points: args.subgrid_points,
         designs: args.designs,
-    }
-    .plan()?;
-    if let Some(note) = note {
-        crate::errln!("{note}")?;
-    }
-    let input_ = plan.input;
-    let (altitude_m, length_m, body, deployer, target, ranges, constants) = (
-        input_.altitude_m,
-        input_.length_m,
-        input_.body.clone(),
-        input_.deployer,
-        input_.target,
-        input_.ranges,
-        plan.constants.clone(),
-    );
-    let opts = IdentifyOptions {
-        n_tension: plan.points,
-        n_speed: plan.points,
-        max_designs: plan.designs,
-        grid: args.ips.grid()?,
-        sweep: SweepOptions {
-            brake: plan.brake,
-            ..args.num.options()?
-        },
+        ip_grid: args.ips.grid()?,
+        options: args.num.options()?,
+        failures: failures(args.num.keep_going),
+        maps: true,
     };
     args.num.install_threads()?;
-    let rep = identify(&input_, &opts).map_err(|e| input(e.to_string()))?;
-    args.num
-        .check_failures(rep.failed_runs(), 0, "in the sub-grid or the direct runs")?;
-    let dopts = DesignOptions {
-        grid: opts.grid,
-        sweep: opts.sweep,
-        ..DesignOptions::default()
-    };
-    // The file's own design, moved to this h, Lf and constants.
-    let file_eval = plan
-        .file_design
-        .as_ref()
-        .map(|m| evaluate_sweep(m, &deployer, &target, &dopts));
-    let runtime = start_time.elapsed().as_secs_f64();
-
+    let shown = Shown::new(args.output.json, None);
+    let rep = api::identify::run(&req, &Control::new(Cancel::new(), &shown))?;
     let dir = out_dir(args.output.out.as_deref(), "identify")?;
-    write_atomic(&dir.join("subgrid.csv"), &subgrid_csv(&rep.subgrid)?)?;
-    let mut marks: Vec<Mark> = rep
+    let written = write_figures(&dir, &rep, args.output.svg)?;
+    let out = identify_out(&rep);
+    write_atomic(
+        &dir.join("identify.json"),
+        serde_json::to_string_pretty(&out)?.as_bytes(),
+    )?;
+    if args.output.json {
+        outln!("{}", serde_json::to_string(&out)?)?;
+        return Ok(());
+    }
+    print_head(&rep)?;
+    outln!()?;
+    print_subgrid(&rep.identify.subgrid, &rep.input.target)?;
+    outln!()?;
+    print_region(&rep)?;
+    outln!()?;
+    print_designs(&rep, &out)?;
+    outln!()?;
+    outln!("runtime   {} s", num(rep.runtime_s, 2))?;
+    outln!(
+        "wrote     {}/identify.json, subgrid.csv, subgrid_ad.png, subgrid_pfd.png{}{}",
+        dir.display(),
+        if written.is_empty() { "" } else { ", " },
+        written.join(", ")
+    )?;
+    Ok(())
+}
+
+/// Writes subgrid.csv, the sub-grid figures and the deployment maps of the best design and the
+/// file's design; returns the maps' file names.
+fn write_figures(dir: &std::path::Path, rep: &Report, svg: bool) -> Result<Vec<&'static str>> {
+    let r = &rep.identify;
+    let (altitude_m, length_m) = (rep.input.altitude_m, rep.input.length_m);
+    write_atomic(&dir.join("subgrid.csv"), &subgrid_csv(&r.subgrid)?)?;
+    let mut marks: Vec<Mark> = r
         .designs
         .iter()
         .enumerate()
@@ -216,14 +214,14 @@ pub fn run(args: Args) -> Result<()> {
             label: format!("#{}", i + 1),
         })
         .collect();
-    if let Some((e, _)) = &file_eval {
+    if let Some(e) = &rep.file_design {
         marks.push(Mark {
             nd_speed: e.nd_speed,
             nd_tension: e.nd_tension,
             label: "file".into(),
         });
     }
-    let nr = rep.nd_ranges;
+    let nr = r.nd_ranges;
     let title = format!(
         "Identification: h={} km, Lf={} km; T~0 in [{:.3}, {:.3}], L~'0 in [{:.4}, {:.4}]",
         fmt_num(altitude_m / 1e3),
@@ -233,15 +231,13 @@ pub fn run(args: Args) -> Result<()> {
         nr.nd_speed.min,
         nr.nd_speed.max
     );
-    subgrid_figures(&dir, "subgrid", &rep.subgrid, &title, &marks, args.output.svg)?;
+    subgrid_figures(dir, "subgrid", &r.subgrid, &title, &marks, svg)?;
     let mut written = Vec::new();
-    if let Some(best) = rep.designs.first() {
-        let m = &best.verified.mission;
-        let (_, sw) = evaluate_sweep(m, &deployer, &target, &dopts);
+    if let (Some(best), Some(sw)) = (r.designs.first(), &rep.best_sweep) {
         deployment_maps(
-            &dir,
+            dir,
             "best_design",
-            &sw,
+            sw,
             &format!(
                 "Design #1: T0={} mN, mbar={} kg, L'0={} m/s (L~'0={:.3}, T~0={:.3})",
                 fmt_num(best.tension_n * 1e3),
@@ -250,13 +246,13 @@ pub fn run(args: Args) -> Result<()> {
                 best.verified.nd_speed,
                 best.verified.nd_tension
             ),
-            args.output.svg,
+            svg,
         )?;
         written.push("best_design_map.png");
     }
-    if let Some((e, sw)) = &file_eval {
+    if let (Some(e), Some(sw)) = (&rep.file_design, &rep.file_sweep) {
         deployment_maps(
-            &dir,
+            dir,
             "file_design",
             sw,
             &format!(
@@ -267,11 +263,18 @@ pub fn run(args: Args) -> Result<()> {
                 e.nd_speed,
                 e.nd_tension
             ),
-            args.output.svg,
+            svg,
         )?;
         written.push("file_design_map.png");
     }
-    let designs: Vec<DesignOut> = rep
+    Ok(written)
+}
+
+/// identify.json and `--json`.
+fn identify_out(rep: &Report) -> IdentifyOut<'_> {
+    let r = &rep.identify;
+    let nr = r.nd_ranges;
+    let designs: Vec<DesignOut> = r
         .designs
         .iter()
         .enumerate()
@@ -288,18 +291,18 @@ pub fn run(args: Args) -> Result<()> {
             meets_target: d.verified.meets,
         })
         .collect();
-    let out = IdentifyOut {
-        altitude_km: altitude_m / 1e3,
-        length_km: length_m / 1e3,
-        constants: &constants,
-        deployer,
-        target,
-        ranges: RangesOut::from(&ranges),
+    IdentifyOut {
+        altitude_km: rep.input.altitude_m / 1e3,
+        length_km: rep.input.length_m / 1e3,
+        constants: &rep.constants,
+        deployer: rep.input.deployer,
+        target: rep.input.target,
+        ranges: RangesOut::from(&rep.input.ranges),
         nd_tension_range: [nr.nd_tension.min, nr.nd_tension.max],
         nd_speed_range: [nr.nd_speed.min, nr.nd_speed.max],
-        subgrid: &rep.subgrid,
-        n_meeting: rep.n_meeting,
-        region: rep
+        subgrid: &r.subgrid,
+        n_meeting: r.n_meeting,
+        region: r
             .subgrid
             .points
             .iter()
@@ -310,20 +313,20 @@ pub fn run(args: Args) -> Result<()> {
             })
             .collect(),
         designs,
-        rejected_on_verification: rep.rejected_on_verification,
+        rejected_on_verification: r.rejected_on_verification,
         best: BestOut {
-            tension_mn: rep.best.tension_n * 1e3,
-            mass_kg: rep.best.mass_kg,
-            speed_ms: rep.best.speed_m_s,
-            nd_tension: rep.best.verified.nd_tension,
-            nd_speed: rep.best.verified.nd_speed,
-            ad: rep.best.verified.ad,
-            pfd: rep.best.verified.pfd,
-            meets_target: rep.best.verified.meets,
-            grid_ad: rep.best.grid.ad,
-            grid_pfd: rep.best.grid.pfd,
+            tension_mn: r.best.tension_n * 1e3,
+            mass_kg: r.best.mass_kg,
+            speed_ms: r.best.speed_m_s,
+            nd_tension: r.best.verified.nd_tension,
+            nd_speed: r.best.verified.nd_speed,
+            ad: r.best.verified.ad,
+            pfd: r.best.verified.pfd,
+            meets_target: r.best.verified.meets,
+            grid_ad: r.best.grid.ad,
+            grid_pfd: r.best.grid.pfd,
         },
-        file_design: file_eval.as_ref().map(|(e, _)| FileDesignOut {
+        file_design: rep.file_design.as_ref().map(|e| FileDesignOut {
             tension_mn: e.mission.tension_n * 1e3,
             mass_kg: e.mission.mass_kg,
             speed_ms: e.mission.speed_m_s,
@@ -333,17 +336,15 @@ pub fn run(args: Args) -> Result<()> {
             pfd: e.pfd,
             meets_target: e.meets,
         }),
-        runtime_s: runtime,
-    };
-    write_atomic(
-        &dir.join("identify.json"),
-        serde_json::to_string_pretty(&out)?.as_bytes(),
-    )?;
-    if args.output.json {
-        outln!("{}", serde_json::to_string(&out)?)?;
-        return Ok(());
+        runtime_s: rep.runtime_s,
     }
-    let law = match deployer {
+}
+
+/// Prints the mission, the constants, the ranges and their nondimensional box.
+fn print_head(rep: &Report) -> Result<()> {
+    let ranges = &rep.input.ranges;
+    let nr = rep.identify.nd_ranges;
+    let law = match rep.input.deployer {
         Deployer::Constant => "constant".to_string(),
         Deployer::Quadratic { k_n_s2_per_m2 } => {
             format!("quadratic (k = {} N s^2/m^2)", fmt_k(k_n_s2_per_m2))
@@ -351,10 +352,10 @@ pub fn run(args: Args) -> Result<()> {
     };
     outln!(
         "mission   h = {} km, Lf = {} km, deployer {law}",
-        fmt_num(altitude_m / 1e3),
-        fmt_num(length_m / 1e3),
+        fmt_num(rep.input.altitude_m / 1e3),
+        fmt_num(rep.input.length_m / 1e3),
     )?;
-    outln!("constants {}", body_constants(&body, false))?;
+    outln!("constants {}", rep.constants_line)?;
     outln!(
         "ranges    T0 [{}, {}] mN, mbar [{}, {}] kg, L'0 [{}, {}] m/s",
         fmt_num(ranges.tension_n.min * 1e3),
@@ -371,10 +372,13 @@ pub fn run(args: Args) -> Result<()> {
         num_sig(nr.nd_speed.min, 4, 3),
         num_sig(nr.nd_speed.max, 4, 3)
     )?;
-    outln!()?;
-    print_subgrid(&rep.subgrid, &target)?;
-    outln!()?;
-    let region: Vec<_> = rep.subgrid.points.iter().filter(|p| p.meets).collect();
+    Ok(())
+}
+
+/// Prints the region of the sub-grid meeting the target.
+fn print_region(rep: &Report) -> Result<()> {
+    let target = &rep.input.target;
+    let region: Vec<_> = rep.identify.subgrid.points.iter().filter(|p| p.meets).collect();
     if region.is_empty() {
         outln!(
             "region    no sub-grid point meets {} >= {} %",
@@ -395,7 +399,7 @@ pub fn run(args: Args) -> Result<()> {
         outln!(
             "region    {} of {} sub-grid points meet {} >= {} % (T~0 {}..{}, L~'0 {}..{})",
             region.len(),
-            rep.subgrid.points.len(),
+            rep.identify.subgrid.points.len(),
             target.name(),
             short(target.percent()),
             num_sig(tmin, 3, 3),
@@ -404,14 +408,19 @@ pub fn run(args: Args) -> Result<()> {
             num_sig(vmax, 3, 3)
         )?;
     }
-    outln!()?;
+    Ok(())
+}
+
+/// Prints the designs (or the best point when none meets the target) and the file's design.
+fn print_designs(rep: &Report, out: &IdentifyOut) -> Result<()> {
+    let target = &rep.input.target;
     if out.designs.is_empty() {
         let b = &out.best;
         outln!(
             "designs   no design within the ranges meets {} >= {} %{}",
             target.name(),
             short(target.percent()),
-            if rep.n_meeting > 0 {
+            if rep.identify.n_meeting > 0 {
                 " (the sub-grid points that do lost it when rounded to a dimensional design)"
             } else {
                 ""
@@ -458,10 +467,10 @@ pub fn run(args: Args) -> Result<()> {
             )?;
         }
     }
-    if rep.rejected_on_verification > 0 {
+    if rep.identify.rejected_on_verification > 0 {
         outln!(
             "({} candidates dropped: their rounded dimensional design missed the target in a direct run)",
-            rep.rejected_on_verification
+            rep.identify.rejected_on_verification
         )?;
     }
     if let Some(f) = &out.file_design {
@@ -481,13 +490,5 @@ pub fn run(args: Args) -> Result<()> {
             }
         )?;
     }
-    outln!()?;
-    outln!("runtime   {} s", num(runtime, 2))?;
-    outln!(
-        "wrote     {}/identify.json, subgrid.csv, subgrid_ad.png, subgrid_pfd.png{}{}",
-        dir.display(),
-        if written.is_empty() { "" } else { ", " },
-        written.join(", ")
-    )?;
     Ok(())
 }

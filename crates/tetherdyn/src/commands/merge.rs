@@ -12,8 +12,8 @@ use crate::outln;
 use crate::output::{out_dir, write_atomic, Cli};
 use anyhow::Result;
 use std::path::PathBuf;
-use tetherdyn_analysis::map::IpEnd;
 use tetherdyn_analysis::api::{self, grid::MergeRequest, Cancel, Control};
+use tetherdyn_analysis::map::IpEnd;
 use tetherdyn_analysis::resume::{read_checkpoint, Shards, CHECKPOINT};
 use tetherdyn_analysis::short::grid::Shard;
 

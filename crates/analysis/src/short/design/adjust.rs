@@ -245,24 +245,51 @@ fn start_if_failing(start: &Evaluation) -> Option<Evaluation> {
     (!start.meets).then(|| start.clone())
 }
 
+/// One parameter's line of changes from the start: the start's value, the range's width and the
+/// mission with another value.
+struct Line<'a> {
+    p: Parameter,
+    x0: f64,
+    width: f64,
+    base: &'a DimMission,
+}
+
+impl Line<'_> {
+    /// The change from the start's value to `to`.
+    fn change(&self, to: f64) -> ParamChange {
+        ParamChange {
+            parameter: self.p,
+            from_si: self.x0,
+            to_si: to,
+            unit_si: self.p.unit_si().into(),
+            normalised: if self.width > 0.0 {
+                (to - self.x0).abs() / self.width
+            } else {
+                0.0
+            },
+        }
+    }
+
+    /// The start's mission with the value `x`.
+    fn with(&self, x: f64) -> DimMission {
+        let mut m = self.base.clone();
+        self.p.set(&mut m, x);
+        m
+    }
+}
+
 fn single(ev: &mut Evaluator, start: &Evaluation, p: Parameter, ranges: &OperatingRanges) -> Recommendation {
     ev.count = 0;
     let base = &start.mission;
     let x0 = p.get(base);
     let r = p.range(ranges);
-    let width = r.width();
-    let change = |to: f64| ParamChange {
-        parameter: p,
-        from_si: x0,
-        to_si: to,
-        unit_si: p.unit_si().into(),
-        normalised: if width > 0.0 { (to - x0).abs() / width } else { 0.0 },
+    let line = Line {
+        p,
+        x0,
+        width: r.width(),
+        base,
     };
-    let with = |x: f64| {
-        let mut m = base.clone();
-        p.set(&mut m, x);
-        m
-    };
+    let change = |to: f64| line.change(to);
     if start.meets && r.contains(x0) {
         return Recommendation {
             parameter: p,
@@ -277,63 +304,86 @@ fn single(ev: &mut Evaluator, start: &Evaluation, p: Parameter, ranges: &Operati
         };
     }
     let Some((lo, end)) = bracket(p, x0, r) else {
-        return Recommendation {
-            parameter: p,
-            reachable: start.meets,
-            changes: vec![change(x0)],
-            normalised_change: 0.0,
-            result: start.clone(),
-            just_short: None,
-            monotonicity: None,
-            evaluations: 0,
-            note: format!(
-                "{}no room to {} {} inside [{}, {}] {} (at {})",
-                if start.meets {
-                    "meets the target, but "
-                } else {
-                    "not reachable within range: "
-                },
-                if p.direction() > 0.0 { "raise" } else { "lower" },
-                p.as_str(),
-                fmt_short(p.shown(r.min).0),
-                fmt_short(p.shown(r.max).0),
-                p.shown(0.0).1,
-                p.fmt_shown(x0)
-            ),
-        };
+        return no_room(start, &line, r);
     };
     if lo == end {
-        // A one-point range: the clamped value is the only candidate; run it.
-        let e = ev.eval(&with(lo));
-        let mono = MonotonicityCheck::from_points(
-            vec![(x0, ev.metric(start), start.ad), (lo, ev.metric(&e), e.ad)],
-            p.direction(),
-        );
-        let reachable = e.meets;
-        return Recommendation {
-            parameter: p,
-            reachable,
-            changes: vec![change(lo)],
-            normalised_change: 0.0,
-            note: if reachable {
-                format!(
-                    "the range is the single value {}, which meets the target",
-                    p.fmt_shown(lo)
-                )
-            } else {
-                format!(
-                    "not reachable within range: at the single value of the range, {}, {} = {:.2} %",
-                    p.fmt_shown(lo),
-                    ev.target.name(),
-                    ev.metric(&e)
-                )
-            },
-            just_short: if reachable { start_if_failing(start) } else { None },
-            result: e,
-            monotonicity: Some(mono),
-            evaluations: ev.count,
-        };
+        return one_point(ev, start, &line, lo);
     }
+    search(ev, start, &line, lo, end)
+}
+
+/// No room to move the parameter inside its range.
+fn no_room(start: &Evaluation, line: &Line, r: Range) -> Recommendation {
+    let (p, x0) = (line.p, line.x0);
+    let change = |to: f64| line.change(to);
+    Recommendation {
+        parameter: p,
+        reachable: start.meets,
+        changes: vec![change(x0)],
+        normalised_change: 0.0,
+        result: start.clone(),
+        just_short: None,
+        monotonicity: None,
+        evaluations: 0,
+        note: format!(
+            "{}no room to {} {} inside [{}, {}] {} (at {})",
+            if start.meets {
+                "meets the target, but "
+            } else {
+                "not reachable within range: "
+            },
+            if p.direction() > 0.0 { "raise" } else { "lower" },
+            p.as_str(),
+            fmt_short(p.shown(r.min).0),
+            fmt_short(p.shown(r.max).0),
+            p.shown(0.0).1,
+            p.fmt_shown(x0)
+        ),
+    }
+}
+
+/// A one-point range: the clamped value is the only candidate; run it.
+fn one_point(ev: &mut Evaluator, start: &Evaluation, line: &Line, lo: f64) -> Recommendation {
+    let (p, x0) = (line.p, line.x0);
+    let change = |to: f64| line.change(to);
+    let with = |x: f64| line.with(x);
+    let e = ev.eval(&with(lo));
+    let mono = MonotonicityCheck::from_points(
+        vec![(x0, ev.metric(start), start.ad), (lo, ev.metric(&e), e.ad)],
+        p.direction(),
+    );
+    let reachable = e.meets;
+    Recommendation {
+        parameter: p,
+        reachable,
+        changes: vec![change(lo)],
+        normalised_change: 0.0,
+        note: if reachable {
+            format!(
+                "the range is the single value {}, which meets the target",
+                p.fmt_shown(lo)
+            )
+        } else {
+            format!(
+                "not reachable within range: at the single value of the range, {}, {} = {:.2} %",
+                p.fmt_shown(lo),
+                ev.target.name(),
+                ev.metric(&e)
+            )
+        },
+        just_short: if reachable { start_if_failing(start) } else { None },
+        result: e,
+        monotonicity: Some(mono),
+        evaluations: ev.count,
+    }
+}
+
+/// Samples the bracket [lo, end] (checking monotonicity on the way), then bisects to the
+/// smallest change that meets the target.
+fn search(ev: &mut Evaluator, start: &Evaluation, line: &Line, lo: f64, end: f64) -> Recommendation {
+    let p = line.p;
+    let change = |to: f64| line.change(to);
+    let with = |x: f64| line.with(x);
     // Evenly spaced samples of the bracket, the start side first.
     let n = ev.opts.monotonicity_samples;
     let xs: Vec<f64> = (0..n)
@@ -395,38 +445,7 @@ fn single(ev: &mut Evaluator, start: &Evaluation, p: Parameter, ranges: &Operati
                 evaluations: 0,
             }
         }
-        Some(i) => {
-            let tol = ev.opts.tol_fraction * width;
-            let (mut a, mut b) = (xs[i - 1], xs[i]);
-            let mut ea = evals[i - 1].clone();
-            let mut eb = evals[i].clone();
-            while (b - a).abs() > tol {
-                let mid = 0.5 * (a + b);
-                let em = ev.eval(&with(mid));
-                points.push((mid, ev.metric(&em), em.ad));
-                if em.meets {
-                    b = mid;
-                    eb = em;
-                } else {
-                    a = mid;
-                    ea = em;
-                }
-            }
-            Recommendation {
-                parameter: p,
-                reachable: true,
-                changes: vec![change(b)],
-                normalised_change: change(b).normalised,
-                note: {
-                    let (t, unit) = p.shown(tol);
-                    format!("bisection to {t:.3e} {unit}")
-                },
-                result: eb,
-                just_short: Some(ea),
-                monotonicity: None,
-                evaluations: 0,
-            }
-        }
+        Some(i) => bisect(ev, line, (&xs, &evals), i, &mut points),
     };
     let mono = MonotonicityCheck::from_points(points, p.direction());
     let mut rec = rec;
@@ -446,6 +465,51 @@ fn single(ev: &mut Evaluator, start: &Evaluation, p: Parameter, ranges: &Operati
     rec.monotonicity = Some(mono);
     rec.evaluations = ev.count;
     rec
+}
+
+/// Bisects between the failing sample `i - 1` and the first meeting sample `i` down to the
+/// tolerance, recording every run in `points`.
+fn bisect(
+    ev: &mut Evaluator,
+    line: &Line,
+    samples: (&[f64], &[Evaluation]),
+    i: usize,
+    points: &mut Vec<(f64, f64, f64)>,
+) -> Recommendation {
+    let (p, width) = (line.p, line.width);
+    let (xs, evals) = samples;
+    let change = |to: f64| line.change(to);
+    let with = |x: f64| line.with(x);
+    let tol = ev.opts.tol_fraction * width;
+    let (mut a, mut b) = (xs[i - 1], xs[i]);
+    let mut ea = evals[i - 1].clone();
+    let mut eb = evals[i].clone();
+    while (b - a).abs() > tol {
+        let mid = 0.5 * (a + b);
+        let em = ev.eval(&with(mid));
+        points.push((mid, ev.metric(&em), em.ad));
+        if em.meets {
+            b = mid;
+            eb = em;
+        } else {
+            a = mid;
+            ea = em;
+        }
+    }
+    Recommendation {
+        parameter: p,
+        reachable: true,
+        changes: vec![change(b)],
+        normalised_change: change(b).normalised,
+        note: {
+            let (t, unit) = p.shown(tol);
+            format!("bisection to {t:.3e} {unit}")
+        },
+        result: eb,
+        just_short: Some(ea),
+        monotonicity: None,
+        evaluations: 0,
+    }
 }
 
 /// All (i_1..i_d) >= 0 with sum n, as normalised direction vectors.

@@ -163,9 +163,8 @@ pub fn nd_ranges(input: &IdentifyInput) -> NdRanges {
     }
 }
 
-/// §2.4.2: the nondimensional ranges spanned by the operating ranges, the AD/PFD sub-grid over
-/// them, the region meeting the target, and dimensional designs ranked by margin, each verified.
-pub fn identify(input: &IdentifyInput, opts: &IdentifyOptions) -> Result<IdentifyReport, DesignError> {
+/// Checks an identification's input and sub-grid size.
+fn check_input(input: &IdentifyInput, opts: &IdentifyOptions) -> Result<(), DesignError> {
     check(
         input.altitude_m > 0.0,
         "altitude",
@@ -204,6 +203,13 @@ pub fn identify(input: &IdentifyInput, opts: &IdentifyOptions) -> Result<Identif
         "in [1, 200]",
         opts.n_speed as f64,
     )?;
+    Ok(())
+}
+
+/// §2.4.2: the nondimensional ranges spanned by the operating ranges, the AD/PFD sub-grid over
+/// them, the region meeting the target, and dimensional designs ranked by margin, each verified.
+pub fn identify(input: &IdentifyInput, opts: &IdentifyOptions) -> Result<IdentifyReport, DesignError> {
+    check_input(input, opts)?;
     let nr = nd_ranges(input);
     // A one-point nondimensional range is one sub-grid row (column), not n identical ones.
     let axis = |r: Range, n: usize| linspace(r.min, r.max, if r.width() > 0.0 { n } else { 1 });
@@ -322,7 +328,7 @@ pub fn identify(input: &IdentifyInput, opts: &IdentifyOptions) -> Result<Identif
 /// An identification as the user gives it (`identify`): the law (and, from a mission file, h,
 /// Lf, the constants and a design to evaluate) as a [`crate::mission::MissionInput`], overrides of
 /// h, Lf and the constants, the operating ranges and target, and the sub-grid's size.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct IdentifyRequest {
     /// The deployer law and, when `from_file`, the file's mission.
     pub mission: crate::mission::MissionInput,

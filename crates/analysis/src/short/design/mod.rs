@@ -506,7 +506,7 @@ pub fn parse_range(field: &str, text: &str, dim: crate::units::Dim) -> Result<Ra
 
 /// The operating ranges and the target as the user gives them (`design` and `identify`): ranges
 /// as "MIN,MAX" text with units, targets in percent.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct RangeRequest {
     /// Range of T0, e.g. "50mN,200mN" [default: the dissertation's].
     pub tension_range: Option<String>,

@@ -4,6 +4,7 @@
 //! `tetherdyn_analysis::resume::map`); here are the figures, the text report and the warnings.
 
 use crate::output::{num, num_sig, write_atomic};
+use tetherdyn_figures::figures::deployment_maps;
 use crate::{errln, outln};
 use anyhow::Result;
 use std::path::Path;
@@ -11,7 +12,6 @@ use tetherdyn_analysis::formats::{ips_csv_bytes, map_report as report};
 use tetherdyn_analysis::map::MapResult;
 use tetherdyn_analysis::mission::body_constants;
 use tetherdyn_analysis::short::sweep::{Summary, Sweep, BAND_LABELS};
-use tetherdyn_figures::figures::deployment_maps;
 
 pub use tetherdyn_analysis::formats::{DumbbellHead, FlexHead, MapHead, ShardSummary};
 pub use tetherdyn_analysis::resume::map::{read_manifest_for, refuse_used_out, Manifest, MANIFEST};

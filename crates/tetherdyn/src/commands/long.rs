@@ -35,10 +35,10 @@ use crate::output::{csv_bytes, num, num_sig, short, sig, OutputGuard};
 use anyhow::Result;
 
 use crate::args::case::{check_integration, CaseArgs};
+use tetherdyn_figures::lineplot::{save_plot, Curve};
 use std::path::PathBuf;
 use tetherdyn_analysis::formats::{trajectory_rows, LongReport, LongRunReport, TrajectoryRow};
 use tetherdyn_analysis::long::{run_case, Case, CaseInput, ModelKind, Start};
-use tetherdyn_figures::lineplot::{save_plot, Curve};
 /// Flags of `tetherdyn long`.
 #[derive(clap::Args)]
 pub struct Args {

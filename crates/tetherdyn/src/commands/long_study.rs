@@ -12,12 +12,12 @@ use crate::error::input;
 use crate::input_bail;
 use crate::outln;
 use crate::output::{csv_bytes, num, num_sig, short, OutputGuard};
+use tetherdyn_figures::lineplot::{save_plot, Curve};
 use anyhow::Result;
 use serde::Serialize;
 use std::path::PathBuf;
 use tetherdyn_analysis::formats::{long_study_row, LongStudyCsvRow};
 use tetherdyn_analysis::long::{run_study, Case, Study, StudyInput, StudyRow};
-use tetherdyn_figures::lineplot::{save_plot, Curve};
 
 /// Flags of `tetherdyn long-study`.
 #[derive(clap::Args)]

@@ -537,54 +537,50 @@ fn simplex_lattice(d: usize, n: usize) -> Vec<Vec<f64>> {
         .collect()
 }
 
-fn combined(ev: &mut Evaluator, start: &Evaluation, ranges: &OperatingRanges) -> Recommendation {
-    ev.count = 0;
-    let base = &start.mission;
-    // Every parameter with a favourable move: (parameter, start inside the range, range end).
-    let brackets: Vec<(Parameter, f64, f64)> = SINGLE
-        .iter()
-        .filter_map(|&p| bracket(p, p.get(base), p.range(ranges)).map(|(lo, end)| (p, lo, end)))
-        .collect();
-    // The common origin of all rays: the start with each of those moved into its range.
-    let mut origin = base.clone();
-    for &(p, lo, _) in &brackets {
-        p.set(&mut origin, lo);
-    }
-    // Parameters a ray can move: (parameter, start inside the range, width, room normalised).
-    let movable: Vec<(Parameter, f64, f64, f64)> = brackets
-        .iter()
-        .filter_map(|&(p, lo, end)| {
-            let w = p.range(ranges).width();
-            (w > 0.0 && end != lo).then_some((p, lo, w, (end - lo).abs() / w))
-        })
-        .collect();
-    let at = |s: f64, dir: &[f64]| {
-        let mut m = origin.clone();
-        for (k, &(p, lo, w, _)) in movable.iter().enumerate() {
+/// The combined search's box: the start, the ranges, the common origin of the rays (the start
+/// with each parameter moved into its range) and the parameters a ray can move: (parameter,
+/// start inside the range, width, room normalised).
+struct Combo<'a> {
+    base: &'a DimMission,
+    ranges: &'a OperatingRanges,
+    origin: DimMission,
+    movable: Vec<(Parameter, f64, f64, f64)>,
+}
+
+impl Combo<'_> {
+    /// The mission at distance `s` from the origin along `dir`.
+    fn at(&self, s: f64, dir: &[f64]) -> DimMission {
+        let mut m = self.origin.clone();
+        for (k, &(p, lo, w, _)) in self.movable.iter().enumerate() {
             p.set(&mut m, lo + p.direction() * s * dir[k] * w);
         }
         m
-    };
-    let cost = |m: &DimMission| {
+    }
+
+    /// The normalised length of the change from the start to `m`.
+    fn cost(&self, m: &DimMission) -> f64 {
         SINGLE
             .iter()
             .map(|p| {
-                let w = p.range(ranges).width();
+                let w = p.range(self.ranges).width();
                 if w > 0.0 {
-                    ((p.get(m) - p.get(base)) / w).powi(2)
+                    ((p.get(m) - p.get(self.base)) / w).powi(2)
                 } else {
                     0.0
                 }
             })
             .sum::<f64>()
             .sqrt()
-    };
-    let changes = |m: &DimMission| -> Vec<ParamChange> {
+    }
+
+    /// Every parameter changed from the start to `m`.
+    fn changes(&self, m: &DimMission) -> Vec<ParamChange> {
+        let base = self.base;
         SINGLE
             .iter()
             .filter(|p| p.get(m) != p.get(base))
             .map(|&p| {
-                let w = p.range(ranges).width();
+                let w = p.range(self.ranges).width();
                 ParamChange {
                     parameter: p,
                     from_si: p.get(base),
@@ -598,46 +594,180 @@ fn combined(ev: &mut Evaluator, start: &Evaluation, ranges: &OperatingRanges) ->
                 }
             })
             .collect()
-    };
-    let recommendation =
-        |reachable: bool, result: Evaluation, just_short: Option<Evaluation>, note: String, count: usize| {
-            Recommendation {
-                parameter: Parameter::Combined,
-                reachable,
-                changes: changes(&result.mission),
-                normalised_change: cost(&result.mission),
-                result,
-                just_short,
-                monotonicity: None,
-                evaluations: count,
-                note,
+    }
+
+    /// The combined recommendation leading to `result`.
+    fn recommendation(
+        &self,
+        reachable: bool,
+        result: Evaluation,
+        just_short: Option<Evaluation>,
+        note: String,
+        count: usize,
+    ) -> Recommendation {
+        Recommendation {
+            parameter: Parameter::Combined,
+            reachable,
+            changes: self.changes(&result.mission),
+            normalised_change: self.cost(&result.mission),
+            result,
+            just_short,
+            monotonicity: None,
+            evaluations: count,
+            note,
+        }
+    }
+}
+
+/// What the rays found: the cheapest change meeting the target (cost, result, one tolerance
+/// short) with its direction and monotonicity check, the best failing ray end, the counts.
+#[derive(Default)]
+struct Rays {
+    best: Option<(f64, Evaluation, Evaluation)>,
+    best_dir: Vec<f64>,
+    best_mono: Option<MonotonicityCheck>,
+    best_far: Option<(f64, Evaluation, MonotonicityCheck)>,
+    non_monotone_rays: usize,
+    n_rays: usize,
+}
+
+impl Rays {
+    /// Runs the ray `dir` from the origin (`near`, its run) to the box boundary, bisecting to
+    /// the target where the far end meets it.
+    fn try_ray(&mut self, ev: &mut Evaluator, cb: &Combo, dir: &[f64], near: &Evaluation) {
+        self.n_rays += 1;
+        let near_point = (0.0, ev.metric(near), near.ad);
+        // Ray length to the box boundary.
+        let s_max = cb
+            .movable
+            .iter()
+            .zip(dir)
+            .filter(|(_, &d)| d > 0.0)
+            .map(|(&(_, _, _, room), &d)| room / d)
+            .fold(f64::INFINITY, f64::min);
+        let far = ev.eval(&cb.at(s_max, dir));
+        // Every run along the ray, ordered by the distance s from the origin.
+        let mut points = vec![near_point, (s_max, ev.metric(&far), far.ad)];
+        if !far.meets {
+            let mono = MonotonicityCheck::from_points(points, 1.0);
+            self.non_monotone_rays += usize::from(!mono.monotone);
+            let m = ev.metric(&far);
+            if self.best_far.as_ref().is_none_or(|(bm, _, _)| m > *bm) {
+                self.best_far = Some((m, far, mono));
             }
-        };
-    if origin == *base {
+            return;
+        }
+        let (mut a, mut b) = (0.0, s_max);
+        let (mut ea, mut eb) = (near.clone(), far);
+        while b - a > ev.opts.tol_fraction {
+            let mid = 0.5 * (a + b);
+            let em = ev.eval(&cb.at(mid, dir));
+            points.push((mid, ev.metric(&em), em.ad));
+            if em.meets {
+                b = mid;
+                eb = em;
+            } else {
+                a = mid;
+                ea = em;
+            }
+        }
+        let mono = MonotonicityCheck::from_points(points, 1.0);
+        self.non_monotone_rays += usize::from(!mono.monotone);
+        let c = cb.cost(&eb.mission);
+        if self.best.as_ref().is_none_or(|(bc, _, _)| c < *bc) {
+            self.best = Some((c, eb, ea));
+            self.best_dir = dir.to_vec();
+            self.best_mono = Some(mono);
+        }
+    }
+
+    /// The coarse lattice of directions, then a 4x finer lattice within one coarse step of the
+    /// best direction.
+    fn search(ev: &mut Evaluator, cb: &Combo, near: &Evaluation) -> Rays {
+        let mut rays = Rays::default();
+        let n_coarse = ev.opts.combined_lattice;
+        let dirs = simplex_lattice(cb.movable.len(), n_coarse);
+        for dir in &dirs {
+            rays.try_ray(ev, cb, dir, near);
+        }
+        if rays.best.is_none() || cb.movable.len() < 2 {
+            return rays;
+        }
+        let cos_step = (std::f64::consts::FRAC_PI_2 / n_coarse as f64).cos();
+        let fine: Vec<Vec<f64>> = simplex_lattice(cb.movable.len(), 4 * n_coarse)
+            .into_iter()
+            .filter(|d| {
+                let dot: f64 = d.iter().zip(&rays.best_dir).map(|(x, y)| x * y).sum();
+                dot >= cos_step - 1e-12 && !dirs.iter().any(|c| c == d)
+            })
+            .collect();
+        for dir in &fine {
+            rays.try_ray(ev, cb, dir, near);
+        }
+        rays
+    }
+}
+
+/// The combined box around the start: the brackets moved into the ranges.
+fn combo<'a>(base: &'a DimMission, ranges: &'a OperatingRanges) -> Combo<'a> {
+    // Every parameter with a favourable move: (parameter, start inside the range, range end).
+    let brackets: Vec<(Parameter, f64, f64)> = SINGLE
+        .iter()
+        .filter_map(|&p| bracket(p, p.get(base), p.range(ranges)).map(|(lo, end)| (p, lo, end)))
+        .collect();
+    // The common origin of all rays: the start with each of those moved into its range.
+    let mut origin = base.clone();
+    for &(p, lo, _) in &brackets {
+        p.set(&mut origin, lo);
+    }
+    let movable = brackets
+        .iter()
+        .filter_map(|&(p, lo, end)| {
+            let w = p.range(ranges).width();
+            (w > 0.0 && end != lo).then_some((p, lo, w, (end - lo).abs() / w))
+        })
+        .collect();
+    Combo {
+        base,
+        ranges,
+        origin,
+        movable,
+    }
+}
+
+/// The answer when no ray search is needed (or possible), else `Err(near)`: the run of the start
+/// moved into the box, where the rays begin.
+fn combined_without_search(
+    ev: &mut Evaluator,
+    start: &Evaluation,
+    cb: &Combo,
+) -> Result<Recommendation, Evaluation> {
+    let base = cb.base;
+    if cb.origin == *base {
         if start.meets {
-            return recommendation(
+            return Ok(cb.recommendation(
                 true,
                 start.clone(),
                 None,
                 "already meets the target; no change needed".into(),
                 0,
-            );
+            ));
         }
-        if movable.is_empty() {
-            return recommendation(
+        if cb.movable.is_empty() {
+            return Ok(cb.recommendation(
                 false,
                 start.clone(),
                 None,
                 "not reachable within range: no parameter has room to move".into(),
                 0,
-            );
+            ));
         }
     }
     // The start moved into the box (a direct run unless nothing moved).
-    let near = if origin == *base {
+    let near = if cb.origin == *base {
         start.clone()
     } else {
-        ev.eval(&origin)
+        ev.eval(&cb.origin)
     };
     if near.meets {
         let note = if start.meets {
@@ -648,11 +778,11 @@ fn combined(ev: &mut Evaluator, start: &Evaluation, ranges: &OperatingRanges) ->
              outside them, does not)"
         };
         let count = ev.count;
-        return recommendation(true, near, start_if_failing(start), note.into(), count);
+        return Ok(cb.recommendation(true, near, start_if_failing(start), note.into(), count));
     }
-    if movable.is_empty() {
+    if cb.movable.is_empty() {
         let count = ev.count;
-        return recommendation(
+        return Ok(cb.recommendation(
             false,
             near,
             None,
@@ -660,79 +790,21 @@ fn combined(ev: &mut Evaluator, start: &Evaluation, ranges: &OperatingRanges) ->
              no parameter has room to move"
                 .into(),
             count,
-        );
+        ));
     }
-    let dirs = simplex_lattice(movable.len(), ev.opts.combined_lattice);
-    let mut best: Option<(f64, Evaluation, Evaluation)> = None;
-    let mut best_dir: Vec<f64> = Vec::new();
-    let mut best_mono: Option<MonotonicityCheck> = None;
-    let mut best_far: Option<(f64, Evaluation, MonotonicityCheck)> = None;
-    let mut non_monotone_rays = 0;
-    let near_point = (0.0, ev.metric(&near), near.ad);
-    let n_coarse = ev.opts.combined_lattice;
-    // Coarse lattice, then a 4x finer lattice within one coarse step of the best direction.
-    let mut n_rays = 0;
-    for pass in 0..2 {
-        let list: Vec<Vec<f64>> = if pass == 0 {
-            dirs.clone()
-        } else {
-            if best.is_none() || movable.len() < 2 {
-                break;
-            }
-            let cos_step = (std::f64::consts::FRAC_PI_2 / n_coarse as f64).cos();
-            simplex_lattice(movable.len(), 4 * n_coarse)
-                .into_iter()
-                .filter(|d| {
-                    let dot: f64 = d.iter().zip(&best_dir).map(|(x, y)| x * y).sum();
-                    dot >= cos_step - 1e-12 && !dirs.iter().any(|c| c == d)
-                })
-                .collect()
-        };
-        for dir in &list {
-            n_rays += 1;
-            // Ray length to the box boundary.
-            let s_max = movable
-                .iter()
-                .zip(dir)
-                .filter(|(_, &d)| d > 0.0)
-                .map(|(&(_, _, _, room), &d)| room / d)
-                .fold(f64::INFINITY, f64::min);
-            let far = ev.eval(&at(s_max, dir));
-            // Every run along the ray, ordered by the distance s from the origin.
-            let mut points = vec![near_point, (s_max, ev.metric(&far), far.ad)];
-            if !far.meets {
-                let mono = MonotonicityCheck::from_points(points, 1.0);
-                non_monotone_rays += usize::from(!mono.monotone);
-                let m = ev.metric(&far);
-                if best_far.as_ref().is_none_or(|(bm, _, _)| m > *bm) {
-                    best_far = Some((m, far, mono));
-                }
-                continue;
-            }
-            let (mut a, mut b) = (0.0, s_max);
-            let (mut ea, mut eb) = (near.clone(), far);
-            while b - a > ev.opts.tol_fraction {
-                let mid = 0.5 * (a + b);
-                let em = ev.eval(&at(mid, dir));
-                points.push((mid, ev.metric(&em), em.ad));
-                if em.meets {
-                    b = mid;
-                    eb = em;
-                } else {
-                    a = mid;
-                    ea = em;
-                }
-            }
-            let mono = MonotonicityCheck::from_points(points, 1.0);
-            non_monotone_rays += usize::from(!mono.monotone);
-            let c = cost(&eb.mission);
-            if best.as_ref().is_none_or(|(bc, _, _)| c < *bc) {
-                best = Some((c, eb, ea));
-                best_dir = dir.clone();
-                best_mono = Some(mono);
-            }
-        }
-    }
+    Err(near)
+}
+
+fn combined(ev: &mut Evaluator, start: &Evaluation, ranges: &OperatingRanges) -> Recommendation {
+    ev.count = 0;
+    let cb = combo(&start.mission, ranges);
+    let near = match combined_without_search(ev, start, &cb) {
+        Ok(rec) => return rec,
+        Err(near) => near,
+    };
+    let rays = Rays::search(ev, &cb, &near);
+    let (n_rays, non_monotone_rays) = (rays.n_rays, rays.non_monotone_rays);
+    let mut best_mono = rays.best_mono;
     let warning = if non_monotone_rays > 0 {
         format!(
             "; WARNING: {} decreases along {non_monotone_rays} of the {n_rays} rays",
@@ -742,22 +814,22 @@ fn combined(ev: &mut Evaluator, start: &Evaluation, ranges: &OperatingRanges) ->
         String::new()
     };
     let count = ev.count;
-    let mut rec = match best {
-        Some((_, e, short)) => recommendation(
+    let mut rec = match rays.best {
+        Some((_, e, short)) => cb.recommendation(
             true,
             e,
             Some(short),
             format!(
                 "smallest normalised change over {} ray directions in the {}-parameter box{warning}",
                 n_rays,
-                movable.len()
+                cb.movable.len()
             ),
             count,
         ),
         None => {
-            let (_, far, mono) = best_far.expect("at least one direction");
+            let (_, far, mono) = rays.best_far.expect("at least one direction");
             best_mono = Some(mono);
-            recommendation(
+            cb.recommendation(
                 false,
                 far,
                 None,

@@ -20,11 +20,8 @@ use tetherdyn_analysis::flexible::{
 use tetherdyn_analysis::long::{run_case, CaseInput, Outcome as LongOutcome, Sample as LongSample};
 use tetherdyn_analysis::mission::{constants_line, MissionInput, Resolved};
 use tetherdyn_analysis::short::deploy::deploy as deploy_run;
-use tetherdyn_analysis::short::design::{
-    design as design_run, design_inputs, evaluate_sweep, identify as identify_run, DesignOptions,
-    IdentifyOptions, IdentifyRequest, RangeRequest,
-};
-use tetherdyn_analysis::short::grid::{compute_points, Axis, GridSpec};
+use tetherdyn_analysis::short::design::RangeRequest;
+use tetherdyn_analysis::short::grid::{Axis, GridSpec};
 use tetherdyn_analysis::short::sweep::{sweep, IpGrid, Outcome, Summary, SweepOptions};
 use tetherdyn_analysis::ErrorKind;
 use tetherdyn_models::short::{DimMission, TensionLaw};
@@ -1162,7 +1159,7 @@ fn flexible_map<'py>(
 
 use tetherdyn_analysis::api::study::VaryLists;
 use tetherdyn_analysis::long::{run_study as long_run_study, ModelKind, Study as LongStudy};
-use tetherdyn_analysis::units::{parse as parse_unit, Dim};
+use tetherdyn_analysis::units::Dim;
 
 /// A list keyword (`vary_tension`, `speeds`, ...) as the CLI's comma-separated text: a string as
 /// given, a sequence of strings with units or SI numbers, or one number (a list of one).

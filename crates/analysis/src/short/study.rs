@@ -351,7 +351,15 @@ mod list_tests {
 
     #[test]
     fn a_static_friction_below_a_missions_t0_is_refused() {
-        let m = crate::fixtures::table_2_1_base();
+        // Table 2.1's base mission (T0 = 75 mN), built here: this module imports no fixture.
+        let m = DimMission {
+            tension_n: 0.075,
+            mass_kg: 17.5,
+            speed_m_s: 4.0,
+            altitude_m: 1200e3,
+            length_m: 2850.0,
+            body: tetherdyn_models::body::Body::earth_mantri2007(),
+        };
         assert!(check_static_friction(Some(1.0), [&m].into_iter()).is_ok());
         let e = check_static_friction(Some(0.01), [&m].into_iter()).unwrap_err();
         assert_eq!(

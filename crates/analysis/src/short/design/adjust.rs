@@ -741,7 +741,7 @@ fn combined_without_search(
     ev: &mut Evaluator,
     start: &Evaluation,
     cb: &Combo,
-) -> Result<Recommendation, Evaluation> {
+) -> Result<Recommendation, Box<Evaluation>> {
     let base = cb.base;
     if cb.origin == *base {
         if start.meets {
@@ -792,7 +792,7 @@ fn combined_without_search(
             count,
         ));
     }
-    Err(near)
+    Err(Box::new(near))
 }
 
 fn combined(ev: &mut Evaluator, start: &Evaluation, ranges: &OperatingRanges) -> Recommendation {
@@ -800,7 +800,7 @@ fn combined(ev: &mut Evaluator, start: &Evaluation, ranges: &OperatingRanges) ->
     let cb = combo(&start.mission, ranges);
     let near = match combined_without_search(ev, start, &cb) {
         Ok(rec) => return rec,
-        Err(near) => near,
+        Err(near) => *near,
     };
     let rays = Rays::search(ev, &cb, &near);
     let (n_rays, non_monotone_rays) = (rays.n_rays, rays.non_monotone_rays);

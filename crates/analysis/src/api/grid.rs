@@ -381,3 +381,48 @@ pub fn merge(req: &MergeRequest, ctl: &Control) -> Result<Report, Error> {
         lock: Some(dir),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ErrorKind;
+
+    /// A 2 x 2 grid with few IPs.
+    fn small() -> GridSpec {
+        let mut s = GridSpec::default();
+        s.nd_tension.points = 2;
+        s.nd_speed.points = 2;
+        s.ip_grid.step_deg = 30.0;
+        s
+    }
+
+    #[test]
+    fn a_grid_in_memory_is_the_grid_of_its_points() {
+        let spec = small();
+        let req = Request {
+            spec,
+            ..Request::default()
+        };
+        let rep = run(&req, &Control::quiet()).unwrap();
+        let want = crate::short::grid::compute_points(&spec, &[0, 1, 2, 3], &|_| {});
+        let got: Vec<Summary> = rep.points.iter().map(|p| p.1).collect();
+        assert_eq!(got, want);
+        assert!(rep.dir.is_none() && rep.lock.is_none());
+        assert_eq!(rep.summary.points_in_output, 4);
+    }
+
+    #[test]
+    fn a_cancelled_grid_is_interrupted_and_resume_needs_a_folder() {
+        let ctl = Control::quiet();
+        ctl.cancel.cancel();
+        let req = Request {
+            spec: small(),
+            ..Request::default()
+        };
+        assert_eq!(run(&req, &ctl).unwrap_err().kind(), ErrorKind::Interrupted);
+        let req = Request { resume: true, ..req };
+        let e = check(&req).unwrap_err();
+        assert_eq!(e.kind(), ErrorKind::Input);
+        assert!(e.to_string().starts_with("resume: needs --out DIR"), "{e}");
+    }
+}

@@ -353,3 +353,46 @@ fn flexible(req: &Request, ctl: &Control) -> Result<Report, Error> {
         }),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_model_refuses_the_others_lists_by_name() {
+        let req = Request {
+            vary: VaryLists {
+                mass_a: Some("500kg".into()),
+                ..VaryLists::default()
+            },
+            ..Request::default()
+        };
+        let e = run(&req, &Control::quiet()).unwrap_err();
+        assert_eq!(e.field_name(), Some("vary-mass-a"));
+        let req = Request {
+            flexible: true,
+            vary: VaryLists {
+                mass: Some("10kg".into()),
+                ..VaryLists::default()
+            },
+            ..Request::default()
+        };
+        let e = run(&req, &Control::quiet()).unwrap_err();
+        assert_eq!(e.field_name(), Some("vary-mass"));
+        let req = Request {
+            flexible: true,
+            table_2_1: true,
+            ..Request::default()
+        };
+        assert_eq!(
+            run(&req, &Control::quiet()).unwrap_err().field_name(),
+            Some("table-2-1")
+        );
+    }
+
+    #[test]
+    fn a_study_needs_a_list() {
+        let e = run(&Request::default(), &Control::quiet()).unwrap_err();
+        assert!(e.to_string().starts_with("study: give --table-2-1"), "{e}");
+    }
+}

@@ -564,6 +564,37 @@ impl Resumable for GridSpec {
 }
 
 #[cfg(test)]
+mod law_brake_tests {
+    use super::*;
+
+    #[test]
+    fn the_law_and_the_brake_are_checked_by_name() {
+        let mut s = GridSpec::default();
+        assert!(s.check_law(Some("constant")).is_ok());
+        assert_eq!(
+            s.check_law(Some("quadratic")).unwrap_err().to_string(),
+            "friction-k-nd: the quadratic law needs k~ = k Lf/mbar (friction_k_nd)"
+        );
+        assert_eq!(
+            s.set_brake(None, Some(300.0)).unwrap_err().to_string(),
+            "nd-static-friction: only used by brake stick-slip (the brake is locking)"
+        );
+        assert!(s.set_brake(Some("stick-slip"), Some(100.0)).is_err());
+        s.set_brake(Some("stick-slip"), Some(300.0)).unwrap();
+        assert_eq!(
+            s.options.brake,
+            tetherdyn_models::short::Brake::StickSlip {
+                nd_static_friction: Some(300.0)
+            }
+        );
+        assert_eq!(
+            s.set_brake(Some("pawl"), None).unwrap_err().to_string(),
+            "brake: unknown brake 'pawl' (allowed: locking, stick-slip)"
+        );
+    }
+}
+
+#[cfg(test)]
 mod tests {
     use super::*;
 

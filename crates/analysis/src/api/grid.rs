@@ -403,7 +403,9 @@ mod tests {
             spec,
             ..Request::default()
         };
-        let rep = run(&req, &Control::quiet()).unwrap();
+        let Ok(rep) = run(&req, &Control::quiet()) else {
+            panic!("the grid runs")
+        };
         let want = crate::short::grid::compute_points(&spec, &[0, 1, 2, 3], &|_| {});
         let got: Vec<Summary> = rep.points.iter().map(|p| p.1).collect();
         assert_eq!(got, want);
@@ -419,7 +421,10 @@ mod tests {
             spec: small(),
             ..Request::default()
         };
-        assert_eq!(run(&req, &ctl).unwrap_err().kind(), ErrorKind::Interrupted);
+        assert_eq!(
+            run(&req, &ctl).err().expect("an error").kind(),
+            ErrorKind::Interrupted
+        );
         let req = Request { resume: true, ..req };
         let e = check(&req).unwrap_err();
         assert_eq!(e.kind(), ErrorKind::Input);

@@ -367,7 +367,7 @@ mod tests {
             },
             ..Request::default()
         };
-        let e = run(&req, &Control::quiet()).unwrap_err();
+        let e = run(&req, &Control::quiet()).err().expect("an error");
         assert_eq!(e.field_name(), Some("vary-mass-a"));
         let req = Request {
             flexible: true,
@@ -377,7 +377,7 @@ mod tests {
             },
             ..Request::default()
         };
-        let e = run(&req, &Control::quiet()).unwrap_err();
+        let e = run(&req, &Control::quiet()).err().expect("an error");
         assert_eq!(e.field_name(), Some("vary-mass"));
         let req = Request {
             flexible: true,
@@ -385,14 +385,16 @@ mod tests {
             ..Request::default()
         };
         assert_eq!(
-            run(&req, &Control::quiet()).unwrap_err().field_name(),
+            run(&req, &Control::quiet()).err().expect("an error").field_name(),
             Some("table-2-1")
         );
     }
 
     #[test]
     fn a_study_needs_a_list() {
-        let e = run(&Request::default(), &Control::quiet()).unwrap_err();
+        let e = run(&Request::default(), &Control::quiet())
+            .err()
+            .expect("an error");
         assert!(e.to_string().starts_with("study: give --table-2-1"), "{e}");
     }
 }

@@ -1,5 +1,5 @@
 //! The checkpoint file of a resumable run (`grid`, `map --shard K/N`) as the CLI opens it (the
-//! library's [`FileCheckpoint`], `tetherdyn_analysis::resume`), and the stop flag that SIGINT and
+//! library's `tetherdyn_analysis::resume::FileCheckpoint`), and the stop flag that SIGINT and
 //! SIGTERM set, checked between chunks.
 //!
 //! Test-only environment variables (not part of the interface): `TETHERDYN_TEST_CHUNK_POINTS`
@@ -7,34 +7,11 @@
 //! kill-and-resume tests to make a run last long enough to be interrupted.
 
 use crate::grid_store::env_usize;
-use crate::output::Cli;
-use anyhow::Result;
-use std::path::Path;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
-pub use tetherdyn_analysis::resume::FileCheckpoint;
-
-/// Opens the checkpoint file `path` (which exists) for appending, with the test hook
-/// `TETHERDYN_TEST_CHUNK_DELAY_MS` (sleep after every chunk).
-pub fn open(path: &Path) -> Result<FileCheckpoint> {
-    let delay_ms = env_usize("TETHERDYN_TEST_CHUNK_DELAY_MS").unwrap_or(0);
-    Ok(FileCheckpoint::open(path).cli()?.with_delay_ms(delay_ms as u64))
-}
 
 /// Points per chunk: the test hook `TETHERDYN_TEST_CHUNK_POINTS` when set, else 0 (the work's
 /// default).
 pub fn chunk_points() -> usize {
     env_usize("TETHERDYN_TEST_CHUNK_POINTS").unwrap_or(0)
-}
-
-/// A flag that SIGINT and SIGTERM (Ctrl-C, Slurm's time limit, preemption, requeue) set: the run
-/// stops after the chunk in progress.
-pub fn stop_flag() -> Arc<AtomicBool> {
-    let stop = Arc::new(AtomicBool::new(false));
-    let s = stop.clone();
-    // Fails only when a handler is already installed (never in this process).
-    let _ = ctrlc::set_handler(move || s.store(true, Ordering::SeqCst));
-    stop
 }
 
 /// A cancellation token that SIGINT and SIGTERM (Ctrl-C, Slurm's time limit, preemption,

@@ -6,9 +6,7 @@ use crate::errln;
 use anyhow::Result;
 use std::path::PathBuf;
 use tetherdyn_analysis::fields::{values_of, Dialect};
-pub use tetherdyn_analysis::mission::{
-    body_constants, constants_body, constants_line, fmt_num, MissionInput, Resolved,
-};
+pub use tetherdyn_analysis::mission::{body_constants, constants_line, fmt_num, MissionInput, Resolved};
 
 /// Mission flags (serialised by their names onto the library's field table).
 #[derive(clap::Args, Debug, Clone, Default, serde::Serialize)]
@@ -146,7 +144,7 @@ pub struct DeployerArgs {
 impl MissionArgs {
     /// The flags as a library mission input (without the file): each flag is the table's field
     /// of its name ([`tetherdyn_analysis::fields::FIELDS`]).
-    fn flags(&self) -> Result<MissionInput> {
+    pub fn flags(&self) -> Result<MissionInput> {
         let mut m = MissionInput::default();
         m.set_fields(values_of(self)?, Dialect::Cli)?;
         m.set_fields(values_of(&self.deployer)?, Dialect::Cli)?;
@@ -154,6 +152,7 @@ impl MissionArgs {
     }
 
     /// The flags over the mission file, and the file's deprecation note.
+    #[allow(dead_code)] // no command left on this path (the merger removes it once none is)
     pub fn input(&self) -> Result<(MissionInput, Option<String>)> {
         self.input_with(|_| {})
     }
@@ -175,17 +174,9 @@ impl MissionArgs {
         }
     }
 
-    /// [`MissionArgs::resolve`] of an input already read (with [`MissionArgs::input_with`]).
-    pub fn resolve_input(i: MissionInput, note: Option<String>) -> Result<Resolved> {
-        let r = i.resolve_sweepable()?;
-        if let Some(note) = note {
-            errln!("{note}")?;
-        }
-        Ok(r)
-    }
-
     /// Resolves flags (and file) into a mission; missing everything gives the default mission.
     /// Refuses the prescribed law, which only `deploy` runs (see [`MissionArgs::resolve_input_for_deploy`]).
+    #[allow(dead_code)] // no command left on this path (the merger removes it once none is)
     pub fn resolve(&self) -> Result<Resolved> {
         let (i, note) = self.input()?;
         let r = i.resolve_sweepable()?;

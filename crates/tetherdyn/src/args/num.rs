@@ -64,19 +64,6 @@ pub fn warn_long_run(trajectories: usize, lanes: bool) -> Result<()> {
 }
 
 impl NumArgs {
-    /// Refuses results that hold failed integrations (exit 1, naming the first one and the cause)
-    /// unless `--keep-going`; with it, prints one warning. `first` describes the first failure.
-    pub fn check_failures(&self, failed: usize, total: usize, first: &str) -> Result<()> {
-        // The library's one failure policy; a refusal is its integration error (exit 1).
-        let remedy = "pass --keep-going to write the results anyway";
-        if let Some(w) =
-            tetherdyn_analysis::error::check_failures(failed, total, first, self.keep_going, remedy)?
-        {
-            crate::errln!("warning: {w}; written as integration_failed (--keep-going)")?;
-        }
-        Ok(())
-    }
-
     /// Builds validated sweep options (the library's conversion of the numerics fields).
     pub fn options(&self) -> Result<SweepOptions> {
         Ok(fields::options_from(values_of(self)?, Dialect::Cli)?)

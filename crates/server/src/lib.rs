@@ -24,19 +24,19 @@ use axum::Router;
 use request::Fields;
 use serde::{Deserialize, Serialize};
 use std::collections::{HashMap, VecDeque};
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
-use tetherdyn_analysis::error::{check_failures, compact_numbers, input};
+use tetherdyn_analysis::api::{self, Cancel, Control, Observer, Silent};
+use tetherdyn_analysis::error::{compact_numbers, input, Failures};
+use tetherdyn_analysis::fields::{Dialect, OptionInput};
 use tetherdyn_analysis::formats::{
-    csv_bytes, grid_csv_bytes, grid_summary, ip_rows, ips_csv_bytes, with_points, IpRow, MapSummary, RunInfo,
+    csv_bytes, grid_csv_bytes, ip_rows, ips_csv_bytes, map_report, IpRow, MapHead, MapReport,
 };
-use tetherdyn_analysis::mission::exponential_note;
-use tetherdyn_analysis::short::checkpoint::{run_resumable, MemoryCheckpoint, ResumeOptions};
-use tetherdyn_analysis::short::deploy::{deploy, DeploySummary, TrajectoryRow};
-use tetherdyn_analysis::short::grid::{GridSpec, Shard};
-use tetherdyn_analysis::short::sweep::{band_of, sweep_with_progress, Outcome, Summary, BAND_LABELS};
-use tetherdyn_analysis::{Error, InputError};
+use tetherdyn_analysis::short::deploy::{DeploySummary, TrajectoryRow};
+use tetherdyn_analysis::short::grid::GridSpec;
+use tetherdyn_analysis::short::sweep::{band_of, Numerics, Summary, BAND_LABELS};
+use tetherdyn_analysis::{Error, ErrorKind, InputError};
 use tokio::sync::Semaphore;
 
 /// Finished grids kept for repeated requests (the page asks again after a reload).
@@ -80,11 +80,14 @@ struct Progress {
     total: usize,
 }
 
-/// A finished grid.
+/// A finished grid: its points and its summary, rendered (the response and summary.json).
 struct GridDone {
     spec: GridSpec,
     points: Vec<(usize, Summary)>,
-    runtime_s: f64,
+    /// The response: the summary with every point.
+    response: String,
+    /// summary.json.
+    summary_json: String,
 }
 
 struct App {
@@ -150,16 +153,6 @@ impl From<InputError> for ApiError {
 /// An internal failure (writing a response), HTTP 500.
 fn internal(e: impl std::fmt::Display) -> ApiError {
     Error::Internal(e.to_string()).into()
-}
-
-/// The failure policy over a result's failed integrations (the CLI's, with its warning on the
-/// server's stderr).
-fn failures(failed: usize, total: usize, first: &str, keep_going: bool) -> Result<(), ApiError> {
-    let remedy = "pass --keep-going to write the results anyway";
-    if let Some(w) = check_failures(failed, total, first, keep_going, remedy)? {
-        eprintln!("warning: {w}; written as integration_failed (--keep-going)");
-    }
-    Ok(())
 }
 
 impl IntoResponse for ApiError {
@@ -243,22 +236,78 @@ async fn heavy<T: Send + 'static>(
 /// The response of `/api/map`: summary.json and the rows of ips.csv.
 #[derive(Serialize)]
 struct MapResponse<'a> {
-    summary: MapSummary<'a>,
+    summary: MapReport<'a>,
     band_labels: [&'static str; 5],
     ips: Vec<IpRow>,
     /// Each IP's band (index into `band_labels`), as the library assigns it.
     bands: Vec<usize>,
 }
 
+/// The server's [`Observer`] of a run: the progress of its job (if any) for `/api/progress`,
+/// the library's notes and warnings on the server's stderr, and (grids) the wall-clock limit,
+/// past which it cancels the run.
+struct Watch {
+    progress: Option<Arc<Progress>>,
+    cancel: Cancel,
+    start: Instant,
+    limit_s: f64,
+}
+
+impl Watch {
+    /// An observer of a run without a job or a time limit.
+    fn quiet() -> Self {
+        Watch {
+            progress: None,
+            cancel: Cancel::new(),
+            start: Instant::now(),
+            limit_s: f64::INFINITY,
+        }
+    }
+
+    /// The run's control: this observer and its token.
+    fn control(&self) -> Control<'_> {
+        Control::new(self.cancel.clone(), self)
+    }
+}
+
+impl Observer for Watch {
+    fn advance(&self, n: u64) {
+        if let Some(p) = &self.progress {
+            p.done.fetch_add(n as usize, Ordering::Relaxed);
+        }
+        if self.start.elapsed().as_secs_f64() > self.limit_s {
+            self.cancel.cancel();
+        }
+    }
+
+    fn note(&self, line: &str) {
+        eprintln!("{line}");
+    }
+}
+
+/// The library's numerics of a request (`deploy` and `map`; the grid's are in its spec).
+fn numerics(o: &OptionInput) -> Numerics {
+    Numerics {
+        formulation: o.formulation.clone(),
+        method: o.method.clone(),
+        rtol: o.rtol,
+        atol: o.atol,
+        eps: o.eps,
+        time_limit: o.time_limit,
+        integrator: None,
+    }
+}
+
 async fn api_map(State(app): State<Shared>, Query(q): Query<Format>, body: Bytes) -> ApiResult {
     let kind = q.kind()?.to_string();
     let mut f = Fields::parse(&body)?;
     f.accepted_by("map")?;
-    let mission = f.mission(true)?;
+    let mission = f.mission(true)?.input();
     let (ips, num) = (request::ip_fields(), request::num_fields("map"));
     let o = f.options(&[&ips, &num])?;
     f.finish(&[&request::mission_fields(), &ips, &num])?;
-    let m = mission.input().resolve_sweepable()?;
+    // The mission's errors come before the grid's size, as they did.
+    mission.resolve_sweepable()?;
     let grid = o.ip_grid()?;
     let n = grid.points().len();
     if n > app.limits.max_ips {
@@ -268,24 +317,28 @@ async fn api_map(State(app): State<Shared>, Query(q): Query<Format>, body: Bytes
         ))
         .into());
     }
-    let keep_going = o.keep_going();
-    let mut opts = o.options()?;
-    opts.brake = m.brake;
+    let req = api::map::Request {
+        mission,
+        grid,
+        numerics: numerics(&o),
+        keep_going: o.keep_going(),
+        dialect: Dialect::Json,
+        ..api::map::Request::default()
+    };
     heavy(&app, move || {
-        let start = Instant::now();
-        let sw = sweep_with_progress(&m.law, m.nd.nd_speed, &grid, &opts, &|_| {});
-        let runtime = start.elapsed().as_secs_f64();
-        let first = sw
-            .ips
-            .iter()
-            .find(|r| r.end.outcome == Outcome::Failed)
-            .map(|r| format!("theta0 = {} deg, phi0 = {} deg", r.theta0_deg, r.phi0_deg))
-            .unwrap_or_default();
-        failures(sw.summary.failed, sw.summary.n_ips, &first, keep_going)?;
-        let summary = MapSummary::new(&m, &sw, grid, opts, runtime);
+        let watch = Watch::quiet();
+        let api::map::Report::Whole(w) = api::map::run(&req, &watch.control())? else {
+            return Err(internal("an unsharded map gives the whole map"));
+        };
+        let MapHead::Dumbbell(head) = &w.head else {
+            return Err(internal("the server maps the dumbbell"));
+        };
+        let dim = head.mission.as_ref();
+        let sw = w.sweep();
+        let summary = map_report(&w.head, &w.result, w.runtime_s);
         Ok(match kind.as_str() {
             "csv" => file(
-                ips_csv_bytes(&sw.ips, m.dim.as_ref()).map_err(internal)?,
+                ips_csv_bytes(&sw.ips, dim).map_err(internal)?,
                 "text/csv",
                 "ips.csv",
             ),
@@ -299,7 +352,7 @@ async fn api_map(State(app): State<Shared>, Query(q): Query<Format>, body: Bytes
             _ => json_response(&MapResponse {
                 summary,
                 band_labels: BAND_LABELS,
-                ips: ip_rows(&sw.ips, m.dim.as_ref()).collect(),
+                ips: ip_rows(&sw.ips, dim).collect(),
                 bands: sw.ips.iter().map(|ip| band_of(&ip.end)).collect(),
             })?,
         })
@@ -324,51 +377,65 @@ async fn api_deploy(State(app): State<Shared>, Query(q): Query<Format>, body: By
     let kind = q.kind()?.to_string();
     let mut f = Fields::parse(&body)?;
     f.accepted_by("deploy")?;
-    let mission = f.mission(true)?;
+    let mission = f.mission(true)?.input();
     let (theta, phi) = f.position()?;
     let num = request::num_fields("deploy");
     let o = f.options(&[&num])?;
     f.finish(&[&request::mission_fields(), request::DEPLOY_FIELDS, &num])?;
-    let m = mission.input().resolve()?;
-    // As `tetherdyn deploy` notes it, on the server's stderr.
-    if let Some(note) = m.prescribed.as_ref().and_then(exponential_note) {
-        eprintln!("{note}");
-    }
-    let opts = o.options()?;
-    if m.prescribed.is_some() && o.formulation.is_some() {
-        return Err(input(
-            "formulation: does not apply to law prescribed (its model has its own state theta, phi and their rates)",
-        )
-        .into());
+    let req = api::deploy::Request {
+        mission,
+        theta: Some(theta),
+        phi: Some(phi),
+        numerics: numerics(&o),
+        dialect: Dialect::Json,
+        ..api::deploy::Request::default()
+    };
+    // Every check of the library before the request waits for a slot: a run whose token is
+    // already cancelled checks everything and stops before it integrates. Bad input is 400.
+    let dry = Control::new(cancel_first(), &Silent);
+    match api::deploy::run(&req, &dry) {
+        Err(e) if e.kind() == ErrorKind::Interrupted => {}
+        Err(e) => return Err(e.into()),
+        Ok(_) => {}
     }
     heavy(&app, move || {
-        let d = match deploy(&m, theta, phi, &opts) {
-            Ok(d) => d,
-            // Bad input 400, a failed integration 422: the library's kind decides.
-            Err(e) => return Err(e.into()),
+        let watch = Watch::quiet();
+        // A failed integration is 422: the library's kind decides.
+        let api::deploy::Report::Dumbbell(d) = api::deploy::run(&req, &watch.control())? else {
+            return Err(internal("the server deploys the dumbbell"));
         };
+        let dep = &d.deployment;
         Ok(match kind.as_str() {
             "csv" => file(
-                csv_bytes(&d.rows).map_err(internal)?,
+                csv_bytes(&dep.rows).map_err(internal)?,
                 "text/csv",
                 "trajectory.csv",
             ),
             "json" => file(
-                serde_json::to_string(&d.summary).map_err(internal)?.into_bytes(),
+                serde_json::to_string(&dep.summary)
+                    .map_err(internal)?
+                    .into_bytes(),
                 "application/json",
                 "deploy.json",
             ),
             _ => json_response(&DeployResponse {
-                summary: &d.summary,
-                theta0_deg: theta,
-                phi0_deg: phi,
-                with_tension: d.with_tension,
-                rows: &d.rows,
-                path_nd: d.rows.iter().map(TrajectoryRow::orbital_position_nd).collect(),
+                summary: &dep.summary,
+                theta0_deg: d.theta,
+                phi0_deg: d.phi,
+                with_tension: dep.with_tension,
+                rows: &dep.rows,
+                path_nd: dep.rows.iter().map(TrajectoryRow::orbital_position_nd).collect(),
             })?,
         })
     })
     .await
+}
+
+/// A token cancelled from the start: a run checks its request and stops before any work.
+fn cancel_first() -> Cancel {
+    let c = Cancel::new();
+    c.cancel();
+    c
 }
 
 /// A job id from the page: letters, digits, `-`, `_`, at most 64.
@@ -403,7 +470,6 @@ async fn api_grid(State(app): State<Shared>, Query(q): Query<Format>, body: Byte
     let groups: Vec<&[&str]> = groups.iter().map(Vec::as_slice).collect();
     let o = f.options(&groups)?;
     f.finish(&groups)?;
-    let keep_going = o.keep_going();
     let spec = o.grid_spec()?;
     let per = spec.ips_per_point();
     if per > app.limits.max_ips {
@@ -432,77 +498,13 @@ async fn api_grid(State(app): State<Shared>, Query(q): Query<Format>, body: Byte
     let done = match cached {
         Some(g) => g,
         None => {
-            let progress = Arc::new(Progress {
-                done: AtomicUsize::new(0),
-                total: spec.len() * spec.trajectories_per_point(),
-            });
-            if let Some(j) = &job {
-                app.jobs.lock().expect("jobs").insert(j.clone(), progress.clone());
-            }
-            let limit = app.limits.grid_seconds;
-            let app2 = app.clone();
-            let r = heavy(&app, move || {
-                let stop = AtomicBool::new(false);
-                let start = Instant::now();
-                let opts = ResumeOptions {
-                    chunk_points: 0,
-                    stop: Some(&stop),
-                };
-                let mut store = MemoryCheckpoint::default();
-                let tick = |k: usize| {
-                    progress.done.fetch_add(k, Ordering::Relaxed);
-                    if start.elapsed().as_secs_f64() > limit {
-                        stop.store(true, Ordering::SeqCst);
-                    }
-                };
-                let run = run_resumable(&spec, Shard::default(), Vec::new(), &opts, &mut store, &tick)
-                    .map_err(InputError::from)?;
-                if !run.is_complete() {
-                    return Err(ApiError::at(
-                        StatusCode::SERVICE_UNAVAILABLE,
-                        "grid",
-                        format!(
-                            "stopped after {limit} s with {} of {} points done (serve --grid-seconds); use fewer points or a larger ip-step",
-                            run.done.len(),
-                            spec.len()
-                        ),
-                    ));
-                }
-                let runtime_s = run.runtime_s;
-                let mut points = run.points();
-                points.sort_by_key(|(i, _)| *i);
-                let failed: usize = points.iter().map(|(_, s)| s.failed).sum();
-                if failed > 0 {
-                    let (i, _) = points.iter().find(|(_, s)| s.failed > 0).expect("a failed point");
-                    let p = spec.points()[*i];
-                    let first = format!("at the grid point T~0 = {}, L~'0 = {}", p.nd_tension, p.nd_speed);
-                    failures(failed, points.len() * per, &first, keep_going)?;
-                }
-                Ok(Arc::new(GridDone {
-                    spec,
-                    points,
-                    runtime_s,
-                }))
-            })
-            .await;
-            if let Some(j) = &job {
-                app2.jobs.lock().expect("jobs").remove(j);
-            }
-            let g = r?;
+            let g = compute_grid(&app, job, spec, o.keep_going()).await?;
             let mut cache = app.grids.lock().expect("grid cache");
             cache.push_front(g.clone());
             cache.truncate(GRID_CACHE);
             g
         }
     };
-    let info = RunInfo {
-        command: "grid",
-        points_computed: done.points.len(),
-        runtime_s: done.runtime_s,
-        runtime_invocation_s: done.runtime_s,
-        merged_from: None,
-    };
-    let summary = grid_summary(&done.spec, Shard::default(), &done.points, info);
     match kind.as_str() {
         "csv" => Ok(file(
             grid_csv_bytes(&done.spec, &done.points).map_err(internal)?,
@@ -510,14 +512,88 @@ async fn api_grid(State(app): State<Shared>, Query(q): Query<Format>, body: Byte
             "grid.csv",
         )),
         "json" => Ok(file(
-            serde_json::to_string_pretty(&summary)
-                .map_err(internal)?
-                .into_bytes(),
+            done.summary_json.clone().into_bytes(),
             "application/json",
             "summary.json",
         )),
-        _ => json_response(&with_points(summary, &done.spec, &done.points)),
+        _ => Ok((
+            [(header::CONTENT_TYPE, "application/json")],
+            done.response.clone(),
+        )
+            .into_response()),
     }
+}
+
+/// Runs the grid through the command layer (in memory) once a heavy slot is free, its progress
+/// under `job`, cancelled once `--grid-seconds` have passed (HTTP 503).
+async fn compute_grid(
+    app: &Shared,
+    job: Option<String>,
+    spec: GridSpec,
+    keep_going: bool,
+) -> std::result::Result<Arc<GridDone>, ApiError> {
+    let progress = Arc::new(Progress {
+        done: AtomicUsize::new(0),
+        total: spec.len() * spec.trajectories_per_point(),
+    });
+    if let Some(j) = &job {
+        app.jobs.lock().expect("jobs").insert(j.clone(), progress.clone());
+    }
+    let limit = app.limits.grid_seconds;
+    let req = api::grid::Request {
+        spec,
+        failures: Failures {
+            keep_going,
+            remedy: "pass --keep-going to write the results anyway".into(),
+            kept: Some("written as integration_failed (--keep-going)".into()),
+        },
+        ..api::grid::Request::default()
+    };
+    let r = heavy(app, move || {
+        let watch = Watch {
+            progress: Some(progress),
+            cancel: Cancel::new(),
+            start: Instant::now(),
+            limit_s: limit,
+        };
+        match api::grid::run(&req, &watch.control()) {
+            Ok(rep) => {
+                let mut summary = rep.summary;
+                let response = serde_json::to_string(&summary).map_err(internal)?;
+                summary.points = None;
+                let summary_json = serde_json::to_string_pretty(&summary).map_err(internal)?;
+                Ok(Arc::new(GridDone {
+                    spec: rep.spec,
+                    points: rep.points,
+                    response,
+                    summary_json,
+                }))
+            }
+            Err(e) if e.kind() == ErrorKind::Interrupted => Err(ApiError::at(
+                StatusCode::SERVICE_UNAVAILABLE,
+                "grid",
+                format!(
+                    "stopped after {limit} s with {} of {} points done (serve --grid-seconds); use fewer points or a larger ip-step",
+                    points_done(&e.to_string()),
+                    spec.len()
+                ),
+            )),
+            Err(e) => Err(e.into()),
+        }
+    })
+    .await;
+    if let Some(j) = &job {
+        app.jobs.lock().expect("jobs").remove(j);
+    }
+    r
+}
+
+/// The points done of the library's message of an interrupted grid in memory
+/// (`interrupted: K of N points computed`).
+fn points_done(msg: &str) -> &str {
+    msg.strip_prefix("interrupted: ")
+        .and_then(|m| m.split(' ').next())
+        .unwrap_or("?")
 }
 
 async fn api_progress(State(app): State<Shared>, Query(q): Query<Format>) -> ApiResult {

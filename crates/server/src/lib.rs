@@ -5,7 +5,8 @@
 //! Requests take the command's flag names as JSON fields (`request`): the library's field
 //! tables, converted by the library's conversions and checked by its rules (what each command
 //! accepts, [`tetherdyn_analysis::fields::refuse`]) as the CLI's flags are, so a result is the
-//! CLI's to the last bit and bad input gets the CLI's one-line message (HTTP 400). The downloads
+//! CLI's to the last bit and bad input gets the CLI's one-line message (HTTP 400). The endpoints
+//! call the command layer (`tetherdyn_analysis::api::{map, deploy, grid}`), as the CLI does. The downloads
 //! (`?format=csv|json`) are the CLI's files, written by the same code
 //! (`tetherdyn_analysis::formats`). Work is bounded per request (IP count, grid size, the
 //! nondimensional time limit, a wall-clock limit on grids) and at most `--max-heavy` computations run at once;

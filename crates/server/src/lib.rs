@@ -318,10 +318,13 @@ async fn api_map(State(app): State<Shared>, Query(q): Query<Format>, body: Bytes
         ))
         .into());
     }
+    // The numerics' errors too are answered at once, never queued behind the heavy work.
+    let numerics = numerics(&o);
+    numerics.sweep_options()?;
     let req = api::map::Request {
         mission,
         grid,
-        numerics: numerics(&o),
+        numerics,
         keep_going: o.keep_going(),
         dialect: Dialect::Json,
         ..api::map::Request::default()

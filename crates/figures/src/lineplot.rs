@@ -18,16 +18,24 @@ pub struct Curve {
     pub points: Vec<(f64, f64)>,
 }
 
+/// The texts of a line plot: its title and the descriptions of its two axes.
+#[derive(Clone, Copy)]
+pub struct Labels<'a> {
+    /// The plot's title.
+    pub title: &'a str,
+    /// The x axis's description.
+    pub x: &'a str,
+    /// The y axis's description.
+    pub y: &'a str,
+}
+
 /// Writes a line plot to `<name>.png` (and `<name>.svg` when `svg`) in `dir`, atomically.
-pub fn save_plot(
-    dir: &Path,
-    name: &str,
-    svg: bool,
-    title: &str,
-    x_desc: &str,
-    y_desc: &str,
-    curves: &[Curve],
-) -> Result<()> {
+pub fn save_plot(dir: &Path, name: &str, svg: bool, labels: Labels, curves: &[Curve]) -> Result<()> {
+    let Labels {
+        title,
+        x: x_desc,
+        y: y_desc,
+    } = labels;
     render(
         dir,
         name,

@@ -80,7 +80,17 @@ pub fn static_tension_checks() -> Vec<Check> {
     let arcs: Vec<f64> = (0..n).map(|j| (j as f64 + 0.5) * s).collect();
     // A's own point mass: mass_a less the tether (the continuous tether starts at A's centre).
     let r_a = RE + 350e3;
-    let (_, prof) = continuous_profile(ma - lam * lf, mb, lam, lf, ea, r_a, &arcs);
+    let (_, prof) = continuous_profile(
+        &ContinuousTether {
+            ma: ma - lam * lf,
+            mb,
+            lam,
+            lf,
+            ea,
+        },
+        r_a,
+        &arcs,
+    );
     let (worst, top, sim_profile) = match run(&input) {
         Ok(out) if out.snapshots.len() >= 5 && prof.len() == n => {
             let mut worst = 0.0f64;
@@ -336,20 +346,28 @@ pub fn rigid_limit_checks() -> Vec<Check> {
     out
 }
 
+/// The continuous tether of [`continuous_profile`]: end masses, line density, length, stiffness.
+#[derive(Clone, Copy)]
+pub(crate) struct ContinuousTether {
+    /// A's own point mass (kg).
+    pub ma: f64,
+    /// B's point mass (kg).
+    pub mb: f64,
+    /// Line density lambda (kg/m).
+    pub lam: f64,
+    /// Tether length Lf (m).
+    pub lf: f64,
+    /// Axial stiffness EA (N).
+    pub ea: f64,
+}
+
 /// Continuous static tether on the local vertical, from B (arc s = 0) up to A (s = Lf), with
 /// exact gravity and centrifugal force at rate n: dT/ds = lambda (mu / r^2 - n^2 r),
 /// dr/ds = 1 + T / EA, T(0) = m_B (mu / r_B^2 - n^2 r_B), r(Lf) = r_A, and A's own balance
 /// T(Lf) = m_A (n^2 r_A - mu / r_A^2). Shooting on (r_B, n^2) with RK4 in s. Returns n^2 and a
 /// closure-free table of T at the requested arc lengths.
-pub(crate) fn continuous_profile(
-    ma: f64,
-    mb: f64,
-    lam: f64,
-    lf: f64,
-    ea: f64,
-    r_a: f64,
-    at: &[f64],
-) -> (f64, Vec<f64>) {
+pub(crate) fn continuous_profile(tether: &ContinuousTether, r_a: f64, at: &[f64]) -> (f64, Vec<f64>) {
+    let ContinuousTether { ma, mb, lam, lf, ea } = *tether;
     let steps = 4000;
     let h = lf / steps as f64;
     let integrate = |r_b: f64, n2: f64, out: &mut Vec<f64>| -> (f64, f64) {

@@ -36,7 +36,7 @@ use std::path::PathBuf;
 use tetherdyn_analysis::api::long::{self as api, Report};
 use tetherdyn_analysis::formats::{trajectory_rows, LongRunReport, TrajectoryRow};
 use tetherdyn_analysis::long::{Case, CaseInput, ModelKind, Start};
-use tetherdyn_figures::lineplot::{save_plot, Curve};
+use tetherdyn_figures::lineplot::{save_plot, Curve, Labels};
 
 /// Flags of `tetherdyn long`.
 #[derive(clap::Args)]
@@ -138,27 +138,33 @@ fn write_files(out: &mut OutputGuard, report: &Report, svg: bool) -> Result<()> 
         &dir,
         "r",
         svg,
-        &title,
-        "time (days)",
-        "R, distance of C from the body's centre (km)",
+        Labels {
+            title: &title,
+            x: "time (days)",
+            y: "R, distance of C from the body's centre (km)",
+        },
         &curves(|s| s.r_m / 1e3),
     )?;
     save_plot(
         &dir,
         "theta",
         svg,
-        &title,
-        "time (days)",
-        "theta, tether angle from the local vertical (deg)",
+        Labels {
+            title: &title,
+            x: "time (days)",
+            y: "theta, tether angle from the local vertical (deg)",
+        },
         &curves(|s| s.theta_rad.to_degrees()),
     )?;
     save_plot(
         &dir,
         "tension",
         svg,
-        &title,
-        "time (days)",
-        "tension demanded by the deployment (N; < 0: slack)",
+        Labels {
+            title: &title,
+            x: "time (days)",
+            y: "tension demanded by the deployment (N; < 0: slack)",
+        },
         &tension_curves(report),
     )?;
     Ok(())

@@ -16,7 +16,7 @@ use std::path::PathBuf;
 use tetherdyn_analysis::api::long_study::{self as api, Report};
 use tetherdyn_analysis::formats::LongStudyCsvRow;
 use tetherdyn_analysis::long::{Case, Study, StudyInput, StudyRow};
-use tetherdyn_figures::lineplot::{save_plot, Curve};
+use tetherdyn_figures::lineplot::{save_plot, Curve, Labels};
 
 /// Flags of `tetherdyn long-study`.
 #[derive(clap::Args)]
@@ -194,7 +194,17 @@ fn figures(out: &mut OutputGuard, study: &Study, rows: &[StudyRow], svg: bool) -
             short(h0 / 1e3),
             short(e0)
         );
-        save_plot(dir, &name, svg, &title, "time (days)", "R (km)", &curves)?;
+        save_plot(
+            dir,
+            &name,
+            svg,
+            Labels {
+                title: &title,
+                x: "time (days)",
+                y: "R (km)",
+            },
+            &curves,
+        )?;
         names.push(format!("{name}.png"));
     }
     // With several eccentricities: one curve per e at the mass ratio nearest 0; else one per m~.
@@ -245,9 +255,11 @@ fn figures(out: &mut OutputGuard, study: &Study, rows: &[StudyRow], svg: bool) -
             dir,
             &name,
             svg,
-            &title,
-            "deployed length L (km)",
-            "R (km)",
+            Labels {
+                title: &title,
+                x: "deployed length L (km)",
+                y: "R (km)",
+            },
             &curves,
         )?;
         names.push(format!("{name}.png"));

@@ -13,7 +13,7 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 use tetherdyn_analysis::api::validate::{self as api, Report};
 use tetherdyn_analysis::validation::{list, CaseResult, Check, Tolerance};
-use tetherdyn_figures::lineplot::{save_plot, Curve};
+use tetherdyn_figures::lineplot::{save_plot, Curve, Labels};
 
 /// Flags of `tetherdyn validate`.
 #[derive(clap::Args)]
@@ -159,9 +159,11 @@ pub fn run(args: Args) -> Result<()> {
                 files.dir(),
                 &f.stem,
                 false,
-                &f.title,
-                &f.x_label,
-                &f.y_label,
+                Labels {
+                    title: &f.title,
+                    x: &f.x_label,
+                    y: &f.y_label,
+                },
                 &curves,
             )?;
         }

@@ -292,6 +292,44 @@ fn ip_grid(
     Ok(g)
 }
 
+/// Keyword `key` of the grouped keywords `args` as a `T`, `default` when absent. A value of the
+/// wrong type fails exactly as pyo3's own keyword extraction does (`argument 'key': ...`), so a
+/// grouped keyword reads as it did when it was a keyword of its own.
+fn arg<'py, T: FromPyObject<'py>>(args: &Bound<'py, PyDict>, key: &str, default: T) -> PyResult<T> {
+    match args.get_item(key)? {
+        None => Ok(default),
+        Some(v) => v
+            .extract()
+            .map_err(|e| pyo3::impl_::extract_argument::argument_extraction_error(args.py(), key, e)),
+    }
+}
+
+/// The IP-grid and failure keywords of the map-like functions, grouped in one dict `ips`:
+/// ip_step (None), theta_range (None), phi_range (None) and keep_going (false).
+struct IpArgs<'py> {
+    ip_step: Option<f64>,
+    theta_range: Option<Bound<'py, PyAny>>,
+    phi_range: Option<Bound<'py, PyAny>>,
+    keep_going: bool,
+}
+
+impl<'py> IpArgs<'py> {
+    /// The keywords of `ips`, read in the order of the former keyword signature.
+    fn from_dict(ips: &Bound<'py, PyDict>) -> PyResult<Self> {
+        Ok(IpArgs {
+            ip_step: arg(ips, "ip_step", None)?,
+            theta_range: arg(ips, "theta_range", None)?,
+            phi_range: arg(ips, "phi_range", None)?,
+            keep_going: arg(ips, "keep_going", false)?,
+        })
+    }
+
+    /// The IP grid of these keywords ([`ip_grid`]).
+    fn grid(&self) -> PyResult<IpGrid> {
+        ip_grid(self.ip_step, self.theta_range.as_ref(), self.phi_range.as_ref())
+    }
+}
+
 /// Python's failure policy for the command layer (`tetherdyn_analysis::api`): failed
 /// integrations are an `IntegrationError` unless `keep_going`, which keeps them silently.
 fn failures(keep_going: bool) -> tetherdyn_analysis::error::Failures {
@@ -480,22 +518,20 @@ fn sweep_arrays<'py>(
 
 /// A whole IP map: the summary as JSON and per-IP arrays (theta0 rows, phi0 columns).
 #[pyfunction]
-#[pyo3(signature = (fields, opts, ip_step=None, theta_range=None, phi_range=None, keep_going=false))]
+#[pyo3(signature = (fields, opts, ips))]
 fn map<'py>(
     py: Python<'py>,
     fields: &Bound<'py, PyDict>,
     opts: &Bound<'py, PyDict>,
-    ip_step: Option<f64>,
-    theta_range: Option<&Bound<'py, PyAny>>,
-    phi_range: Option<&Bound<'py, PyAny>>,
-    keep_going: bool,
+    ips: &Bound<'py, PyDict>,
 ) -> PyResult<(String, Bound<'py, PyDict>)> {
+    let ips = IpArgs::from_dict(ips)?;
     accepted_by("map", fields, opts)?;
     dumbbell_only(fields, "this function")?;
     let (mission, _note) = mission_input(fields)?;
     let numerics = numerics(opts)?;
-    let grid = ip_grid(ip_step, theta_range, phi_range)?;
-    let w = run_map(py, mission, numerics, grid, keep_going, None)?;
+    let grid = ips.grid()?;
+    let w = run_map(py, mission, numerics, grid, ips.keep_going, None)?;
     let tetherdyn_analysis::formats::MapHead::Dumbbell(h) = &w.head else {
         unreachable!("a dumbbell map")
     };
@@ -563,27 +599,29 @@ fn run_map(
 }
 
 /// An AD/PFD grid over (T~0, L~'0): the spec as JSON and 2D arrays (T~0 rows, L~'0 columns).
+///
+/// `args` groups the keywords (each optional, defaults as the wrapper's): nd_tension_range
+/// ((0.1, 220.0)), nd_speed_range ((0.2, 22.0)), tension_points (30), speed_points (30),
+/// log_tension, log_speed (false), friction_k_nd, ip_step, theta_range, phi_range (None),
+/// keep_going (false), law, brake, nd_static_friction (None).
 #[pyfunction]
-#[pyo3(signature = (opts, nd_tension_range=(0.1, 220.0), nd_speed_range=(0.2, 22.0), tension_points=30, speed_points=30, log_tension=false, log_speed=false, friction_k_nd=None, ip_step=None, theta_range=None, phi_range=None, keep_going=false, law=None, brake=None, nd_static_friction=None))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (opts, args))]
 fn grid<'py>(
     py: Python<'py>,
     opts: &Bound<'py, PyDict>,
-    nd_tension_range: (f64, f64),
-    nd_speed_range: (f64, f64),
-    tension_points: usize,
-    speed_points: usize,
-    log_tension: bool,
-    log_speed: bool,
-    friction_k_nd: Option<f64>,
-    ip_step: Option<f64>,
-    theta_range: Option<&Bound<'py, PyAny>>,
-    phi_range: Option<&Bound<'py, PyAny>>,
-    keep_going: bool,
-    law: Option<String>,
-    brake: Option<String>,
-    nd_static_friction: Option<f64>,
+    args: &Bound<'py, PyDict>,
 ) -> PyResult<(String, Bound<'py, PyDict>)> {
+    let nd_tension_range: (f64, f64) = arg(args, "nd_tension_range", (0.1, 220.0))?;
+    let nd_speed_range: (f64, f64) = arg(args, "nd_speed_range", (0.2, 22.0))?;
+    let tension_points: usize = arg(args, "tension_points", 30)?;
+    let speed_points: usize = arg(args, "speed_points", 30)?;
+    let log_tension: bool = arg(args, "log_tension", false)?;
+    let log_speed: bool = arg(args, "log_speed", false)?;
+    let friction_k_nd: Option<f64> = arg(args, "friction_k_nd", None)?;
+    let ips = IpArgs::from_dict(args)?;
+    let law: Option<String> = arg(args, "law", None)?;
+    let brake: Option<String> = arg(args, "brake", None)?;
+    let nd_static_friction: Option<f64> = arg(args, "nd_static_friction", None)?;
     let mut spec = GridSpec {
         nd_tension: Axis {
             min: nd_tension_range.0,
@@ -597,7 +635,7 @@ fn grid<'py>(
             points: speed_points,
             log: log_speed,
         },
-        ip_grid: ip_grid(ip_step, theta_range, phi_range)?,
+        ip_grid: ips.grid()?,
         options: options(opts)?,
         nd_k: friction_k_nd,
     };
@@ -609,7 +647,7 @@ fn grid<'py>(
     // No output folder: the command layer computes the grid in memory.
     let req = api::grid::Request {
         spec,
-        failures: failures(keep_going),
+        failures: failures(ips.keep_going),
         ..api::grid::Request::default()
     };
     let rep = py
@@ -841,18 +879,15 @@ fn long<'py>(
 /// Mission design (§2.4.1): adjusts a mission's T0, mbar and L'0 inside operating ranges to meet a
 /// target; the library's `DesignReport` as JSON (SI units).
 #[pyfunction]
-#[pyo3(signature = (fields, opts, ranges, ip_step=None, theta_range=None, phi_range=None, keep_going=false))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (fields, opts, ranges, ips))]
 fn design<'py>(
     py: Python<'py>,
     fields: &Bound<'py, PyDict>,
     opts: &Bound<'py, PyDict>,
     ranges: &Bound<'py, PyDict>,
-    ip_step: Option<f64>,
-    theta_range: Option<&Bound<'py, PyAny>>,
-    phi_range: Option<&Bound<'py, PyAny>>,
-    keep_going: bool,
+    ips: &Bound<'py, PyDict>,
 ) -> PyResult<String> {
+    let ips = IpArgs::from_dict(ips)?;
     accepted_by("design", fields, opts)?;
     dumbbell_only(fields, "design")?;
     let (mission, file) = mission_fields(fields)?;
@@ -867,9 +902,9 @@ fn design<'py>(
         mission,
         file,
         ranges: req,
-        ip_grid: ip_grid(ip_step, theta_range, phi_range)?,
+        ip_grid: ips.grid()?,
         options: options(opts)?,
-        failures: failures(keep_going),
+        failures: failures(ips.keep_going),
         ..api::design::Request::default()
     };
     let rep = py
@@ -882,25 +917,22 @@ fn design<'py>(
 /// the library's `IdentifyReport` as JSON (SI units), with the file's design evaluated when a
 /// mission file was given.
 #[pyfunction]
-#[pyo3(signature = (fields, opts, request, ip_step=None, theta_range=None, phi_range=None, keep_going=false))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (fields, opts, request, ips))]
 fn identify<'py>(
     py: Python<'py>,
     fields: &Bound<'py, PyDict>,
     opts: &Bound<'py, PyDict>,
     request: &Bound<'py, PyDict>,
-    ip_step: Option<f64>,
-    theta_range: Option<&Bound<'py, PyAny>>,
-    phi_range: Option<&Bound<'py, PyAny>>,
-    keep_going: bool,
+    ips: &Bound<'py, PyDict>,
 ) -> PyResult<String> {
+    let ips = IpArgs::from_dict(ips)?;
     accepted_by("identify", fields, opts)?;
     dumbbell_only(fields, "identify")?;
     let (mission, file) = mission_fields(fields)?;
     let mut req = api::identify::Request {
         mission,
         file,
-        failures: failures(keep_going),
+        failures: failures(ips.keep_going),
         ..api::identify::Request::default()
     };
     each_given(request, |key, v| {
@@ -918,7 +950,7 @@ fn identify<'py>(
         }
         Ok(())
     })?;
-    req.ip_grid = ip_grid(ip_step, theta_range, phi_range)?;
+    req.ip_grid = ips.grid()?;
     req.options = options(opts)?;
     let rep = py
         .allow_threads(|| api::identify::run(&req, &Control::quiet()))
@@ -1138,20 +1170,18 @@ struct FlexTolerances {
 /// A flexible map (`map --model flexible`): the summary as JSON and per-IP arrays as `map`'s
 /// (theta0 rows, phi0 columns), with the stop time in s and each IP's largest tension.
 #[pyfunction]
-#[pyo3(signature = (fields, opts, ip_step=None, theta_range=None, phi_range=None, keep_going=false))]
+#[pyo3(signature = (fields, opts, ips))]
 fn flexible_map<'py>(
     py: Python<'py>,
     fields: &Bound<'py, PyDict>,
     opts: &Bound<'py, PyDict>,
-    ip_step: Option<f64>,
-    theta_range: Option<&Bound<'py, PyAny>>,
-    phi_range: Option<&Bound<'py, PyAny>>,
-    keep_going: bool,
+    ips: &Bound<'py, PyDict>,
 ) -> PyResult<(String, Bound<'py, PyDict>)> {
+    let ips = IpArgs::from_dict(ips)?;
     let (mission, _note) = mission_input(fields)?;
     let numerics = numerics(opts)?;
-    let grid = ip_grid(ip_step, theta_range, phi_range)?;
-    let w = run_map(py, mission, numerics, grid, keep_going, Some("flexible"))?;
+    let grid = ips.grid()?;
+    let w = run_map(py, mission, numerics, grid, ips.keep_going, Some("flexible"))?;
     let (tetherdyn_analysis::formats::MapHead::Flexible(h), MapModel::Flexible { input, omega_rad_s }) =
         (&w.head, &w.spec.as_ref().expect("an unmerged map").model)
     else {
@@ -1261,19 +1291,16 @@ fn study_lists(vary: &Bound<'_, PyDict>) -> PyResult<VaryLists> {
 /// `study --model flexible`): the rows of study.csv as JSON (the CLI's `--json`), from the
 /// command layer (`tetherdyn_analysis::api::study`).
 #[pyfunction]
-#[pyo3(signature = (fields, opts, vary, table_2_1=false, ip_step=None, theta_range=None, phi_range=None, keep_going=false))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (fields, opts, vary, ips, table_2_1=false))]
 fn study<'py>(
     py: Python<'py>,
     fields: &Bound<'py, PyDict>,
     opts: &Bound<'py, PyDict>,
     vary: &Bound<'py, PyDict>,
+    ips: &Bound<'py, PyDict>,
     table_2_1: bool,
-    ip_step: Option<f64>,
-    theta_range: Option<&Bound<'py, PyAny>>,
-    phi_range: Option<&Bound<'py, PyAny>>,
-    keep_going: bool,
 ) -> PyResult<String> {
+    let ips = IpArgs::from_dict(ips)?;
     accepted_by("study", fields, opts)?;
     let vary = study_lists(vary)?;
     let flexible = is_flexible(fields)?;
@@ -1296,7 +1323,7 @@ fn study<'py>(
             Ok(())
         })?;
     }
-    let ip_grid = ip_grid(ip_step, theta_range, phi_range)?;
+    let ip_grid = ips.grid()?;
     let options = if flexible {
         SweepOptions::default()
     } else {
@@ -1313,7 +1340,7 @@ fn study<'py>(
         options,
         rtol,
         atol,
-        failures: failures(keep_going),
+        failures: failures(ips.keep_going),
     };
     let rep = py
         .allow_threads(|| api::study::run(&req, &Control::quiet()))
@@ -1451,16 +1478,16 @@ fn figure_error(e: impl std::fmt::Display + std::fmt::Debug) -> PyErr {
 /// the run of `deploy` with the same arguments, drawn (a deployment is quick and reproducible to
 /// the last bit, so the run is done again rather than kept).
 #[pyfunction]
-#[pyo3(signature = (path, fields, theta, phi, opts, svg=false))]
+#[pyo3(signature = (path, fields, ip, opts, svg=false))]
 fn deploy_figure(
     py: Python<'_>,
     path: std::path::PathBuf,
     fields: &Bound<'_, PyDict>,
-    theta: f64,
-    phi: f64,
+    ip: (f64, f64),
     opts: &Bound<'_, PyDict>,
     svg: bool,
 ) -> PyResult<()> {
+    let (theta, phi) = ip;
     let m = resolved(fields, false)?;
     let o = options(opts)?;
     let d = py
@@ -1482,20 +1509,20 @@ fn deploy_figure(
 /// `deployment_surface.png`; SVG with `svg`) to `path`, from a map's result: `ip_grid` and
 /// `summary` as the JSON of `map`, each IP's final length L/Lf and outcome name, theta-major, and
 /// the mission's label as `title`. Only these are drawn, so the IPs' other numbers are left zero.
+/// `head` is (title, ip_grid, summary), `ips` is (final_length, outcome).
 #[pyfunction]
-#[pyo3(signature = (path, title, ip_grid, summary, final_length, outcome, surface=false, svg=false))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (path, head, ips, surface=false, svg=false))]
 fn map_figure(
     py: Python<'_>,
     path: std::path::PathBuf,
-    title: &str,
-    ip_grid: &str,
-    summary: &str,
-    final_length: Vec<f64>,
-    outcome: Vec<String>,
+    head: (String, String, String),
+    ips: (Vec<f64>, Vec<String>),
     surface: bool,
     svg: bool,
 ) -> PyResult<()> {
+    let (title, ip_grid, summary) = head;
+    let (title, ip_grid, summary) = (title.as_str(), ip_grid.as_str(), summary.as_str());
+    let (final_length, outcome) = ips;
     use tetherdyn_analysis::short::sweep::{DeployEnd, IpResult, Sweep};
     use tetherdyn_figures::figures::{deployment_map, MapFigure};
     let grid: IpGrid = serde_json::from_str(ip_grid).map_err(|e| value_error(format!("ip_grid: {e}")))?;
@@ -1548,18 +1575,18 @@ fn map_figure(
 
 /// A grid heatmap (the CLI's `grid_ad.png` or, with `metric="pfd"`, `grid_pfd.png`; SVG with
 /// `svg`) to `path`, from a grid's result: its spec as the JSON of `grid` and AD, PFD (%) with
-/// T~0 rows and L~'0 columns.
+/// T~0 rows and L~'0 columns (`values` is (ad, pfd)).
 #[pyfunction]
-#[pyo3(signature = (path, spec, ad, pfd, metric="ad", svg=false))]
+#[pyo3(signature = (path, spec, values, metric="ad", svg=false))]
 fn grid_figure(
     py: Python<'_>,
     path: std::path::PathBuf,
     spec: &str,
-    ad: Vec<Vec<f64>>,
-    pfd: Vec<Vec<f64>>,
+    values: (Vec<Vec<f64>>, Vec<Vec<f64>>),
     metric: &str,
     svg: bool,
 ) -> PyResult<()> {
+    let (ad, pfd) = values;
     use tetherdyn_figures::heatmap::{grid_figure as draw, grid_title, GridValues, Metric};
     let spec: GridSpec = serde_json::from_str(spec).map_err(|e| value_error(format!("spec: {e}")))?;
     let metric = match metric {

@@ -212,7 +212,7 @@ class DeployResult(_Run):
         if self._figure_args is None:
             raise ValueError("path: this DeployResult was not made by tetherdyn.deploy; it has no figure")
         theta, phi, opts = self._figure_args
-        _core.deploy_figure(os.fspath(path), self.mission._fields, theta, phi, opts, svg=svg)
+        _core.deploy_figure(os.fspath(path), self.mission._fields, (theta, phi), opts, svg=svg)
 
     def __repr__(self) -> str:
         s = self.summary
@@ -359,11 +359,8 @@ class MapResult:
     def _figure(self, path: Any, surface: bool, svg: bool) -> None:
         _core.map_figure(
             os.fspath(path),
-            self.mission.label,
-            json.dumps(self.ip_grid),
-            json.dumps(self.summary),
-            [float(x) for x in np.ravel(self.final_length)],
-            [str(o) for o in np.ravel(self.outcome)],
+            (self.mission.label, json.dumps(self.ip_grid), json.dumps(self.summary)),
+            ([float(x) for x in np.ravel(self.final_length)], [str(o) for o in np.ravel(self.outcome)]),
             surface=surface,
             svg=svg,
         )
@@ -407,7 +404,7 @@ class GridResult:
 
     def _figure(self, path: Any, metric: str, svg: bool) -> None:
         _core.grid_figure(
-            os.fspath(path), json.dumps(self.spec), self.ad.tolist(), self.pfd.tolist(),
+            os.fspath(path), json.dumps(self.spec), (self.ad.tolist(), self.pfd.tolist()),
             metric=metric, svg=svg,
         )
 
@@ -417,6 +414,11 @@ class GridResult:
             f"GridResult({n} x {m}: T~0 {self.nd_tension[0]:.4g}..{self.nd_tension[-1]:.4g}, "
             f"L~'0 {self.nd_speed[0]:.4g}..{self.nd_speed[-1]:.4g}; AD {self.ad.min():.2f}..{self.ad.max():.2f} %)"
         )
+
+
+def _ips(ip_step: Any, theta_range: Any, phi_range: Any, keep_going: Any) -> Dict[str, Any]:
+    """The IP-grid and failure keywords, grouped as ``_core``'s map-like functions take them."""
+    return dict(ip_step=ip_step, theta_range=theta_range, phi_range=phi_range, keep_going=keep_going)
 
 
 def _mission(mission: Optional[Mission]) -> Mission:
@@ -482,10 +484,7 @@ def map(  # noqa: A001 - mirrors the CLI's `map`
     out, arrays = (_core.flexible_map if flexible else _core.map)(
         m._fields,
         _options(rtol, atol, eps, time_limit, formulation, method),
-        ip_step=ip_step,
-        theta_range=theta_range,
-        phi_range=phi_range,
-        keep_going=keep_going,
+        _ips(ip_step, theta_range, phi_range, keep_going),
     )
     d = json.loads(out)
     extra = {}
@@ -541,8 +540,7 @@ def grid(
     ``nd_static_friction`` (default T~s = T~0 at each point), as ``--brake`` and
     ``--nd-static-friction``."""
     n = 30 if points is None else points
-    spec, arrays = _core.grid(
-        _options(rtol, atol, eps, time_limit, formulation, method),
+    spec, arrays = _core.grid(_options(rtol, atol, eps, time_limit, formulation, method), dict(
         nd_tension_range=tuple(nd_tension_range),
         nd_speed_range=tuple(nd_speed_range),
         tension_points=n if tension_points is None else tension_points,
@@ -557,7 +555,7 @@ def grid(
         law=law,
         brake=brake,
         nd_static_friction=nd_static_friction,
-    )
+    ))
     return GridResult(spec=json.loads(spec), **{k: arrays[k] for k in (
         "nd_tension", "nd_speed", "ad", "pfd", "ad_solid_angle", "pfd_solid_angle",
         "did_not_finish", "grazing")})
@@ -767,10 +765,7 @@ def design(
         m._fields,
         _options(rtol, atol, eps, time_limit, formulation, method),
         {k: v for k, v in ranges.items() if v is not None},
-        ip_step=ip_step,
-        theta_range=theta_range,
-        phi_range=phi_range,
-        keep_going=keep_going,
+        _ips(ip_step, theta_range, phi_range, keep_going),
     )
     return DesignResult(m, json.loads(out))
 
@@ -844,10 +839,7 @@ def identify(
         fields,
         _options(rtol, atol, eps, time_limit, formulation, method),
         {k: v for k, v in request.items() if v is not None},
-        ip_step=ip_step,
-        theta_range=theta_range,
-        phi_range=phi_range,
-        keep_going=keep_going,
+        _ips(ip_step, theta_range, phi_range, keep_going),
     )
     d = json.loads(out)
     return IdentifyResult(d["constants"], d["report"], d["file_design"])
@@ -932,11 +924,8 @@ def study(
         m._fields,
         _options(rtol, atol, eps, time_limit, formulation, method),
         {k: v for k, v in vary.items() if v is not None},
+        _ips(ip_step, theta_range, phi_range, keep_going),
         table_2_1=bool(table_2_1),
-        ip_step=ip_step,
-        theta_range=theta_range,
-        phi_range=phi_range,
-        keep_going=keep_going,
     )
     rows = json.loads(out)
     return StudyResult(m, rows, _columns(rows))

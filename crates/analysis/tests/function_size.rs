@@ -413,7 +413,6 @@ fn offenders() -> Vec<String> {
 }
 
 #[test]
-#[ignore = "enabled by the merger once all splits land"]
 fn no_function_too_long_or_with_too_many_parameters() {
     let bad = offenders();
     assert!(

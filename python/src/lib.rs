@@ -591,10 +591,18 @@ fn run_map(
         dialect: Dialect::Python,
         ..api::map::Request::default()
     };
-    match py.allow_threads(|| api::map::run(&req, &Control::quiet())) {
-        Ok(api::map::Report::Whole(w)) => Ok(*w),
-        Ok(api::map::Report::Shard(_)) => unreachable!("an unsharded map"),
-        Err(e) => Err(lib_error(e)),
+    // A flexible map takes seconds to minutes: it runs on a worker thread so that Ctrl-C
+    // (`KeyboardInterrupt`) cancels it ([`run_api`]). A dumbbell map takes about a millisecond
+    // at the default grid, where a worker thread's start would be a visible part of the cost.
+    let report = if model == Some("flexible") {
+        run_api(py, |ctl| api::map::run(&req, ctl))?.0
+    } else {
+        py.allow_threads(|| api::map::run(&req, &Control::quiet()))
+            .map_err(lib_error)?
+    };
+    match report {
+        api::map::Report::Whole(w) => Ok(*w),
+        api::map::Report::Shard(_) => unreachable!("an unsharded map"),
     }
 }
 
@@ -650,9 +658,7 @@ fn grid<'py>(
         failures: failures(ips.keep_going),
         ..api::grid::Request::default()
     };
-    let rep = py
-        .allow_threads(|| api::grid::run(&req, &Control::quiet()))
-        .map_err(lib_error)?;
+    let rep = run_api(py, |ctl| api::grid::run(&req, ctl))?.0;
     let sums: Vec<Summary> = rep.points.iter().map(|(_, s)| *s).collect();
     let shape = [spec.nd_tension.points, spec.nd_speed.points];
     let arrays = PyDict::new(py);
@@ -907,9 +913,7 @@ fn design<'py>(
         failures: failures(ips.keep_going),
         ..api::design::Request::default()
     };
-    let rep = py
-        .allow_threads(|| api::design::run(&req, &Control::quiet()))
-        .map_err(lib_error)?;
+    let rep = run_api(py, |ctl| api::design::run(&req, ctl))?.0;
     json(&rep.design)
 }
 
@@ -952,9 +956,7 @@ fn identify<'py>(
     })?;
     req.ip_grid = ips.grid()?;
     req.options = options(opts)?;
-    let rep = py
-        .allow_threads(|| api::identify::run(&req, &Control::quiet()))
-        .map_err(lib_error)?;
+    let rep = run_api(py, |ctl| api::identify::run(&req, ctl))?.0;
     #[derive(Serialize)]
     struct Out<'a> {
         constants: &'a str,
@@ -1072,9 +1074,7 @@ fn flexible_deploy<'py>(
         dialect: Dialect::Python,
         ..api::deploy::Request::default()
     };
-    let rep = py
-        .allow_threads(|| api::deploy::run(&req, &Control::quiet()))
-        .map_err(lib_error)?;
+    let rep = run_api(py, |ctl| api::deploy::run(&req, ctl))?.0;
     let api::deploy::Report::Flexible(d) = rep else {
         unreachable!("a flexible request")
     };
@@ -1342,9 +1342,7 @@ fn study<'py>(
         atol,
         failures: failures(ips.keep_going),
     };
-    let rep = py
-        .allow_threads(|| api::study::run(&req, &Control::quiet()))
-        .map_err(lib_error)?;
+    let rep = run_api(py, |ctl| api::study::run(&req, ctl))?.0;
     json(&rep.rows)
 }
 

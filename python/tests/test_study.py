@@ -111,3 +111,36 @@ def test_ctrl_c_stops_a_long_study():
                       speeds="10m/s,20m/s,30m/s,40m/s")
     timer.join()
     assert time.monotonic() - t0 < 2.0
+
+
+def test_ctrl_c_stops_a_log_grid_within_a_second():
+    # The 101 x 101 log grid takes several seconds; a KeyboardInterrupt while it runs cancels
+    # the command's token (the grid stops after the chunk in progress) and is raised, cleanly:
+    # a KeyboardInterrupt, not a PanicException.
+    import _thread
+    import threading
+    import time
+
+    timer = threading.Timer(0.3, _thread.interrupt_main)
+    timer.start()
+    t0 = time.monotonic()
+    with pytest.raises(KeyboardInterrupt):
+        td.grid(log=True, points=101)
+    timer.join()
+    assert time.monotonic() - t0 < 0.3 + 1.0
+
+
+def test_ctrl_c_stops_a_flexible_map():
+    import _thread
+    import threading
+    import time
+
+    m = td.Mission(model="flexible", mass_a="1000kg", mass_b="25kg", length="20km",
+                   stiffness="5e4N", altitude="350km", tension="0.02N", speed="2m/s")
+    timer = threading.Timer(0.3, _thread.interrupt_main)
+    timer.start()
+    t0 = time.monotonic()
+    with pytest.raises(KeyboardInterrupt):
+        td.map(m, ip_step=10)
+    timer.join()
+    assert time.monotonic() - t0 < 0.3 + 1.0

@@ -204,13 +204,26 @@ fn json_response<T: Serialize>(v: &T) -> ApiResult {
     Ok(([(header::CONTENT_TYPE, "application/json")], text).into_response())
 }
 
-/// Runs `f` on the blocking pool once a heavy slot is free (waiting at most `--queue-seconds`).
-/// The slot goes with the computation, not with the request: a client that disconnects does not
-/// free it while the work still runs.
+/// Cancels its token when dropped: held by a request's future, so that a client that
+/// disconnects (the server drops the future of its request) cancels the computation it started.
+struct CancelOnDrop(Cancel);
+
+impl Drop for CancelOnDrop {
+    fn drop(&mut self) {
+        self.0.cancel();
+    }
+}
+
+/// Runs `f` on the blocking pool once a heavy slot is free (waiting at most `--queue-seconds`),
+/// with the request's cancellation token. The slot goes with the computation, not with the
+/// request; a client that disconnects cancels the token, so the run stops at its next check
+/// (between blocks of IPs, chunks of grid points or integration steps) and frees the slot.
 async fn heavy<T: Send + 'static>(
     app: &Shared,
-    f: impl FnOnce() -> std::result::Result<T, ApiError> + Send + 'static,
+    f: impl FnOnce(Cancel) -> std::result::Result<T, ApiError> + Send + 'static,
 ) -> std::result::Result<T, ApiError> {
+    let cancel = Cancel::new();
+    let _on_disconnect = CancelOnDrop(cancel.clone());
     let wait = Duration::from_secs_f64(app.limits.queue_wait_s);
     let permit = tokio::time::timeout(wait, app.heavy.clone().acquire_owned())
         .await
@@ -228,7 +241,7 @@ async fn heavy<T: Send + 'static>(
         .map_err(|_| ApiError::at(StatusCode::SERVICE_UNAVAILABLE, "busy", "shutting down"))?;
     tokio::task::spawn_blocking(move || {
         let _slot = permit;
-        f()
+        f(cancel)
     })
     .await
     .map_err(|e| ApiError::at(StatusCode::INTERNAL_SERVER_ERROR, "internal", e))?
@@ -255,11 +268,11 @@ struct Watch {
 }
 
 impl Watch {
-    /// An observer of a run without a job or a time limit.
-    fn quiet() -> Self {
+    /// An observer of a run without a job or a time limit, with the request's token.
+    fn quiet(cancel: Cancel) -> Self {
         Watch {
             progress: None,
-            cancel: Cancel::new(),
+            cancel,
             start: Instant::now(),
             limit_s: f64::INFINITY,
         }
@@ -329,8 +342,8 @@ async fn api_map(State(app): State<Shared>, Query(q): Query<Format>, body: Bytes
         dialect: Dialect::Json,
         ..api::map::Request::default()
     };
-    heavy(&app, move || {
-        let watch = Watch::quiet();
+    heavy(&app, move |cancel| {
+        let watch = Watch::quiet(cancel);
         let api::map::Report::Whole(w) = api::map::run(&req, &watch.control())? else {
             return Err(internal("an unsharded map gives the whole map"));
         };
@@ -402,8 +415,8 @@ async fn api_deploy(State(app): State<Shared>, Query(q): Query<Format>, body: By
         Err(e) => return Err(e.into()),
         Ok(_) => {}
     }
-    heavy(&app, move || {
-        let watch = Watch::quiet();
+    heavy(&app, move |cancel| {
+        let watch = Watch::quiet(cancel);
         // A failed integration is 422: the library's kind decides.
         let api::deploy::Report::Dumbbell(d) = api::deploy::run(&req, &watch.control())? else {
             return Err(internal("the server deploys the dumbbell"));
@@ -553,10 +566,10 @@ async fn compute_grid(
         },
         ..api::grid::Request::default()
     };
-    let r = heavy(app, move || {
+    let r = heavy(app, move |cancel| {
         let watch = Watch {
             progress: Some(progress),
-            cancel: Cancel::new(),
+            cancel,
             start: Instant::now(),
             limit_s: limit,
         };

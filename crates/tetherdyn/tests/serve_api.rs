@@ -441,6 +441,38 @@ fn heavy_requests_beyond_the_limit_get_503() {
 }
 
 #[test]
+fn a_client_that_hangs_up_cancels_its_work_and_frees_the_slot() {
+    use std::io::Write;
+    let s = Server::start(&["--max-heavy", "1", "--queue-seconds", "1"]);
+    // A grid of many seconds takes the one slot; its client hangs up once it is running.
+    let body = r#"{"points": 60, "log": true}"#;
+    let mut c = std::net::TcpStream::connect(&s.addr).unwrap();
+    write!(
+        c,
+        "POST /api/grid?job=gone HTTP/1.1\r\nHost: {}\r\nContent-Type: application/json\r\nContent-Length: {}\r\n\r\n{body}",
+        s.addr,
+        body.len()
+    )
+    .unwrap();
+    let t0 = std::time::Instant::now();
+    loop {
+        let p = s.get("/api/progress?job=gone").json();
+        if p["state"] == "running" && p["done"].as_u64().unwrap_or(0) > 0 {
+            break;
+        }
+        assert!(t0.elapsed().as_secs() < 60, "the grid never started");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    drop(c);
+    // The cancelled grid frees the slot within a second: a map queued behind it (waiting at
+    // most 1 s) is served.
+    let t1 = std::time::Instant::now();
+    let r = s.post("/api/map", "{}");
+    assert_eq!(r.status, 200, "{}", r.text());
+    assert!(t1.elapsed().as_secs_f64() < 1.5, "{:?}", t1.elapsed());
+}
+
+#[test]
 fn the_page_and_its_assets_are_served() {
     let s = Server::start(&[]);
     let r = s.get("/");

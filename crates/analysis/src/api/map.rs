@@ -24,7 +24,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// What to map.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Request {
     /// The mission: the front end's fields over the mission file's.
     pub mission: MissionInput,
@@ -67,7 +67,7 @@ impl Default for Request {
 }
 
 /// A sharded (or resumed) map.
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Copy, Default, serde::Serialize, serde::Deserialize)]
 pub struct Sharded {
     /// Which shard (1/1: the whole map, checkpointed).
     pub shard: Shard,
@@ -740,6 +740,21 @@ mod tests {
         let sw = sweep(&m.law, m.nd.nd_speed, &req.grid, &o);
         assert_eq!(w.result.sweep, sw);
         assert_eq!(w.result.max_tension_n, None);
+    }
+
+    #[test]
+    fn a_request_is_plain_data_that_round_trips_through_json() {
+        let req = request();
+        let text = serde_json::to_string(&req).unwrap();
+        let back: Request = serde_json::from_str(&text).unwrap();
+        assert_eq!(serde_json::to_string(&back).unwrap(), text);
+        let (Report::Whole(a), Report::Whole(b)) = (
+            run(&req, &Control::quiet()).unwrap(),
+            run(&back, &Control::quiet()).unwrap(),
+        ) else {
+            panic!("whole maps")
+        };
+        assert_eq!(a.result.sweep, b.result.sweep);
     }
 
     #[test]

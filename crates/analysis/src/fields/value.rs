@@ -30,7 +30,7 @@ pub enum Value {
 }
 
 /// Which front end gave the values: it decides the wording of type errors only.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Dialect {
     /// Parsed command-line flags (clap has already checked the types).
     Cli,

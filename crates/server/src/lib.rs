@@ -30,13 +30,13 @@ use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 use tetherdyn_analysis::api::{self, Cancel, Control, Observer, Silent};
 use tetherdyn_analysis::error::{compact_numbers, input, Failures};
-use tetherdyn_analysis::fields::{Dialect, OptionInput};
+use tetherdyn_analysis::fields::Dialect;
 use tetherdyn_analysis::formats::{
     csv_bytes, grid_csv_bytes, ip_rows, ips_csv_bytes, map_report, IpRow, MapHead, MapReport,
 };
 use tetherdyn_analysis::short::deploy::{DeploySummary, TrajectoryRow};
 use tetherdyn_analysis::short::grid::GridSpec;
-use tetherdyn_analysis::short::sweep::{band_of, Numerics, Summary, BAND_LABELS};
+use tetherdyn_analysis::short::sweep::{band_of, Summary, BAND_LABELS};
 use tetherdyn_analysis::{Error, ErrorKind, InputError};
 use tokio::sync::Semaphore;
 
@@ -299,19 +299,6 @@ impl Observer for Watch {
     }
 }
 
-/// The library's numerics of a request (`deploy` and `map`; the grid's are in its spec).
-fn numerics(o: &OptionInput) -> Numerics {
-    Numerics {
-        formulation: o.formulation.clone(),
-        method: o.method.clone(),
-        rtol: o.rtol,
-        atol: o.atol,
-        eps: o.eps,
-        time_limit: o.time_limit,
-        integrator: None,
-    }
-}
-
 async fn api_map(State(app): State<Shared>, Query(q): Query<Format>, body: Bytes) -> ApiResult {
     let kind = q.kind()?.to_string();
     let mut f = Fields::parse(&body)?;
@@ -332,7 +319,7 @@ async fn api_map(State(app): State<Shared>, Query(q): Query<Format>, body: Bytes
         .into());
     }
     // The numerics' errors too are answered at once, never queued behind the heavy work.
-    let numerics = numerics(&o);
+    let numerics = o.numerics(None);
     numerics.sweep_options()?;
     let req = api::map::Request {
         mission,
@@ -403,7 +390,7 @@ async fn api_deploy(State(app): State<Shared>, Query(q): Query<Format>, body: By
         mission,
         theta: Some(theta),
         phi: Some(phi),
-        numerics: numerics(&o),
+        numerics: o.numerics(None),
         dialect: Dialect::Json,
         ..api::deploy::Request::default()
     };

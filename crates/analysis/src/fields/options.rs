@@ -13,6 +13,7 @@ use super::value::{Dialect, FromValue, Value};
 use crate::error::input;
 use crate::short::grid::GridSpec;
 use crate::short::ip::{IpGrid, SweepOptions};
+use crate::short::sweep::Numerics;
 use crate::InputError;
 use tetherdyn_models::short::Brake;
 
@@ -173,6 +174,21 @@ impl OptionInput {
         o.t_max = self.time_limit.unwrap_or(o.t_max);
         o.validate().map_err(|e| input(e.to_string()))?;
         Ok(o)
+    }
+
+    /// The numerics group as the command layer's [`Numerics`] (`deploy` and `map`; validated
+    /// there), with the flexible model's `integrator` (not an option field: the flexible
+    /// model's flag).
+    pub fn numerics(&self, integrator: Option<String>) -> Numerics {
+        Numerics {
+            formulation: self.formulation.clone(),
+            method: self.method.clone(),
+            rtol: self.rtol,
+            atol: self.atol,
+            eps: self.eps,
+            time_limit: self.time_limit,
+            integrator,
+        }
     }
 
     /// The worker-thread count, if given, checked (`threads: must be in [1, 1024], got 0`).

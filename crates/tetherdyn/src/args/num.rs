@@ -104,16 +104,8 @@ impl IpArgs {
 impl NumArgs {
     /// The flags as the library's [`Numerics`] (with the flexible model's `--integrator`); the
     /// command layer validates them ([`tetherdyn_analysis::api`]).
-    pub fn numerics(&self, integrator: Option<String>) -> Numerics {
-        Numerics {
-            formulation: self.formulation.clone(),
-            method: self.method.clone(),
-            rtol: self.rtol,
-            atol: self.atol,
-            eps: self.eps,
-            time_limit: self.time_limit,
-            integrator,
-        }
+    pub fn numerics(&self, integrator: Option<String>) -> Result<Numerics> {
+        Ok(OptionInput::from_fields(values_of(self)?, Dialect::Cli)?.numerics(integrator))
     }
 }
 

@@ -81,7 +81,7 @@ pub fn run(args: Args) -> Result<()> {
         model: args.flex.model.clone(),
         theta: args.theta,
         phi: args.phi,
-        numerics: args.num.numerics(args.flex.integrator.clone()),
+        numerics: args.num.numerics(args.flex.integrator.clone())?,
         dialect: Dialect::Cli,
         out: args.output.out.clone(),
     };

@@ -69,7 +69,7 @@ pub fn run(args: Args) -> Result<()> {
         mission_note,
         model: args.flex.model.clone(),
         grid: args.ips.grid()?,
-        numerics: args.num.numerics(args.flex.integrator.clone()),
+        numerics: args.num.numerics(args.flex.integrator.clone())?,
         threads: args.num.threads,
         keep_going: args.num.keep_going,
         dialect: Dialect::Cli,

@@ -4,68 +4,16 @@
 //! `tetherdyn_analysis::api::grid`; here are the figures, the text report and how the CLI shows a
 //! run of the command layer.
 
+use crate::outln;
 use crate::output::{num, num_sig, short};
-use crate::{errln, outln};
 use anyhow::Result;
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
-use tetherdyn_analysis::api::Observer;
 use tetherdyn_analysis::error::Failures;
 use tetherdyn_analysis::short::grid::{Axis, GridResult, GridSpec, Shard};
 use tetherdyn_analysis::short::sweep::Summary;
 use tetherdyn_figures::heatmap::grid_figures;
 
 pub use tetherdyn_analysis::formats::{grid_title as figure_title, GridSummary};
-
-/// How the CLI shows a run of the command layer (`tetherdyn_analysis::api`): a progress bar per
-/// phase (hidden with `--json` or off a terminal), notes on stderr as they come, and, where
-/// `long_run` says whether the lanes run, the long-run estimate before a phase starts.
-pub struct Shown {
-    quiet: bool,
-    long_run: Option<bool>,
-    bar: Mutex<Option<indicatif::ProgressBar>>,
-}
-
-impl Shown {
-    /// Bars unless `quiet`; `long_run`: `Some(lanes)` to note a long run before each phase.
-    pub fn new(quiet: bool, long_run: Option<bool>) -> Self {
-        Shown {
-            quiet,
-            long_run,
-            bar: Mutex::new(None),
-        }
-    }
-}
-
-impl Observer for Shown {
-    fn start(&self, what: &str, total: u64, unit: &str) {
-        if let Some(lanes) = self.long_run {
-            let _ = crate::args::num::warn_long_run(total as usize, lanes);
-        }
-        let pb = crate::progress::bar(total, self.quiet, what, unit);
-        if let Ok(mut b) = self.bar.lock() {
-            *b = Some(pb);
-        }
-    }
-
-    fn advance(&self, n: u64) {
-        if let Ok(b) = self.bar.lock() {
-            if let Some(pb) = b.as_ref() {
-                pb.inc(n);
-            }
-        }
-    }
-
-    fn finish(&self) {
-        if let Some(pb) = self.bar.lock().ok().and_then(|mut b| b.take()) {
-            pb.finish_and_clear();
-        }
-    }
-
-    fn note(&self, line: &str) {
-        let _ = errln!("{line}");
-    }
-}
 
 /// The CLI's failure policy: `--keep-going` keeps the results with a warning.
 pub fn failures(keep_going: bool) -> Failures {

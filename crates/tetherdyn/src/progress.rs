@@ -35,6 +35,8 @@ pub fn bar(total: u64, quiet: bool, what: &str, unit: &str) -> ProgressBar {
 /// terminal) and every note on stderr as it happens.
 pub struct Bars {
     quiet: bool,
+    /// `Some(lanes)`: note a long run before each phase ([`crate::args::num::warn_long_run`]).
+    long_run: Option<bool>,
     bar: Mutex<Option<ProgressBar>>,
 }
 
@@ -43,7 +45,17 @@ impl Bars {
     pub fn new(quiet: bool) -> Self {
         Bars {
             quiet,
+            long_run: None,
             bar: Mutex::new(None),
+        }
+    }
+
+    /// [`Bars::new`] that also notes a long run before each phase (`lanes`: whether the work
+    /// runs in SIMD lanes, which sets the estimated rate).
+    pub fn noting_long_runs(quiet: bool, lanes: bool) -> Self {
+        Bars {
+            long_run: Some(lanes),
+            ..Bars::new(quiet)
         }
     }
 
@@ -55,6 +67,9 @@ impl Bars {
 
 impl Observer for Bars {
     fn start(&self, what: &str, total: u64, unit: &str) {
+        if let Some(lanes) = self.long_run {
+            let _ = crate::args::num::warn_long_run(total as usize, lanes);
+        }
         self.with(|b| *b = Some(bar(total, self.quiet, what, unit)));
     }
 

@@ -133,17 +133,6 @@ impl CaseArgs {
     }
 }
 
-/// The observer of the long-tether and elevator commands: each note goes to stderr as it happens
-/// (`tetherdyn_analysis::api::Observer::note`).
-pub(crate) struct StderrNotes;
-
-impl Observer for StderrNotes {
-    fn note(&self, line: &str) {
-        // Nothing is left to tell when stderr itself fails.
-        let _ = crate::errln!("{line}");
-    }
-}
-
 /// The control of a command run by the CLI: Ctrl-C ends the process as before (nothing to save),
 /// so the token is never set; notes go to `observer`.
 pub(crate) fn control(observer: &dyn Observer) -> Control<'_> {

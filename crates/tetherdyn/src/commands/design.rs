@@ -11,10 +11,11 @@ use crate::args::mission::{fmt_num, MissionArgs};
 use crate::args::num::{IpArgs, NumArgs};
 use crate::args::ranges::RangeArgs;
 use crate::design_tables::{print_subgrid, shown, subgrid_csv, RangesOut};
-use crate::grid_store::{failures, Shown};
+use crate::grid_store::failures;
 use crate::outln;
 use crate::output::OutputArgs;
 use crate::output::{num, num_sig, out_dir, short, write_atomic};
+use crate::progress::Bars;
 use anyhow::Result;
 use serde::Serialize;
 use tetherdyn_analysis::api::design::{Report, Request};
@@ -188,7 +189,7 @@ pub fn run(args: Args) -> Result<()> {
         maps: true,
     };
     args.num.install_threads()?;
-    let shown = Shown::new(args.output.json, None);
+    let shown = Bars::new(args.output.json);
     let rep = api::design::run(&req, &Control::new(Cancel::new(), &shown))?;
     let (sg, space) = match (&rep.subgrid, &rep.space) {
         (Some(a), Some(b)) => (a, b),

@@ -2,10 +2,11 @@
 //! Synchronous radius, characteristic length, Pearson's constant-stress taper, tether and
 //! counterweight masses; a material comparison table, a taper-profile CSV and a figure.
 
-use crate::args::case::{control, StderrNotes};
+use crate::args::case::control;
 use crate::args::mission::body_constants;
 use crate::outln;
 use crate::output::{csv_bytes, num, num_sig, out_dir, short, sig, write_atomic};
+use crate::progress::Bars;
 use anyhow::Result;
 use std::path::PathBuf;
 use tetherdyn_analysis::api::elevator::{self as api, Report};
@@ -106,7 +107,7 @@ fn request(a: &Args) -> api::Request {
 pub fn run(args: Args) -> Result<()> {
     crate::output::check_given(args.out.as_deref())?;
     // Validate and compute everything before touching the file system.
-    let report = api::run(&request(&args), &control(&StderrNotes))?;
+    let report = api::run(&request(&args), &control(&Bars::new(true)))?;
     let written = write_files(&args, &report)?;
     // Every compared material is in the figure, or said here why not (it stays in the table).
     if args.compare {

@@ -18,6 +18,7 @@ use crate::args::num::{IpArgs, NumArgs};
 use crate::checkpoint_file::cancel_on_signal;
 use crate::grid_store::*;
 use crate::outln;
+use crate::progress::Bars;
 use anyhow::Result;
 use std::path::PathBuf;
 use tetherdyn_analysis::api::{self, grid::Request, Control};
@@ -87,7 +88,7 @@ pub fn run(args: Args) -> Result<()> {
         req.out = Some(new_folder("grid")?);
     }
     let lanes = spec.options.formulation == tetherdyn_models::short::Formulation::Cartesian;
-    let shown = Shown::new(args.json, Some(lanes));
+    let shown = Bars::noting_long_runs(args.json, lanes);
     let ctl = Control::new(cancel_on_signal(), &shown);
     let rep = match api::grid::run(&req, &ctl) {
         Err(e) if e.kind() == ErrorKind::Interrupted => {

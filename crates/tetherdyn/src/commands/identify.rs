@@ -7,11 +7,12 @@ use crate::args::mission::{fmt_num, DeployerArgs, MissionArgs};
 use crate::args::num::{IpArgs, NumArgs};
 use crate::args::ranges::RangeArgs;
 use crate::design_tables::{print_subgrid, subgrid_csv, RangesOut};
-use crate::grid_store::{failures, Shown};
+use crate::grid_store::failures;
 use crate::outln;
 use crate::output::OutputArgs;
 use crate::output::{num, num_sig, short};
 use crate::output::{out_dir, write_atomic};
+use crate::progress::Bars;
 use anyhow::Result;
 use serde::Serialize;
 use std::path::PathBuf;
@@ -167,7 +168,7 @@ pub fn run(args: Args) -> Result<()> {
         maps: true,
     };
     args.num.install_threads()?;
-    let shown = Shown::new(args.output.json, None);
+    let shown = Bars::new(args.output.json);
     let rep = api::identify::run(&req, &Control::new(Cancel::new(), &shown))?;
     let dir = out_dir(args.output.out.as_deref(), "identify")?;
     let written = write_figures(&dir, &rep, args.output.svg)?;

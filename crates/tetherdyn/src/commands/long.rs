@@ -26,11 +26,12 @@
 //! # (the first format's gm_m3_s2, radius_m, rotation_period_s are read with a deprecation note)
 //! ```
 
-use crate::args::case::{control, CaseArgs, StderrNotes};
+use crate::args::case::{control, CaseArgs};
 use crate::args::mission::body_constants;
 use crate::outln;
 use crate::output::OutputArgs;
 use crate::output::{csv_bytes, num, num_sig, short, sig, OutputGuard};
+use crate::progress::Bars;
 use anyhow::Result;
 use std::path::PathBuf;
 use tetherdyn_analysis::api::long::{self as api, Report};
@@ -81,7 +82,7 @@ pub fn run(args: Args) -> Result<()> {
         },
         case_file: args.case_file.clone(),
     };
-    let report = api::run(&req, &control(&StderrNotes))?;
+    let report = api::run(&req, &control(&Bars::new(true)))?;
     // Every file goes through the guard: an error part-way removes what was written.
     let mut out = OutputGuard::create(args.output.out.as_deref(), "long")?;
     let dir = out.dir().to_path_buf();

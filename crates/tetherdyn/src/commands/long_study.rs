@@ -6,10 +6,11 @@
 //! fixed parameters plus the lists `mass-ratios`, `speeds`, `eccentricities`, `altitudes`,
 //! `thetas` (arrays of numbers or strings with units).
 
-use crate::args::case::{control, CaseArgs, StderrNotes};
+use crate::args::case::{control, CaseArgs};
 use crate::args::mission::body_constants;
 use crate::outln;
 use crate::output::{csv_bytes, num, num_sig, short, OutputGuard};
+use crate::progress::Bars;
 use anyhow::Result;
 use serde::Serialize;
 use std::path::PathBuf;
@@ -74,7 +75,7 @@ pub fn run(args: Args) -> Result<()> {
         case_file: args.case_file.clone(),
         threads: args.threads,
     };
-    let report = api::run(&req, &control(&StderrNotes))?;
+    let report = api::run(&req, &control(&Bars::new(true)))?;
     let mut out = OutputGuard::create(args.out.as_deref(), "long-study")?;
     let dir = out.dir().to_path_buf();
     out.write("summary.csv", &csv_bytes(&report.table)?)?;

@@ -5,7 +5,7 @@
 //! manifest says. Refuses mismatched grids or maps, overlapping, missing or unfinished shards.
 //! The merged folder is itself a complete run (manifest of shard 1/1 and checkpoint).
 
-use crate::grid_store::{new_folder, print_report, write_figures, Shown};
+use crate::grid_store::{new_folder, print_report, write_figures};
 use crate::map_store;
 use crate::outln;
 use crate::progress::Bars;
@@ -46,7 +46,7 @@ pub fn run(args: Args) -> Result<()> {
     if req.out.is_none() {
         req.out = Some(new_folder("merge")?);
     }
-    let shown = Shown::new(args.json, None);
+    let shown = Bars::new(args.json);
     let rep = api::grid::merge(&req, &Control::new(Cancel::new(), &shown))?;
     let dir = rep.dir.clone().unwrap_or_default();
     write_figures(&dir, &rep.spec, rep.shard, &rep.points, args.svg)?;

@@ -6,10 +6,11 @@ mod flexible;
 use crate::args::flexible::FlexArgs;
 use crate::args::mission::MissionArgs;
 use crate::args::num::{IpArgs, NumArgs};
-use crate::grid_store::{failures, Shown};
+use crate::grid_store::failures;
 use crate::outln;
 use crate::output::{csv_bytes, OutputGuard};
 use crate::output::{num, num_sig, short, signed};
+use crate::progress::Bars;
 use anyhow::Result;
 use std::path::PathBuf;
 use tetherdyn_analysis::api::study::{Report, Request, Rows, VaryLists};
@@ -111,7 +112,7 @@ pub fn run(args: Args) -> Result<()> {
     crate::output::check_given(args.out.as_deref())?;
     let req = args.request(false)?;
     args.num.install_threads()?;
-    let shown = Shown::new(args.json, None);
+    let shown = Bars::new(args.json);
     let rep = api::study::run(&req, &Control::new(Cancel::new(), &shown))?;
     let Rows::Dumbbell(rows) = &rep.rows else {
         unreachable!("the dumbbell's study has the dumbbell's rows")

@@ -4,9 +4,9 @@
 //! same mission on the same grid.
 
 use crate::args::flexible::refuse_dumbbell_numerics;
-use crate::grid_store::Shown;
 use crate::outln;
 use crate::output::{num, num_sig, short};
+use crate::progress::Bars;
 use anyhow::Result;
 use tetherdyn_analysis::api::study::Rows;
 use tetherdyn_analysis::api::{self, Cancel, Control};
@@ -17,7 +17,7 @@ pub fn study(args: super::Args) -> Result<()> {
     refuse_dumbbell_numerics(&args.num)?;
     let req = args.request(true)?;
     args.num.install_threads()?;
-    let shown = Shown::new(args.json, None);
+    let shown = Bars::new(args.json);
     let rep = api::study::run(&req, &Control::new(Cancel::new(), &shown))?;
     let (Rows::Flexible(rows), Some(head)) = (&rep.rows, &rep.flexible) else {
         unreachable!("the flexible study has the flexible rows")

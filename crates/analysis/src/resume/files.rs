@@ -39,6 +39,31 @@ pub fn check_out(d: &Path) -> Result<(), ResumeError> {
     check_out_with(d, |_| Ok(()))
 }
 
+/// [`check_out_with`] for the folders of resumable runs: refuses an `--out` folder that holds
+/// the manifest `manifest` (`what`: the run it names, e.g. `a grid run`), mentioning `--resume`
+/// with `resume_hint`, or anything else.
+pub fn refuse_used_out_of(
+    d: &Path,
+    manifest: &str,
+    what: &str,
+    resume_hint: bool,
+) -> Result<(), ResumeError> {
+    check_out_with(d, |d| {
+        if d.join(manifest).exists() {
+            let resume = if resume_hint {
+                "continue it with --resume or "
+            } else {
+                ""
+            };
+            bail!(
+                "out: {} already holds {what} ({manifest}); {resume}choose another folder",
+                d.display()
+            );
+        }
+        Ok(())
+    })
+}
+
 /// [`check_out`] with a command-specific refusal `used` of a non-empty folder (tried before the
 /// generic one), such as grid's hint to `--resume` a grid run.
 pub fn check_out_with(

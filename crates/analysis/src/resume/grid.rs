@@ -3,7 +3,7 @@
 //! checkpoint of finished points.
 
 use super::{
-    bail, check_out_with, exact, inexact, read_manifest_file, spec_difference, ResumeError, RunManifest,
+    exact, inexact, read_manifest_file, refuse_used_out_of, spec_difference, ResumeError, RunManifest,
 };
 use crate::short::grid::{GridSpec, Shard};
 use serde::{Deserialize, Serialize};
@@ -91,19 +91,5 @@ pub fn read_manifest_for(dir: &Path, field: &str) -> Result<Manifest, ResumeErro
 /// `--resume`, which reads its manifest instead): nothing of another run or another tool is
 /// ever overwritten. `resume_hint`: mention `--resume` for an existing grid run.
 pub fn refuse_used_out(d: &Path, resume_hint: bool) -> Result<(), ResumeError> {
-    check_out_with(d, |d| {
-        if d.join(MANIFEST).exists() {
-            if resume_hint {
-                bail!(
-                    "out: {} already holds a grid run ({MANIFEST}); continue it with --resume or choose another folder",
-                    d.display()
-                );
-            }
-            bail!(
-                "out: {} already holds a grid run ({MANIFEST}); choose another folder",
-                d.display()
-            );
-        }
-        Ok(())
-    })
+    refuse_used_out_of(d, MANIFEST, "a grid run", resume_hint)
 }

@@ -3,7 +3,7 @@
 //! patterns) beside the checkpoint of finished IPs (one line per IP).
 
 use super::{
-    bail, check_out_with, exact, inexact, read_manifest_file, spec_difference, ResumeError, RunManifest,
+    exact, inexact, read_manifest_file, refuse_used_out_of, spec_difference, ResumeError, RunManifest,
 };
 use crate::formats::MapHead;
 use crate::map::MapSpec;
@@ -129,21 +129,7 @@ pub fn read_manifest_for(dir: &Path, field: &str) -> Result<Manifest, ResumeErro
 /// Refuses an `--out` folder that is neither new nor empty (a sharded map is continued only with
 /// `--resume`): nothing of another run is ever overwritten.
 pub fn refuse_used_out(d: &Path, resume_hint: bool) -> Result<(), ResumeError> {
-    check_out_with(d, |d| {
-        if d.join(MANIFEST).exists() {
-            if resume_hint {
-                bail!(
-                    "out: {} already holds a sharded map ({MANIFEST}); continue it with --resume or choose another folder",
-                    d.display()
-                );
-            }
-            bail!(
-                "out: {} already holds a sharded map ({MANIFEST}); choose another folder",
-                d.display()
-            );
-        }
-        Ok(())
-    })
+    refuse_used_out_of(d, MANIFEST, "a sharded map", resume_hint)
 }
 
 /// A library error of the run folders as a command's error, its causes in its message (as the

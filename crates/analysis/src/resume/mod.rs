@@ -20,7 +20,8 @@ pub mod shard;
 
 pub use exact::{exact, inexact, read_manifest_file, spec_difference};
 pub use files::{
-    check_out, check_out_with, read_checkpoint, refuse_live_lock, write_atomic, FileCheckpoint, RunDir, LOCK,
+    check_out, check_out_with, read_checkpoint, refuse_live_lock, refuse_used_out_of, write_atomic,
+    FileCheckpoint, RunDir, LOCK,
 };
 pub use shard::{parse_shard, Shards};
 
